@@ -1,0 +1,32 @@
+# One build for the library, the CLI, the Python module and the tests.
+# Configured with Debian's CMake 3.25 (/usr/bin/cmake) by scripts/build.sh.
+cmake_minimum_required(VERSION 3.18)
+project(constrained_uv VERSION 0.1.0 LANGUAGES CXX)
+
+option(CUV_BUILD_TESTS "Build the C++ tests (ctest)" ON)
+option(CUV_BUILD_BINDINGS "Build the pybind11 module cuv_native" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Release by default: NDEBUG, so no assert() can ever abort Blender.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/native/cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED)
+find_package(SuiteSparse REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(native)
+if(CUV_BUILD_BINDINGS)
+  add_subdirectory(bindings)
+endif()
+if(CUV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,35 @@
+#pragma once
+// What an unwrap returns. The same keys appear in the JSON report and in the
+// dict of the Python module.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cuv/types.h"
+
+namespace cuv {
+
+struct IslandReport {
+  int faces = 0;           // triangles in the island
+  int boundary_loops = 0;  // 1 for a disk, 1 + holes otherwise
+  int iterations = 0;      // re-weighting iterations used
+  int flipped = 0;         // triangles still flipped at the end
+};
+
+struct Distortion {
+  double conformal = 0;  // area-weighted mean of sigma1/sigma2 (1 = conformal)
+  double isometric = 0;  // area-weighted mean of (s1-1)^2+(s2-1)^2, UV area normalised to 3D area
+};
+
+struct Result {
+  CornerUV uv;                       // 3*m rows: per triangle corner
+  std::vector<int> island_of_face;   // island index per triangle
+  std::vector<IslandReport> islands;
+  std::vector<int> flipped_faces;    // triangle indices with signed UV area <= 0
+  int iterations = 0;                // max over islands
+  Distortion distortion;
+  std::map<std::string, double> timings;  // seconds per stage, summed over islands
+};
+
+}  // namespace cuv
