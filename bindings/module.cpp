@@ -1,0 +1,13 @@
+// The Python module cuv_native: exceptions and bindings only.
+#include <pybind11/pybind11.h>
+
+#include "bind_unwrap.h"
+#include "cuv/errors.h"
+
+PYBIND11_MODULE(cuv_native, m) {
+  m.doc() = "Constrained UV: the native two-step unwrapper";
+  m.attr("__version__") = "0.1.0";
+  pybind11::register_exception<cuv::InputError>(m, "InputError", PyExc_ValueError);
+  pybind11::register_exception<cuv::SolverError>(m, "SolverError", PyExc_RuntimeError);
+  cuv_py::bind_unwrap(m);
+}

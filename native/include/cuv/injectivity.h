@@ -1,0 +1,23 @@
+#pragma once
+// The paper's re-weighting against flipped triangles (§4.2): every face with
+// signed UV area <= 0 gets its weight raised, and step 2 is solved again on
+// the same pattern (numeric refactorisation only), until no face is flipped
+// or the iteration limit is reached.
+
+#include <vector>
+
+#include "cuv/options.h"
+#include "cuv/stitch.h"
+
+namespace cuv {
+
+struct InjectivityOutcome {
+  MatX2d uv;                 // per island vertex
+  int iterations = 0;        // re-weighting solves after the first one
+  std::vector<int> flipped;  // faces still flipped at the end
+};
+
+InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
+                                        const Options& options);
+
+}  // namespace cuv

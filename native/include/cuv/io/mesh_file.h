@@ -1,0 +1,57 @@
+#pragma once
+// Mesh files for the CLI: OBJ / OFF / PLY in, OBJ with per-corner UVs out.
+// Faces stay polygons here; cuv/triangulate.h makes triangles for the solver.
+
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cuv/types.h"
+
+namespace cuv {
+
+/// A polygon mesh exactly as stored in the file: vertices and faces in file
+/// order, no face dropped, merged or re-oriented.
+struct PolygonMesh {
+  MatX3d vertices;                       // #V by 3 positions
+  std::vector<std::vector<int>> faces;   // #F vertex index lists (0-based)
+};
+
+/// Reads an .obj, .off or .ply file (extension decides, case-insensitive)
+/// through OpenMesh's readers, without building an OpenMesh mesh: its builder
+/// would drop non-manifold and duplicate faces and so change face indices.
+///
+/// Notes on OpenMesh 9's readers (why some checks live here):
+/// - they parse coordinates as 32-bit floats; for OBJ the `v` lines are
+///   re-read in double precision, OFF/PLY positions stay float-rounded;
+/// - the OBJ reader silently drops faces with fewer than 3 distinct vertices
+///   and removes repeated vertices; a count of the `v` / `f` lines detects
+///   this and reports the face instead of shifting every later index.
+///
+/// \throw InputError "PATH: ..." (missing file, unknown extension,
+///        unparsable file, a face vertex index out of range).
+PolygonMesh read_mesh(const std::string& path);
+
+/// Number of polygon corners (sum of face sizes).
+int corner_count(const PolygonMesh& mesh);
+
+/// Writes `mesh` as OBJ: the `v` lines in vertex order, one `vt` per polygon
+/// corner, and `f v/vt ...` per face in face order (polygons stay polygons).
+/// @param[in] corner_uv  #corners by 2; row c is the UV of polygon corner c,
+///                       corners numbered face by face (face 0's corners,
+///                       then face 1's, ...).
+/// The file is written next to `path` under a temporary name and renamed, so
+/// there is never a partial file at `path`.
+/// \throw InputError if corner_uv has the wrong size or the file cannot be
+///        written (the message names the path and the system error).
+void write_obj(const std::string& path, const PolygonMesh& mesh, const MatX2d& corner_uv);
+
+/// Runs `write` on a temporary file in the directory of `path`, then renames
+/// it to `path` (atomic on POSIX). On any failure the temporary file is
+/// removed and `path` is untouched. Shared by the OBJ and report writers.
+/// \throw InputError naming `path` when the file cannot be created or written.
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::FILE*)>& write);
+
+}  // namespace cuv

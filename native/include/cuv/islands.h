@@ -1,0 +1,28 @@
+#pragma once
+// Cutting along seams: the triangles connected across non-seam edges form an
+// island, and each island gets its own OpenMesh mesh whose vertices are the
+// corners glued together (a vertex on a seam appears once per side).
+
+#include <array>
+#include <vector>
+
+#include "cuv/mesh.h"
+#include "cuv/unwrap.h"
+
+namespace cuv {
+
+struct Island {
+  int index = 0;
+  std::vector<int> triangles;                 // island face k = input triangle triangles[k]
+  std::vector<int> source_vertex;             // island vertex -> input vertex
+  std::vector<std::array<int, 3>> corner_vertex;  // island vertex of each corner of face k
+  TriMesh mesh;                               // face k has handle k, vertex i has handle i
+};
+
+// Assumes validate_input() passed.
+std::vector<Island> cut_along_seams(const MeshInput& input);
+
+// "island 3 (12 faces, e.g. face 40)": how errors name an island.
+std::string describe_island(const Island& island);
+
+}  // namespace cuv

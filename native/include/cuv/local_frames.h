@@ -1,0 +1,33 @@
+#pragma once
+// Each triangle laid out isometrically in its own 2D frame, x-axis along the
+// face's reference halfedge (mesh.halfedge_handle(f)). Everything the two
+// steps need from the 3D geometry comes from here.
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cuv/mesh.h"
+
+namespace cuv {
+
+struct LocalFrames {
+  // corner k of face f is from_vertex of the k-th halfedge from the reference.
+  std::vector<std::array<Eigen::Vector2d, 3>> corner;
+  std::vector<std::array<double, 3>> angle;  // interior angle at corner k
+  std::vector<double> area;                  // 3D area of face f
+  std::vector<double> halfedge_angle;        // direction of halfedge h in face(h)'s frame
+};
+
+LocalFrames compute_local_frames(const TriMesh& mesh);
+
+// The k-th halfedge of face f from its reference halfedge (k = 0, 1, 2).
+TriMesh::HalfedgeHandle face_halfedge(const TriMesh& mesh, TriMesh::FaceHandle f, int k);
+
+// Rotation of the frame across the edge of halfedge h, from face(h) to
+// face(opposite(h)), that unfolds the two triangles isometrically.
+double unfolding_rotation(const TriMesh& mesh, const LocalFrames& frames,
+                          TriMesh::HalfedgeHandle h);
+
+}  // namespace cuv

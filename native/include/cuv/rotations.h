@@ -1,0 +1,40 @@
+#pragma once
+// Step 1 (paper §4.1): extra rotations w_e across interior edges, the
+// minimum-norm solution of A w = b where each row makes a cycle of
+// unfoldings close up in the plane:
+//   interior vertex v:  sum of w around v (counter-clockwise) = 2 pi - angle sum at v
+//   hole loop H:        sum over v in H of (pi - UV angle at v) = -2 pi
+// The outer boundary needs no row (Gauss-Bonnet).
+// Sign convention: w_e rotates the frame of face(h0) into face(h1), with
+// h0 = mesh.halfedge_handle(e, 0); crossing the other way counts -w_e.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "cuv/homology.h"
+#include "cuv/local_frames.h"
+
+namespace cuv {
+
+struct RotationSystem {
+  Eigen::SparseMatrix<double> A;  // rows x unknowns
+  Eigen::VectorXd b;
+  std::vector<int> unknown_of_edge;  // edge index -> column, -1 where w_e = 0
+  std::vector<std::string> row_names;  // "vertex 12", "hole 2": for diagnostics
+};
+
+RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& frames,
+                                     const Topology& topology);
+
+// w per edge (0 on boundary edges), from the minimum-norm solution.
+// Throws SolverError naming the row with the largest residual if the rows
+// cannot all hold.
+std::vector<double> solve_rotations(const RotationSystem& system, const std::string& where);
+
+// Sign of w_e when crossing the edge of h from face(h) to face(opposite(h)).
+double crossing_sign(const TriMesh& mesh, TriMesh::HalfedgeHandle h);
+
+}  // namespace cuv

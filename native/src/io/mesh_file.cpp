@@ -1,0 +1,327 @@
+#include "cuv/io/mesh_file.h"
+
+#include <OpenMesh/Core/IO/IOManager.hh>
+#include <OpenMesh/Core/IO/importer/BaseImporter.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "cuv/errors.h"
+
+namespace cuv {
+namespace {
+
+// Collects what the readers report, in file order, and nothing else. Every
+// other callback (normals, colours, texcoords, halfedge building) is ignored.
+class RawImporter : public OpenMesh::IO::BaseImporter {
+ public:
+  std::vector<OpenMesh::Vec3d> points;
+  std::vector<std::vector<int>> faces;
+
+  OpenMesh::VertexHandle add_vertex(const OpenMesh::Vec3f& p) override {
+    return add_vertex(OpenMesh::Vec3d(p[0], p[1], p[2]));
+  }
+  OpenMesh::VertexHandle add_vertex(const OpenMesh::Vec3d& p) override {
+    points.push_back(p);
+    return OpenMesh::VertexHandle(static_cast<int>(points.size()) - 1);
+  }
+  OpenMesh::VertexHandle add_vertex() override { return add_vertex(OpenMesh::Vec3d(0, 0, 0)); }
+  void set_point(OpenMesh::VertexHandle vh, const OpenMesh::Vec3f& p) override {
+    if (vh.idx() >= 0 && vh.idx() < static_cast<int>(points.size())) {
+      points[vh.idx()] = OpenMesh::Vec3d(p[0], p[1], p[2]);
+    }
+  }
+  OpenMesh::FaceHandle add_face(const VHandles& vhs) override {
+    std::vector<int> face;
+    face.reserve(vhs.size());
+    for (const auto& vh : vhs) face.push_back(vh.idx());
+    faces.push_back(std::move(face));
+    return OpenMesh::FaceHandle(static_cast<int>(faces.size()) - 1);
+  }
+  void reserve(unsigned int nv, unsigned int, unsigned int nf) override {
+    // Header counts of a corrupt file can be huge; they are only a hint.
+    points.reserve(std::min(nv, 1u << 24));
+    faces.reserve(std::min(nf, 1u << 24));
+  }
+  size_t n_vertices() const override { return points.size(); }
+  size_t n_faces() const override { return faces.size(); }
+  size_t n_edges() const override { return 0; }
+
+  // Only OpenMesh's own .om format builds halfedges directly; it is not accepted.
+  OpenMesh::HalfedgeHandle add_edge(OpenMesh::VertexHandle, OpenMesh::VertexHandle) override {
+    return OpenMesh::HalfedgeHandle();
+  }
+  OpenMesh::FaceHandle add_face(OpenMesh::HalfedgeHandle) override {
+    return OpenMesh::FaceHandle();
+  }
+
+  // Attributes the unwrapper does not use.
+  void add_face_texcoords(OpenMesh::FaceHandle, OpenMesh::VertexHandle,
+                          const std::vector<OpenMesh::Vec2f>&) override {}
+  void add_face_texcoords(OpenMesh::FaceHandle, OpenMesh::VertexHandle,
+                          const std::vector<OpenMesh::Vec3f>&) override {}
+  void set_face_texindex(OpenMesh::FaceHandle, int) override {}
+  void set_halfedge(OpenMesh::VertexHandle, OpenMesh::HalfedgeHandle) override {}
+  void set_normal(OpenMesh::VertexHandle, const OpenMesh::Vec3f&) override {}
+  void set_normal(OpenMesh::VertexHandle, const OpenMesh::Vec3d&) override {}
+  void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec3uc&) override {}
+  void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec4uc&) override {}
+  void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec3f&) override {}
+  void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec4f&) override {}
+  void set_texcoord(OpenMesh::VertexHandle, const OpenMesh::Vec2f&) override {}
+  void set_status(OpenMesh::VertexHandle, const OpenMesh::Attributes::StatusInfo&) override {}
+  void set_next(OpenMesh::HalfedgeHandle, OpenMesh::HalfedgeHandle) override {}
+  void set_face(OpenMesh::HalfedgeHandle, OpenMesh::FaceHandle) override {}
+  void request_face_texcoords2D() override {}
+  void set_texcoord(OpenMesh::HalfedgeHandle, const OpenMesh::Vec2f&) override {}
+  void set_texcoord(OpenMesh::VertexHandle, const OpenMesh::Vec3f&) override {}
+  void set_texcoord(OpenMesh::HalfedgeHandle, const OpenMesh::Vec3f&) override {}
+  void set_status(OpenMesh::HalfedgeHandle, const OpenMesh::Attributes::StatusInfo&) override {}
+  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec3uc&) override {}
+  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec4uc&) override {}
+  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec3f&) override {}
+  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec4f&) override {}
+  void set_status(OpenMesh::EdgeHandle, const OpenMesh::Attributes::StatusInfo&) override {}
+  void set_normal(OpenMesh::FaceHandle, const OpenMesh::Vec3f&) override {}
+  void set_normal(OpenMesh::FaceHandle, const OpenMesh::Vec3d&) override {}
+  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec3uc&) override {}
+  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec4uc&) override {}
+  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec3f&) override {}
+  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec4f&) override {}
+  void set_status(OpenMesh::FaceHandle, const OpenMesh::Attributes::StatusInfo&) override {}
+  void add_texture_information(int, std::string) override {}
+};
+
+// OpenMesh prints reader warnings on stderr; the CLI promises exactly one
+// error line, so they are silenced while reading (and restored afterwards).
+class SilencedOpenMeshLog {
+ public:
+  SilencedOpenMeshLog()
+      : err_(::omerr().is_enabled()),
+        log_(::omlog().is_enabled()),
+        out_(::omout().is_enabled()) {
+    ::omerr().disable();
+    ::omlog().disable();
+    ::omout().disable();
+  }
+  ~SilencedOpenMeshLog() {
+    if (err_) ::omerr().enable();
+    if (log_) ::omlog().enable();
+    if (out_) ::omout().enable();
+  }
+  SilencedOpenMeshLog(const SilencedOpenMeshLog&) = delete;
+  SilencedOpenMeshLog& operator=(const SilencedOpenMeshLog&) = delete;
+
+ private:
+  bool err_, log_, out_;
+};
+
+std::string lower_extension(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  const auto dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// What the OBJ text itself says: every `v` line in double precision and the
+// number of vertex references of every `f` line (same line rules as
+// OpenMesh's reader: trimmed, `#` lines skipped, first token is the keyword).
+struct ObjScan {
+  std::vector<OpenMesh::Vec3d> points;
+  std::vector<int> face_refs;
+  std::vector<int> face_lines;  // 1-based line numbers, for messages
+};
+
+ObjScan scan_obj(const std::string& path) {
+  ObjScan scan;
+  std::ifstream in(path);
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const auto start = line.find_first_not_of(" \t\r\n");
+    if (start == std::string::npos || line[start] == '#') continue;
+    const char* p = line.c_str() + start;
+    if (p[0] == 'v' && (p[1] == ' ' || p[1] == '\t')) {
+      double xyz[3];
+      char* end = const_cast<char*>(p + 1);
+      int k = 0;
+      for (; k < 3; ++k) {
+        const char* from = end;
+        xyz[k] = std::strtod(from, &end);
+        if (end == from) break;
+      }
+      if (k == 3) scan.points.emplace_back(xyz[0], xyz[1], xyz[2]);
+    } else if (p[0] == 'f' && (p[1] == ' ' || p[1] == '\t' || p[1] == '\0' || p[1] == '\r')) {
+      std::istringstream tokens(p + 1);
+      std::string token;
+      int refs = 0;
+      while (tokens >> token && token[0] != '#') ++refs;
+      scan.face_refs.push_back(refs);
+      scan.face_lines.push_back(line_no);
+    }
+  }
+  return scan;
+}
+
+// Makes the OBJ result match the file: double-precision positions, and an
+// error instead of a silently dropped or shortened face.
+void check_against_obj_text(const std::string& path, RawImporter& raw) {
+  const ObjScan scan = scan_obj(path);
+  if (scan.points.size() != raw.points.size()) {
+    throw InputError(path + ": " + std::to_string(scan.points.size()) + " `v` lines, but " +
+                     std::to_string(raw.points.size()) + " could be read as x y z");
+  }
+  for (size_t i = 0; i < scan.points.size(); ++i) {
+    // Same line, parsed once as float (OpenMesh) and once as double (here).
+    const double tol = 1e-6 * (1.0 + scan.points[i].norm());
+    if ((scan.points[i] - raw.points[i]).norm() > tol) {
+      throw InputError(path + ": vertex " + std::to_string(i) + " could not be read consistently");
+    }
+    raw.points[i] = scan.points[i];
+  }
+  size_t read = 0;
+  for (size_t f = 0; f < scan.face_refs.size(); ++f) {
+    const int refs = scan.face_refs[f];
+    const std::string where =
+        path + ": face " + std::to_string(f) + " (line " + std::to_string(scan.face_lines[f]) + ")";
+    if (refs < 3) {
+      throw InputError(where + " has " + std::to_string(refs) + " vertices");
+    }
+    if (read >= raw.faces.size() || static_cast<int>(raw.faces[read].size()) != refs) {
+      throw InputError(where + " repeats a vertex or has an unreadable vertex reference");
+    }
+    ++read;
+  }
+  if (read != raw.faces.size()) {
+    throw InputError(path + ": could not match the faces read to the `f` lines");
+  }
+}
+
+void check_face_indices(const std::string& path, const RawImporter& raw) {
+  const long n = static_cast<long>(raw.points.size());
+  for (size_t f = 0; f < raw.faces.size(); ++f) {
+    for (int v : raw.faces[f]) {
+      if (v < 0 || v >= n) {
+        throw InputError(path + ": face " + std::to_string(f) + " refers to vertex " +
+                         std::to_string(v) + ", but the file has " + std::to_string(n) +
+                         " vertices (indices are 0-based)");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+PolygonMesh read_mesh(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext != "obj" && ext != "off" && ext != "ply") {
+    throw InputError(path + ": unknown mesh format \"" + (ext.empty() ? "" : "." + ext) +
+                     "\" (expected .obj, .off or .ply)");
+  }
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw InputError(path + ": cannot open file (" + std::strerror(errno) + ")");
+  }
+
+  RawImporter raw;
+  bool ok = false;
+  {
+    SilencedOpenMeshLog quiet;
+    OpenMesh::IO::Options options;  // positions and faces only
+    ok = OpenMesh::IO::IOManager().read(path, raw, options);
+  }
+  if (!ok) throw InputError(path + ": not a readable " + ext + " file");
+  if (ext == "obj") check_against_obj_text(path, raw);
+  if (raw.faces.empty()) throw InputError(path + ": the file has no faces");
+  check_face_indices(path, raw);
+
+  PolygonMesh mesh;
+  mesh.vertices.resize(static_cast<Eigen::Index>(raw.points.size()), 3);
+  for (size_t i = 0; i < raw.points.size(); ++i) {
+    for (int k = 0; k < 3; ++k) mesh.vertices(static_cast<Eigen::Index>(i), k) = raw.points[i][k];
+  }
+  mesh.faces = std::move(raw.faces);
+  return mesh;
+}
+
+int corner_count(const PolygonMesh& mesh) {
+  size_t n = 0;
+  for (const auto& face : mesh.faces) n += face.size();
+  return static_cast<int>(n);
+}
+
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::FILE*)>& write) {
+  std::string tmp = path + ".tmp-XXXXXX";
+  const int fd = mkstemp(&tmp[0]);
+  if (fd < 0) throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
+  // mkstemp creates 0600; give the result the permissions a plain fopen would.
+  const mode_t mask = umask(0);
+  umask(mask);
+  (void)fchmod(fd, 0666 & ~mask);
+
+  std::FILE* file = fdopen(fd, "w");
+  if (!file) {
+    const int err = errno;
+    close(fd);
+    std::remove(tmp.c_str());
+    throw InputError(path + ": cannot write (" + std::strerror(err) + ")");
+  }
+  try {
+    write(file);
+    errno = 0;
+    const bool ok = std::fflush(file) == 0 && !std::ferror(file) && fsync(fileno(file)) == 0;
+    const int err = errno;
+    if (std::fclose(file) != 0 || !ok) {
+      file = nullptr;
+      throw InputError(path + ": cannot write (" + std::strerror(err ? err : EIO) + ")");
+    }
+    file = nullptr;
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+      throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
+    }
+  } catch (...) {
+    if (file) std::fclose(file);
+    std::remove(tmp.c_str());
+    throw;
+  }
+}
+
+void write_obj(const std::string& path, const PolygonMesh& mesh, const MatX2d& corner_uv) {
+  const int corners = corner_count(mesh);
+  if (corner_uv.rows() != corners) {
+    throw InputError(path + ": " + std::to_string(corner_uv.rows()) + " corner UVs for " +
+                     std::to_string(corners) + " polygon corners");
+  }
+  write_file_atomically(path, [&](std::FILE* out) {
+    for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i) {
+      std::fprintf(out, "v %.17g %.17g %.17g\n", mesh.vertices(i, 0), mesh.vertices(i, 1),
+                   mesh.vertices(i, 2));
+    }
+    for (Eigen::Index c = 0; c < corner_uv.rows(); ++c) {
+      std::fprintf(out, "vt %.17g %.17g\n", corner_uv(c, 0), corner_uv(c, 1));
+    }
+    long vt = 1;  // OBJ indices are 1-based
+    for (const auto& face : mesh.faces) {
+      std::fputc('f', out);
+      for (int v : face) std::fprintf(out, " %d/%ld", v + 1, vt++);
+      std::fputc('\n', out);
+    }
+  });
+}
+
+}  // namespace cuv

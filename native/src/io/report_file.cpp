@@ -1,0 +1,89 @@
+#include "cuv/io/report_file.h"
+
+#include <algorithm>
+#include <set>
+
+#include "cuv/io/mesh_file.h"
+
+namespace cuv {
+namespace {
+
+using nlohmann::json;
+
+int input_face(const Triangulation& triangulation, int triangle) {
+  if (triangle < 0 || triangle >= static_cast<int>(triangulation.face_of_triangle.size())) {
+    return triangle;  // not from this triangulation: keep the solver's index
+  }
+  return triangulation.face_of_triangle[static_cast<size_t>(triangle)];
+}
+
+// Per island, the number of input faces and of input faces with a flip. The
+// solver counts triangles; the CLI speaks in input faces, like flipped_faces.
+json islands_json(const Result& result, const Triangulation& triangulation) {
+  const size_t n_islands = result.islands.size();
+  const bool mapped = result.island_of_face.size() == triangulation.face_of_triangle.size();
+  std::vector<std::set<int>> faces(n_islands), flipped(n_islands);
+  if (mapped) {
+    for (size_t t = 0; t < result.island_of_face.size(); ++t) {
+      const int island = result.island_of_face[t];
+      if (island >= 0 && static_cast<size_t>(island) < n_islands) {
+        faces[island].insert(triangulation.face_of_triangle[t]);
+      }
+    }
+    for (int t : result.flipped_faces) {
+      if (t < 0 || static_cast<size_t>(t) >= result.island_of_face.size()) continue;
+      const int island = result.island_of_face[static_cast<size_t>(t)];
+      if (island >= 0 && static_cast<size_t>(island) < n_islands) {
+        flipped[island].insert(input_face(triangulation, t));
+      }
+    }
+  }
+  json out = json::array();
+  for (size_t i = 0; i < n_islands; ++i) {
+    const IslandReport& island = result.islands[i];
+    out.push_back({
+        {"faces", mapped ? static_cast<int>(faces[i].size()) : island.faces},
+        {"boundary_loops", island.boundary_loops},
+        {"iterations", island.iterations},
+        {"flipped", mapped ? static_cast<int>(flipped[i].size()) : island.flipped},
+    });
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<int> flipped_input_faces(const Result& result, const Triangulation& triangulation) {
+  std::vector<int> faces;
+  faces.reserve(result.flipped_faces.size());
+  for (int t : result.flipped_faces) faces.push_back(input_face(triangulation, t));
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  return faces;
+}
+
+json report_json(const Result& result, const Triangulation& triangulation, int n_faces,
+                 int n_vertices) {
+  json timings = json::object();
+  for (const auto& [stage, seconds] : result.timings) timings[stage] = seconds;
+  return {
+      {"islands", islands_json(result, triangulation)},
+      {"flipped_faces", flipped_input_faces(result, triangulation)},
+      {"iterations", result.iterations},
+      {"constraints", json::array()},
+      {"distortion",
+       {{"conformal", result.distortion.conformal}, {"isometric", result.distortion.isometric}}},
+      {"timings", timings},
+      {"faces", n_faces},
+      {"triangles", static_cast<int>(triangulation.triangles.rows())},
+      {"vertices", n_vertices},
+  };
+}
+
+void write_report(const std::string& path, const json& report) {
+  // dump() before opening the file: a serialisation error leaves nothing behind.
+  const std::string text = report.dump(2) + "\n";
+  write_file_atomically(path, [&](std::FILE* out) { std::fwrite(text.data(), 1, text.size(), out); });
+}
+
+}  // namespace cuv

@@ -1,0 +1,49 @@
+#pragma once
+// Figures computed from the UVs of a result alone (never the solver's report).
+
+#include <Eigen/Core>
+
+#include "cuv/result.h"
+#include "cuv/unwrap.h"
+
+namespace cuv_test {
+
+inline Eigen::Vector2d corner_uv(const cuv::Result& r, int t, int k) {
+  return r.uv.row(3 * t + k).transpose();
+}
+
+inline double signed_area(const cuv::Result& r, int t) {
+  const Eigen::Vector2d a = corner_uv(r, t, 0), b = corner_uv(r, t, 1), c = corner_uv(r, t, 2);
+  return 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+}
+
+inline int count_flipped(const cuv::Result& r) {
+  int n = 0;
+  for (int t = 0; t < r.uv.rows() / 3; ++t) n += signed_area(r, t) <= 0;
+  return n;
+}
+
+// Largest |UV length / 3D length - 1| over every triangle edge.
+inline double max_edge_length_error(const cuv::MeshInput& in, const cuv::Result& r) {
+  double worst = 0;
+  for (int t = 0; t < in.triangles.rows(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int i = in.triangles(t, k), j = in.triangles(t, (k + 1) % 3);
+      const double l3 = (in.vertices.row(j) - in.vertices.row(i)).norm();
+      const double l2 = (corner_uv(r, t, (k + 1) % 3) - corner_uv(r, t, k)).norm();
+      worst = std::max(worst, std::abs(l2 / l3 - 1));
+    }
+  return worst;
+}
+
+// Largest UV distance between the two corners of one vertex across an edge
+// shared by two triangles; with `seam_edges` true, over seam edges only
+// (then it should be large), else over the non-seam edges (should be 0).
+double max_corner_gap(const cuv::MeshInput& in, const cuv::Result& r, bool seam_edges);
+
+// For a planar mesh (one island): the largest vertex distance between the
+// UVs and the mesh's own plane coordinates (oriented by its faces) after the
+// best rigid motion; a mirror image counts as a failure.
+double rigid_fit_error(const cuv::MeshInput& planar, const cuv::Result& r);
+
+}  // namespace cuv_test
