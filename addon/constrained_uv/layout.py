@@ -1,0 +1,107 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Placing solved islands in the UV square (numpy only, no bpy).
+
+The solver returns every island in 3D units around its own origin, so
+islands overlap one another. :func:`shelf_layout` puts them side by side in
+rows (no rotation, one common scale, so texel density stays uniform across
+islands and objects) and scales the whole layout into the 0..1 square.
+Blender's packer may then pack them tighter; starting from separated islands
+also keeps it from merging two islands that happen to share a UV position.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def signed_areas(uv: np.ndarray) -> np.ndarray:
+    """Signed area of each UV triangle; positive when counter-clockwise.
+
+    :arg uv: (m, 3, 2) corner UVs.
+    :rtype: (m,) float64
+    """
+    uv = np.asarray(uv, dtype=np.float64)
+    e1 = uv[:, 1] - uv[:, 0]
+    e2 = uv[:, 2] - uv[:, 0]
+    return 0.5 * (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+
+
+def island_bounds(uv: np.ndarray, island_of_face: np.ndarray, n_islands: int):
+    """Bounding box of each island.
+
+    :arg uv: (m, 3, 2) corner UVs.
+    :arg island_of_face: (m,) island index of each triangle, in 0..n_islands-1.
+    :return: (lower, upper), each (n_islands, 2); islands without faces get
+       an empty box at the origin.
+    """
+    lower = np.zeros((n_islands, 2))
+    upper = np.zeros((n_islands, 2))
+    if len(island_of_face) == 0:
+        return lower, upper
+    order = np.argsort(island_of_face, kind="stable")
+    islands = island_of_face[order]
+    starts = np.flatnonzero(np.r_[True, islands[1:] != islands[:-1]])
+    per_face_min = uv[order].min(axis=1)
+    per_face_max = uv[order].max(axis=1)
+    present = islands[starts]
+    lower[present] = np.minimum.reduceat(per_face_min, starts, axis=0)
+    upper[present] = np.maximum.reduceat(per_face_max, starts, axis=0)
+    return lower, upper
+
+
+def shelf_layout(
+    uvs: list[np.ndarray],
+    islands_of_faces: list[np.ndarray],
+    island_counts: list[int],
+    margin: float = 0.001,
+) -> list[np.ndarray]:
+    """Lay the islands of several solves out in rows and fit them into 0..1.
+
+    Islands keep their shape and orientation; one uniform scale applies to
+    all of them, chosen so that the layout's longer side spans
+    ``1 - 2 * margin``. Islands are at least ``margin`` apart (and never
+    touch, even with margin 0).
+
+    :arg uvs: per solve, (m, 3, 2) float64 corner UVs in 3D units.
+    :arg islands_of_faces: per solve, (m,) island index of each triangle.
+    :arg island_counts: per solve, the number of islands.
+    :arg margin: space around and between islands, in UV units (0..0.5).
+    :return: per solve, the (m, 3, 2) float64 corner UVs in the unit square.
+    :raises ValueError: when the islands have no extent at all.
+    """
+    margin = min(max(float(margin), 0.0), 0.49)
+    lowers, uppers = [], []
+    for uv, island_of_face, count in zip(uvs, islands_of_faces, island_counts):
+        lower, upper = island_bounds(uv, island_of_face, count)
+        lowers.append(lower)
+        uppers.append(upper)
+    if not lowers:
+        return []
+    lower = np.concatenate(lowers)
+    size = np.concatenate(uppers) - lower
+    if len(size) == 0 or size.max() <= 0.0 or not np.isfinite(size).all():
+        raise ValueError("the solved islands have no extent")
+
+    side = np.sqrt(max((size[:, 0] * size[:, 1]).sum(), size.max() ** 2 / len(size)))
+    gap = max(margin, 1e-3) * side
+    row_width = max(size[:, 0].max(), np.sqrt(((size + gap) ** 2).sum()))
+
+    place = np.zeros_like(lower)
+    x = y = row_height = 0.0
+    for k in np.argsort(-size[:, 1], kind="stable"):
+        if x > 0.0 and x + size[k, 0] > row_width:
+            y += row_height + gap
+            x = row_height = 0.0
+        place[k] = (x, y)
+        x += size[k, 0] + gap
+        row_height = max(row_height, size[k, 1])
+    extent = (place + size).max()
+    scale = (1.0 - 2.0 * margin) / extent
+
+    result = []
+    first = 0
+    for uv, island_of_face, count in zip(uvs, islands_of_faces, island_counts):
+        shift = (place - lower)[first : first + count]
+        result.append((uv + shift[island_of_face][:, None, :]) * scale + margin)
+        first += count
+    return result

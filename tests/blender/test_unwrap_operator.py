@@ -1,0 +1,226 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""uv.constrained_unwrap on the fixtures, judged from the UV layer it wrote."""
+
+from __future__ import annotations
+
+import bpy
+import numpy as np
+import pytest
+from helpers import (
+    RecordingOperator,
+    append_object,
+    edit_faces,
+    length_ratios,
+    loop_uvs,
+    mesh_arrays,
+    object_mode,
+    open_fixture,
+    polygon_sides,
+    shared_edges,
+    triangle_uvs,
+    uv_layer_bytes,
+    uv_overlap_fraction,
+    uv_signed_areas,
+)
+
+pytestmark = pytest.mark.usefixtures("solver")
+
+
+def unwrap(**options) -> set[str]:
+    result = bpy.ops.uv.constrained_unwrap(**options)
+    object_mode()
+    return result
+
+
+def assert_valid_layout(mesh, polygons=None):
+    """Finite, inside the unit square, every triangle counter-clockwise."""
+    arrays = mesh_arrays(mesh)
+    uv = loop_uvs(mesh)
+    tris = triangle_uvs(arrays, uv, polygons)
+    assert np.isfinite(tris).all()
+    assert tris.min() >= 0.0 and tris.max() <= 1.0, (tris.min(), tris.max())
+    areas = uv_signed_areas(arrays, uv, polygons)
+    assert (areas > 0).all(), f"{int((areas <= 0).sum())} of {len(areas)} triangles flipped"
+    return arrays, uv
+
+
+def test_grid_almost_developable_keeps_lengths():
+    ob = open_fixture("grid.blend")
+    edit_faces(ob)
+    assert unwrap() == {"FINISHED"}
+    arrays, uv = assert_valid_layout(ob.data)
+    ratios = length_ratios(arrays, uv)
+    relative = ratios / np.median(ratios) - 1.0
+    # z = 0.15 x^2 + 0.05 y^2 over [-1, 1]^2 is nearly developable.
+    assert np.abs(relative).max() < 0.03, np.abs(relative).max()
+    assert uv_overlap_fraction(triangle_uvs(arrays, uv)) == 0.0
+
+
+# Half a float32 ulp below 1: the rounding of one stored UV coordinate.
+HALF_ULP = 2.0**-25
+
+
+def check_cylinder(ob, storage_ulps):
+    """The developed cylinder is an exact isometry up to one uniform scale.
+
+    :arg storage_ulps: the allowed length error, in half-ulps of a stored
+       coordinate (the layout is exact in float64; only float32 storage and
+       Blender's packer round).
+    """
+    arrays, uv = assert_valid_layout(ob.data)
+    sides = polygon_sides(arrays)
+    uv_len = np.linalg.norm(uv[sides.loop_a] - uv[sides.loop_b], axis=1)
+    xyz_len = np.linalg.norm(
+        arrays.positions[sides.vertex_a] - arrays.positions[sides.vertex_b], axis=1
+    )
+    scale = (uv_len @ xyz_len) / (xyz_len @ xyz_len)
+    tolerance = storage_ulps * HALF_ULP
+    assert np.abs(uv_len - scale * xyz_len).max() < tolerance
+
+    edges = shared_edges(arrays, uv)
+    assert edges.seam.sum() == 8 and len(edges.seam) > 8
+    # Non-seam edges: both polygons put each end at the same UV.
+    assert edges.gaps[~edges.seam].max() < tolerance
+    # The seam is cut: its two sides lie one circumference apart (the
+    # developed cylinder is a rectangle as wide as the ring is long).
+    z = arrays.positions[:, 2]
+    ring = (z[sides.vertex_a] == z.min()) & (z[sides.vertex_b] == z.min())
+    circumference = xyz_len[ring].sum()
+    assert np.abs(edges.gaps[edges.seam] - scale * circumference).max() < tolerance
+    assert uv_overlap_fraction(triangle_uvs(arrays, uv)) == 0.0
+
+
+def test_cylinder_seam_is_cut_and_lengths_exact():
+    ob = open_fixture("cylinder_seam.blend")
+    assert len(ob.data.uv_layers) == 0
+    edit_faces(ob)
+    assert unwrap(pack_islands=False) == {"FINISHED"}
+    assert [layer.name for layer in ob.data.uv_layers] == ["UVMap"]
+    # A length has two ends of two coordinates each: 4 half-ulps (+ slack).
+    check_cylinder(ob, storage_ulps=6)
+
+
+def test_cylinder_packed_keeps_one_scale():
+    ob = open_fixture("cylinder_seam.blend")
+    edit_faces(ob)
+    assert unwrap(pack_islands=True) == {"FINISHED"}
+    # Blender's packer rotates and scales in float32: a few more roundings.
+    check_cylinder(ob, storage_ulps=24)
+
+
+def test_sphere_cut_pole_to_pole_has_no_flips():
+    ob = open_fixture("sphere_seams.blend")
+    edit_faces(ob)
+    assert unwrap() == {"FINISHED"}
+    assert_valid_layout(ob.data)
+
+
+def test_ngons_every_corner_written():
+    ob = open_fixture("ngons.blend")
+    edit_faces(ob)
+    assert unwrap() == {"FINISHED"}
+    arrays, uv = assert_valid_layout(ob.data)
+    assert (uv >= 0.0).all()  # no corner kept the fixture's (-1, -1)
+    assert uv_overlap_fraction(triangle_uvs(arrays, uv)) == 0.0
+
+
+def test_only_selected_faces_are_unwrapped():
+    ob = open_fixture("grid.blend")
+
+    def left_half(mesh):
+        centers = np.empty(3 * len(mesh.polygons))
+        mesh.polygons.foreach_get("center", centers)
+        return centers.reshape(-1, 3)[:, 0] < 0.0
+
+    selected = np.flatnonzero(left_half(ob.data))
+    assert 0 < len(selected) < len(ob.data.polygons)
+    arrays = mesh_arrays(ob.data)
+    before = loop_uvs(ob.data).astype(np.float32)
+    edit_faces(ob, left_half)
+    assert unwrap() == {"FINISHED"}
+
+    after = loop_uvs(ob.data).astype(np.float32)
+    in_selected = np.zeros(len(after), dtype=bool)
+    sides = polygon_sides(arrays, selected)
+    in_selected[sides.loop_a] = True
+    assert after[~in_selected].tobytes() == before[~in_selected].tobytes()
+    assert not np.array_equal(after[in_selected], before[in_selected])
+    assert_valid_layout(ob.data, selected)
+    ratios = length_ratios(arrays, loop_uvs(ob.data), selected)
+    assert np.abs(ratios / np.median(ratios) - 1.0).max() < 0.05
+
+
+def test_every_object_in_edit_mode_is_unwrapped_into_one_square():
+    grid = open_fixture("grid.blend")
+    cylinder = append_object("cylinder_seam.blend", "Cylinder")
+    edit_faces([grid, cylinder])
+    assert len(bpy.context.objects_in_mode) == 2
+    assert unwrap() == {"FINISHED"}
+    triangles = []
+    for ob in (grid, cylinder):
+        arrays, uv = assert_valid_layout(ob.data)
+        triangles.append(triangle_uvs(arrays, uv))
+    # Packed together: no island covers another.
+    assert uv_overlap_fraction(np.concatenate(triangles)) == 0.0
+    assert {ob.name for ob in bpy.context.view_layer.objects if ob.select_get()} == {
+        "Grid",
+        "Cylinder",
+    }
+
+
+def test_undo_restores_the_uvs():
+    ob = open_fixture("cylinder_seam.blend")
+    edit_faces(ob)
+    before = uv_layer_bytes(ob.data)
+    bpy.ops.ed.undo_push(message="before unwrap")
+    assert bpy.ops.uv.constrained_unwrap() == {"FINISHED"}
+    bpy.ops.ed.undo_push(message="after unwrap")
+    bpy.ops.ed.undo()
+    object_mode()
+    assert uv_layer_bytes(ob.data) == before
+
+
+class FlippingSolver:
+    """The real module, except that one triangle comes back mirrored.
+
+    The flip is not listed in ``flipped_faces``: the add-on must find it in
+    the UVs it stores.
+    """
+
+    def __init__(self, real, triangle):
+        self.real, self.triangle = real, triangle
+        self.InputError, self.SolverError = real.InputError, real.SolverError
+
+    def unwrap(self, *args, **kwargs):
+        result = self.real.unwrap(*args, **kwargs)
+        uv = np.array(result["uv"])
+        p, a, b = uv[self.triangle]
+        normal = np.array([a[1] - b[1], b[0] - a[0]]) / np.linalg.norm(b - a)
+        uv[self.triangle, 0] = p - 2.0 * np.dot(p - a, normal) * normal
+        result["uv"] = uv
+        result["flipped_faces"] = np.zeros(0, dtype=np.int32)
+        return result
+
+
+def test_flipped_faces_are_counted_selected_and_warned(solver):
+    from constrained_uv import native
+    from constrained_uv.operators import UV_OT_constrained_unwrap
+
+    ob = open_fixture("sphere_seams.blend")
+    arrays = mesh_arrays(ob.data)
+    triangle = int(np.flatnonzero(arrays.polygon_total[arrays.triangle_polygon] == 3)[0])
+    polygon = int(arrays.triangle_polygon[triangle])
+    edit_faces(ob)
+    native.reset(FlippingSolver(solver, triangle))
+    try:
+        op = RecordingOperator()
+        assert UV_OT_constrained_unwrap.execute(op, bpy.context) == {"FINISHED"}
+    finally:
+        native.reset()
+    assert op.reports == [({"WARNING"}, "Unwrapped 512 faces in 1 islands, 1 flipped")]
+    object_mode()
+    areas = uv_signed_areas(arrays, loop_uvs(ob.data))
+    assert np.flatnonzero(areas <= 0).tolist() == [triangle]
+    selected = np.empty(len(ob.data.polygons), dtype=bool)
+    ob.data.polygons.foreach_get("select", selected)
+    assert np.flatnonzero(selected).tolist() == [polygon]
