@@ -1,9 +1,17 @@
 // The `cuv` command line: unwrap a mesh file into an OBJ with per-corner UVs.
 //   exit 0  success (faces still flipped: a warning on stderr and in the report)
-//   exit 2  bad input or usage      } exactly one line on stderr:
-//   exit 3  the solver failed        }   "cuv: error: <message>"
-//   exit 1  anything unexpected     }
-// No partial output file is ever left behind.
+//   exit 2  bad input or usage (cuv::InputError)
+//   exit 3  the solver failed (cuv::SolverError)
+//   exit 1  anything unexpected
+// A failure prints exactly one line, "cuv: error: <message>", and never
+// leaves a partial output file behind.
+
+#include "cuv/errors.h"
+#include "cuv/io/constraint_file.h"
+#include "cuv/io/mesh_file.h"
+#include "cuv/io/report_file.h"
+#include "cuv/triangulate.h"
+#include "cuv/unwrap.h"
 
 #include <cctype>
 #include <chrono>
@@ -12,13 +20,6 @@
 #include <regex>
 #include <string>
 #include <vector>
-
-#include "cuv/errors.h"
-#include "cuv/io/constraint_file.h"
-#include "cuv/io/mesh_file.h"
-#include "cuv/io/report_file.h"
-#include "cuv/triangulate.h"
-#include "cuv/unwrap.h"
 
 namespace {
 
@@ -103,8 +104,9 @@ std::string in_input_terms(const std::string& message, const cuv::Triangulation&
   for (int t = 0; t < n && !polygons; ++t) polygons = tri.face_of_triangle[t] != t;
   if (!polygons) return message;
   auto name = [&](const std::string& digits) {
-    const long t = std::stol(digits);
-    if (t < 0 || t >= n) return digits;
+    if (digits.size() > 9) return digits;  // not a triangle index; also keeps stoi in range
+    const int t = std::stoi(digits);
+    if (t >= n) return digits;
     return std::to_string(tri.face_of_triangle[t]) + " (triangle " + digits + ")";
   };
   // A face word followed by a list of numbers: "face 3", "faces 3 and 4", "faces: 1, 2".
@@ -152,7 +154,11 @@ int run(const Arguments& args) {
 
   cuv::Result result;
   try {
-    result = cuv::unwrap({mesh.vertices, tri.triangles, case_file.seams}, case_file.options);
+    cuv::MeshInput input;
+    input.vertices = mesh.vertices;
+    input.triangles = tri.triangles;
+    input.seams = case_file.seams;
+    result = cuv::unwrap(input, case_file.options);
   } catch (const cuv::InputError& e) {
     throw cuv::InputError(in_input_terms(e.what(), tri));
   } catch (const cuv::SolverError& e) {

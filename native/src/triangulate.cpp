@@ -1,12 +1,12 @@
 #include "cuv/triangulate.h"
 
-#include <algorithm>
-#include <cmath>
-#include <string>
+#include "cuv/errors.h"
 
 #include <Eigen/Geometry>
 
-#include "cuv/errors.h"
+#include <algorithm>
+#include <cmath>
+#include <string>
 
 namespace cuv {
 namespace {
@@ -162,6 +162,25 @@ Triangulation triangulate(const PolygonMesh& mesh) {
     first_corner += static_cast<int>(face.size());
   }
   return result;
+}
+
+std::vector<int> triangles_of_faces(const Triangulation& triangulation,
+                                    const std::vector<int>& faces) {
+  // face_of_triangle is non-decreasing, so each face's triangles are one run.
+  const auto& owner = triangulation.face_of_triangle;
+  const int n_faces = owner.empty() ? 0 : owner.back() + 1;
+  std::vector<int> out;
+  for (int f : faces) {
+    if (f < 0 || f >= n_faces) {
+      throw InputError("face " + std::to_string(f) + " is out of range (the mesh has " +
+                       std::to_string(n_faces) + " faces)");
+    }
+    const auto run = std::equal_range(owner.begin(), owner.end(), f);
+    for (auto it = run.first; it != run.second; ++it) {
+      out.push_back(static_cast<int>(it - owner.begin()));
+    }
+  }
+  return out;
 }
 
 MatX2d polygon_corner_uv(const Triangulation& triangulation, const CornerUV& triangle_uv,

@@ -2,11 +2,11 @@
 // Polygon faces -> triangles for the solver, with the way back: which input
 // face and which polygon corner every triangle corner came from.
 
-#include <array>
-#include <vector>
-
 #include "cuv/io/mesh_file.h"
 #include "cuv/types.h"
+
+#include <array>
+#include <vector>
 
 namespace cuv {
 
@@ -25,6 +25,12 @@ struct Triangulation {
 /// no ear (degenerate polygons). No vertex is added.
 /// \throw InputError "face 17 has 2 vertices" for a face with fewer than 3.
 Triangulation triangulate(const PolygonMesh& mesh);
+
+/// The triangles of the given input faces, in face order: what a `region`
+/// constraint on polygon faces means for the solver.
+/// \throw InputError "face 17 is out of range (the mesh has 12 faces)".
+std::vector<int> triangles_of_faces(const Triangulation& triangulation,
+                                    const std::vector<int>& faces);
 
 /// Per-triangle-corner UVs (Result::uv, 3 rows per triangle) -> per-polygon-
 /// corner UVs (one row per polygon corner, order as in write_obj). A polygon

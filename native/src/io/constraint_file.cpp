@@ -1,13 +1,13 @@
 #include "cuv/io/constraint_file.h"
 
+#include "cuv/errors.h"
+
 #include <cerrno>
 #include <climits>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
-
-#include "cuv/errors.h"
 
 namespace cuv {
 namespace {

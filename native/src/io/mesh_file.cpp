@@ -1,5 +1,7 @@
 #include "cuv/io/mesh_file.h"
 
+#include "cuv/errors.h"
+
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 #include <OpenMesh/Core/System/omstream.hh>
@@ -10,13 +12,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <sstream>
-
-#include "cuv/errors.h"
+#include <mutex>
 
 namespace cuv {
 namespace {
@@ -50,8 +51,8 @@ class RawImporter : public OpenMesh::IO::BaseImporter {
   }
   void reserve(unsigned int nv, unsigned int, unsigned int nf) override {
     // Header counts of a corrupt file can be huge; they are only a hint.
-    points.reserve(std::min(nv, 1u << 24));
-    faces.reserve(std::min(nf, 1u << 24));
+    points.reserve(std::min(nv, 1u << 20));
+    faces.reserve(std::min(nf, 1u << 20));
   }
   size_t n_vertices() const override { return points.size(); }
   size_t n_faces() const override { return faces.size(); }
@@ -166,10 +167,13 @@ ObjScan scan_obj(const std::string& path) {
       }
       if (k == 3) scan.points.emplace_back(xyz[0], xyz[1], xyz[2]);
     } else if (p[0] == 'f' && (p[1] == ' ' || p[1] == '\t' || p[1] == '\0' || p[1] == '\r')) {
-      std::istringstream tokens(p + 1);
-      std::string token;
       int refs = 0;
-      while (tokens >> token && token[0] != '#') ++refs;
+      for (const char* c = p + 1; *c && *c != '#';) {
+        while (*c == ' ' || *c == '\t' || *c == '\r') ++c;
+        if (!*c || *c == '#') break;
+        ++refs;
+        while (*c && *c != ' ' && *c != '\t' && *c != '\r') ++c;
+      }
       scan.face_refs.push_back(refs);
       scan.face_lines.push_back(line_no);
     }
@@ -224,6 +228,46 @@ void check_face_indices(const std::string& path, const RawImporter& raw) {
   }
 }
 
+// Buffered OBJ text. std::to_chars(general, 17) prints exactly what "%.17g"
+// prints (round-trip exact) and is about four times faster than fprintf,
+// which matters for OBJ files of a million faces.
+class ObjText {
+ public:
+  explicit ObjText(std::FILE* out) : out_(out) { buffer_.reserve(kFlushAt + 256); }
+  ~ObjText() { flush(); }
+  ObjText(const ObjText&) = delete;
+  ObjText& operator=(const ObjText&) = delete;
+
+  void put(const char* keyword) { buffer_ += keyword; }
+  void put_number(double x) {
+    char text[32];
+    const auto end = std::to_chars(text, text + sizeof text, x, std::chars_format::general, 17).ptr;
+    buffer_ += ' ';
+    buffer_.append(text, end);
+  }
+  void put_corner(int v, long vt) {
+    char text[48];
+    char* end = std::to_chars(text, text + 20, v).ptr;
+    *end++ = '/';
+    end = std::to_chars(end, text + sizeof text, vt).ptr;
+    buffer_ += ' ';
+    buffer_.append(text, end);
+  }
+  void end_line() {
+    buffer_ += '\n';
+    if (buffer_.size() >= kFlushAt) flush();
+  }
+
+ private:
+  static constexpr size_t kFlushAt = 1 << 16;
+  void flush() {
+    std::fwrite(buffer_.data(), 1, buffer_.size(), out_);  // errors: ferror() in the caller
+    buffer_.clear();
+  }
+  std::FILE* out_;
+  std::string buffer_;
+};
+
 }  // namespace
 
 PolygonMesh read_mesh(const std::string& path) {
@@ -235,11 +279,18 @@ PolygonMesh read_mesh(const std::string& path) {
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw InputError(path + ": cannot open file (" + std::strerror(errno) + ")");
+    struct stat info;
+    if (stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) {
+      throw InputError(path + ": is a directory");
+    }
   }
 
   RawImporter raw;
   bool ok = false;
   {
+    // OpenMesh's readers are shared singletons with per-read state.
+    static std::mutex reader_mutex;
+    const std::lock_guard<std::mutex> lock(reader_mutex);
     SilencedOpenMeshLog quiet;
     OpenMesh::IO::Options options;  // positions and faces only
     ok = OpenMesh::IO::IOManager().read(path, raw, options);
@@ -308,18 +359,23 @@ void write_obj(const std::string& path, const PolygonMesh& mesh, const MatX2d& c
                      std::to_string(corners) + " polygon corners");
   }
   write_file_atomically(path, [&](std::FILE* out) {
+    ObjText text(out);
     for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i) {
-      std::fprintf(out, "v %.17g %.17g %.17g\n", mesh.vertices(i, 0), mesh.vertices(i, 1),
-                   mesh.vertices(i, 2));
+      text.put("v");
+      for (int k = 0; k < 3; ++k) text.put_number(mesh.vertices(i, k));
+      text.end_line();
     }
     for (Eigen::Index c = 0; c < corner_uv.rows(); ++c) {
-      std::fprintf(out, "vt %.17g %.17g\n", corner_uv(c, 0), corner_uv(c, 1));
+      text.put("vt");
+      text.put_number(corner_uv(c, 0));
+      text.put_number(corner_uv(c, 1));
+      text.end_line();
     }
     long vt = 1;  // OBJ indices are 1-based
     for (const auto& face : mesh.faces) {
-      std::fputc('f', out);
-      for (int v : face) std::fprintf(out, " %d/%ld", v + 1, vt++);
-      std::fputc('\n', out);
+      text.put("f");
+      for (int v : face) text.put_corner(v + 1, vt++);
+      text.end_line();
     }
   });
 }

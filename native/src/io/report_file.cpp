@@ -1,9 +1,10 @@
 #include "cuv/io/report_file.h"
 
-#include <algorithm>
-#include <set>
-
 #include "cuv/io/mesh_file.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <set>
 
 namespace cuv {
 namespace {
@@ -66,11 +67,15 @@ json report_json(const Result& result, const Triangulation& triangulation, int n
                  int n_vertices) {
   json timings = json::object();
   for (const auto& [stage, seconds] : result.timings) timings[stage] = seconds;
+  json constraints = json::array();
+  for (const ConstraintReport& c : result.constraints) {
+    constraints.push_back({{"type", c.type}, {"residual", c.residual}, {"satisfied", c.satisfied}});
+  }
   return {
       {"islands", islands_json(result, triangulation)},
       {"flipped_faces", flipped_input_faces(result, triangulation)},
       {"iterations", result.iterations},
-      {"constraints", json::array()},
+      {"constraints", constraints},
       {"distortion",
        {{"conformal", result.distortion.conformal}, {"isometric", result.distortion.isometric}}},
       {"timings", timings},

@@ -3,12 +3,12 @@
 //   {"seams": [[a, b], ...], "constraints": [...], "options": {...}}
 // Every key is optional. Indices are 0-based into the input mesh.
 
-#include <string>
+#include "cuv/options.h"
+#include "cuv/types.h"
 
 #include <nlohmann/json.hpp>
 
-#include "cuv/options.h"
-#include "cuv/types.h"
+#include <string>
 
 namespace cuv {
 

@@ -2,12 +2,12 @@
 // Mesh files for the CLI: OBJ / OFF / PLY in, OBJ with per-corner UVs out.
 // Faces stay polygons here; cuv/triangulate.h makes triangles for the solver.
 
+#include "cuv/types.h"
+
 #include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include "cuv/types.h"
 
 namespace cuv {
 
@@ -29,6 +29,7 @@ struct PolygonMesh {
 ///   and removes repeated vertices; a count of the `v` / `f` lines detects
 ///   this and reports the face instead of shifting every later index.
 ///
+/// Safe to call from several threads (the OpenMesh read itself is serialised).
 /// \throw InputError "PATH: ..." (missing file, unknown extension,
 ///        unparsable file, a face vertex index out of range).
 PolygonMesh read_mesh(const std::string& path);

@@ -2,13 +2,13 @@
 // The JSON report of the CLI (`--report`): the keys of the Python module's
 // dict (design.md, "Report"), stated in terms of the INPUT polygon faces.
 
-#include <string>
-#include <vector>
+#include "cuv/result.h"
+#include "cuv/triangulate.h"
 
 #include <nlohmann/json.hpp>
 
-#include "cuv/result.h"
-#include "cuv/triangulate.h"
+#include <string>
+#include <vector>
 
 namespace cuv {
 
@@ -16,7 +16,8 @@ namespace cuv {
 ///   islands        [{faces, boundary_loops, iterations, flipped}, ...]; faces
 ///                  and flipped count input faces (polygons) of the island
 ///   flipped_faces  sorted input face indices with a flipped triangle
-///   iterations, constraints (one entry per input constraint; [] for now),
+///   iterations
+///   constraints    [{type, residual, satisfied}], one per input constraint
 ///   distortion     {conformal, isometric}
 ///   timings        {stage: seconds}
 ///   faces, triangles, vertices   sizes of the input and of its triangulation
