@@ -3,7 +3,7 @@
 find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(cuv_native module.cpp convert.cpp bind_unwrap.cpp)
-target_link_libraries(cuv_native PRIVATE cuv)
+target_link_libraries(cuv_native PRIVATE cuv nlohmann_json::nlohmann_json)
 set_target_properties(cuv_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 # Place a copy in the add-on so it loads straight from the checkout.
 add_custom_command(TARGET cuv_native POST_BUILD

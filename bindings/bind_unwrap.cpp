@@ -1,7 +1,6 @@
 #include "bind_unwrap.h"
 
 #include "convert.h"
-#include "cuv/errors.h"
 
 namespace cuv_py {
 
@@ -10,11 +9,9 @@ void bind_unwrap(py::module_& m) {
       "unwrap",
       [](const py::object& vertices, const py::object& triangles, const py::object& seams,
          const py::list& constraints, const py::dict& options) {
-        const cuv::MeshInput input = mesh_input_from_arrays(vertices, triangles, seams);
+        cuv::MeshInput input = mesh_input_from_arrays(vertices, triangles, seams);
+        input.constraints = constraints_from_list(constraints);
         const cuv::Options opts = options_from_dict(options);
-        if (py::len(constraints) > 0) {
-          throw cuv::InputError("constraint 0: geometric constraints are not supported yet");
-        }
         cuv::Result result;
         {
           py::gil_scoped_release release;  // the solve touches no Python object

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "cuv/errors.h"
+#include "cuv/io/constraints_json.h"
 
 namespace cuv_py {
 namespace {
@@ -33,7 +34,33 @@ Matrix to_matrix(const py::array_t<T, py::array::c_style | py::array::forcecast>
   return M;
 }
 
+// Python value -> JSON, so constraints go through the same parser (and give
+// the same messages) as the CLI's constraint file.
+nlohmann::json to_json(const py::handle& obj) {
+  if (obj.is_none()) return nullptr;
+  if (py::isinstance<py::bool_>(obj)) return obj.cast<bool>();
+  if (py::isinstance<py::int_>(obj) || py::hasattr(obj, "__index__")) return obj.cast<long long>();
+  if (py::isinstance<py::float_>(obj) || py::hasattr(obj, "__float__")) return obj.cast<double>();
+  if (py::isinstance<py::str>(obj)) return obj.cast<std::string>();
+  if (py::isinstance<py::dict>(obj)) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto item : obj.cast<py::dict>()) out[py::str(item.first).cast<std::string>()] = to_json(item.second);
+    return out;
+  }
+  if (py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj) || py::isinstance<py::array>(obj)) {
+    nlohmann::json out = nlohmann::json::array();
+    for (auto item : obj) out.push_back(to_json(item));
+    return out;
+  }
+  throw cuv::InputError("constraints: cannot read a value of type " +
+                        py::str(obj.get_type().attr("__name__")).cast<std::string>());
+}
+
 }  // namespace
+
+std::vector<cuv::Constraint> constraints_from_list(const py::handle& constraints) {
+  return cuv::constraints_from_json(to_json(constraints));
+}
 
 cuv::MeshInput mesh_input_from_arrays(const py::object& vertices, const py::object& triangles,
                                       const py::object& seams) {
@@ -95,7 +122,15 @@ py::dict result_to_dict(const cuv::Result& r) {
   out["flipped_faces"] =
       py::array_t<int>(static_cast<py::ssize_t>(r.flipped_faces.size()), r.flipped_faces.data());
   out["iterations"] = r.iterations;
-  out["constraints"] = py::list();
+  py::list constraints;
+  for (const auto& c : r.constraints) {
+    py::dict d;
+    d["type"] = c.type;
+    d["residual"] = c.residual;
+    d["satisfied"] = c.satisfied;
+    constraints.append(d);
+  }
+  out["constraints"] = constraints;
   out["distortion"] = distortion;
   out["timings"] = timings;
   return out;

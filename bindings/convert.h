@@ -14,6 +14,7 @@ namespace py = pybind11;
 
 cuv::MeshInput mesh_input_from_arrays(const py::object& vertices, const py::object& triangles,
                                       const py::object& seams);
+std::vector<cuv::Constraint> constraints_from_list(const py::handle& constraints);
 cuv::Options options_from_dict(const py::dict& options);
 py::dict result_to_dict(const cuv::Result& result);
 

@@ -8,6 +8,7 @@
 
 #include "cuv/errors.h"
 #include "cuv/io/constraint_file.h"
+#include "cuv/io/constraints_json.h"
 #include "cuv/io/mesh_file.h"
 #include "cuv/io/report_file.h"
 #include "cuv/triangulate.h"
@@ -146,11 +147,17 @@ int run(const Arguments& args) {
   } catch (const cuv::InputError& e) {
     throw cuv::InputError(args.input + ": " + e.what());
   }
-  const double read_seconds = seconds_since(start);
-  if (!case_file.constraints.empty()) {
-    std::fprintf(stderr, "cuv: warning: %zu constraint(s) ignored: not supported by this build yet\n",
-                 case_file.constraints.size());
+  std::vector<cuv::Constraint> constraints = cuv::constraints_from_json(case_file.constraints);
+  for (size_t i = 0; i < constraints.size(); ++i) {  // regions name input faces; the solver sees triangles
+    cuv::Constraint& c = constraints[i];
+    if (c.type != cuv::ConstraintType::Region) continue;
+    try {
+      c.faces = cuv::triangles_of_faces(tri, c.faces);
+    } catch (const cuv::InputError& e) {
+      throw cuv::InputError(cuv::describe_constraint(static_cast<int>(i), c) + ": " + e.what());
+    }
   }
+  const double read_seconds = seconds_since(start);
 
   cuv::Result result;
   try {
@@ -158,6 +165,7 @@ int run(const Arguments& args) {
     input.vertices = mesh.vertices;
     input.triangles = tri.triangles;
     input.seams = case_file.seams;
+    input.constraints = std::move(constraints);
     result = cuv::unwrap(input, case_file.options);
   } catch (const cuv::InputError& e) {
     throw cuv::InputError(in_input_terms(e.what(), tri));

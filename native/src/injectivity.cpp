@@ -6,14 +6,24 @@ namespace cuv {
 
 InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
                                         const Options& options) {
-  std::vector<double> weight(mesh.n_faces(), 1.0);
+  std::vector<double> face_weight(mesh.n_faces(), 1.0);
+  std::vector<double> scale_weight(stitcher.scale_unknowns(), 1.0);
   InjectivityOutcome out;
-  out.uv = stitcher.solve(weight);
-  out.flipped = flipped_faces(mesh, out.uv);
-  while (!out.flipped.empty() && out.iterations < options.max_iterations) {
-    for (int f : out.flipped) weight[f] += options.flip_weight_increment;
-    out.uv = stitcher.solve(weight);
-    out.flipped = flipped_faces(mesh, out.uv);
+  std::vector<int> bad;
+  auto solve = [&] {
+    const StitchResult r = stitcher.solve(face_weight, scale_weight);
+    out.uv = r.uv;
+    out.flipped = flipped_faces(mesh, r.uv);
+    bad.clear();
+    for (Eigen::Index a = 0; a < r.alpha.size(); ++a)
+      if (!(r.alpha(a) > 0)) bad.push_back(static_cast<int>(a));
+    out.bad_scales = static_cast<int>(bad.size());
+  };
+  solve();
+  while ((!out.flipped.empty() || !bad.empty()) && out.iterations < options.max_iterations) {
+    for (int f : out.flipped) face_weight[f] += options.flip_weight_increment;
+    for (int a : bad) scale_weight[a] *= 10;
+    solve();
     ++out.iterations;
   }
   return out;

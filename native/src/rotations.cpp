@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "cuv/errors.h"
+#include "cuv/fan_walk.h"
 #include "cuv/linalg/sparse_qr.h"
 
 namespace cuv {
@@ -12,35 +14,70 @@ namespace {
 using Halfedge = TriMesh::HalfedgeHandle;
 
 // Corner index of from_vertex(h) in face(h).
-int corner_index(const TriMesh& mesh, Halfedge h) {
-  const auto f = mesh.face_handle(h);
-  for (int k = 0; k < 3; ++k)
-    if (face_halfedge(mesh, f, k) == h) return k;
-  return -1;
-}
-
 // One row under construction: coefficients per unknown and a right-hand side.
 struct Row {
   std::map<int, double> coeff;
   double rhs = 0;
 };
 
-// Walks the faces around from_vertex(start) counter-clockwise, starting in
-// face(start): adds every corner angle at the vertex to `angle_sum` and the
-// signed w of every edge crossed to `row`, until the walk returns to start
-// or reaches the boundary.
-void walk_fan(const TriMesh& mesh, const LocalFrames& frames, const std::vector<int>& unknown,
-              Halfedge start, double& angle_sum, Row& row) {
-  Halfedge h = start;
-  do {
-    angle_sum += frames.angle[mesh.face_handle(h).idx()][corner_index(mesh, h)];
-    const Halfedge x = mesh.prev_halfedge_handle(h);  // the edge to cross next
-    const Halfedge next = mesh.opposite_halfedge_handle(x);
-    if (mesh.is_boundary(next)) return;
+void add_crossings(const TriMesh& mesh, const std::vector<int>& unknown,
+                   const std::vector<Halfedge>& crossed, Row& row) {
+  for (Halfedge x : crossed) {
     const int col = unknown[mesh.edge_handle(x).idx()];
     if (col >= 0) row.coeff[col] += crossing_sign(mesh, x);
-    h = next;
-  } while (h != start);
+  }
+}
+
+// A constraint row with no free rotation left must already hold.
+void check_fixed_row(const AngleRow& c, double miss) {
+  if (std::abs(miss) < 1e-9) return;
+  const double deg = 180 / M_PI;
+  throw InputError("constraint " + std::to_string(c.owner) + ": the angle " + c.where +
+                   " cannot change: no free rotation is left there (it misses by " +
+                   std::to_string(std::abs(miss) * deg) + " degrees); refine the mesh or relax it");
+}
+
+// Whether the rows of A w = b kept by `keep` can all hold.
+bool consistent(const RotationSystem& sys, const std::vector<char>& keep, const std::string& where) {
+  std::vector<Eigen::Triplet<double>> select;
+  for (size_t i = 0; i < keep.size(); ++i)
+    if (keep[i]) select.emplace_back(static_cast<int>(select.size()), static_cast<int>(i), 1.0);
+  Eigen::SparseMatrix<double> S(static_cast<Eigen::Index>(select.size()), sys.A.rows());
+  S.setFromTriplets(select.begin(), select.end());
+  const Eigen::SparseMatrix<double> A = S * sys.A;
+  const Eigen::VectorXd b = S * sys.b;
+  const Eigen::VectorXd x = min_norm_solve(A, b, "conflict diagnosis of " + where);
+  return (A * x - b).cwiseAbs().maxCoeff() < 1e-8;
+}
+
+// The smallest prefix of constraints (in index order) that cannot hold
+// gives the culprit k; the earlier constraints whose removal lets k hold are
+// the ones it conflicts with. Only run on failure: a few extra solves.
+std::vector<int> conflicting_constraints(const RotationSystem& sys, const std::string& where) {
+  std::set<int> owner_set(sys.row_owner.begin(), sys.row_owner.end());
+  owner_set.erase(-1);
+  const std::vector<int> owners(owner_set.begin(), owner_set.end());
+  auto rows_of = [&](const std::set<int>& chosen) {
+    std::vector<char> keep(sys.row_owner.size());
+    for (size_t i = 0; i < keep.size(); ++i)
+      keep[i] = sys.row_owner[i] < 0 || chosen.count(sys.row_owner[i]);
+    return keep;
+  };
+  std::set<int> prefix;
+  for (int k : owners) {
+    prefix.insert(k);
+    if (consistent(sys, rows_of(prefix), where)) continue;
+    std::vector<int> culprits;
+    for (int j : owners) {
+      if (j >= k) break;
+      std::set<int> without = prefix;
+      without.erase(j);
+      if (consistent(sys, rows_of(without), where)) culprits.push_back(j);
+    }
+    culprits.push_back(k);
+    return culprits;
+  }
+  return {};
 }
 
 }  // namespace
@@ -50,36 +87,57 @@ double crossing_sign(const TriMesh& mesh, TriMesh::HalfedgeHandle h) {
 }
 
 RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& frames,
-                                     const Topology& topology) {
+                                     const Topology& topology,
+                                     const IslandConstraints* constraints) {
   RotationSystem sys;
   sys.unknown_of_edge.assign(mesh.n_edges(), -1);
   int n_unknowns = 0;
   for (auto e : mesh.edges())
-    if (!mesh.is_boundary(e)) sys.unknown_of_edge[e.idx()] = n_unknowns++;
+    if (!mesh.is_boundary(e) && !(constraints && constraints->zero_edge[e.idx()]))
+      sys.unknown_of_edge[e.idx()] = n_unknowns++;
 
   std::vector<Row> rows;
   for (auto v : mesh.vertices()) {
     if (mesh.is_boundary(v)) continue;
     Row row;
-    double angle_sum = 0;
-    walk_fan(mesh, frames, sys.unknown_of_edge, mesh.halfedge_handle(v), angle_sum, row);
-    row.rhs = 2 * M_PI - angle_sum;
+    const ArcWalk walk = walk_arc(mesh, frames, mesh.halfedge_handle(v), Halfedge());
+    add_crossings(mesh, sys.unknown_of_edge, walk.crossed, row);
+    row.rhs = 2 * M_PI - walk.angle_sum;
     rows.push_back(std::move(row));
     sys.row_names.push_back("vertex " + std::to_string(v.idx()));
+    sys.row_owner.push_back(-1);
   }
   for (size_t l = 0; l < topology.loops.size(); ++l) {
     if (static_cast<int>(l) == topology.outer_loop) continue;
+    if (constraints && constraints->hole_replaced[l]) continue;
     Row row;
     double angle_sum = 0;
     for (Halfedge hb : topology.loops[l]) {
       // hb runs along the hole into its to_vertex; the surface starts at opposite(hb).
-      walk_fan(mesh, frames, sys.unknown_of_edge, mesh.opposite_halfedge_handle(hb), angle_sum,
-               row);
+      const ArcWalk walk = walk_arc(mesh, frames, mesh.opposite_halfedge_handle(hb), Halfedge());
+      add_crossings(mesh, sys.unknown_of_edge, walk.crossed, row);
+      angle_sum += walk.angle_sum;
     }
     const double n = static_cast<double>(topology.loops[l].size());
     row.rhs = (n + 2) * M_PI - angle_sum;  // sum (pi - theta_v) = -2 pi
     rows.push_back(std::move(row));
     sys.row_names.push_back("hole " + std::to_string(l));
+    sys.row_owner.push_back(-1);
+  }
+  if (constraints) {
+    for (const AngleRow& c : constraints->rows) {
+      Row row;
+      add_crossings(mesh, sys.unknown_of_edge, c.crossed, row);
+      row.rhs = c.target - c.fixed_angle;
+      if (c.modulus > 0) row.rhs = std::remainder(row.rhs, c.modulus);  // the nearest turn
+      if (row.coeff.empty()) {
+        check_fixed_row(c, row.rhs);
+        continue;
+      }
+      rows.push_back(std::move(row));
+      sys.row_names.push_back(c.where);
+      sys.row_owner.push_back(c.owner);
+    }
   }
 
   std::vector<Eigen::Triplet<double>> triplets;
@@ -102,6 +160,12 @@ std::vector<double> solve_rotations(const RotationSystem& sys, const std::string
   Eigen::Index worst = 0;
   const double residual = r.cwiseAbs().maxCoeff(&worst);
   if (!(residual < 1e-8)) {
+    const std::vector<int> owners = conflicting_constraints(sys, where);
+    if (!owners.empty()) {
+      std::string list;
+      for (int o : owners) list += (list.empty() ? "" : ", ") + std::to_string(o);
+      throw InputError("constraints " + list + " conflict: their angles cannot all hold together");
+    }
     throw SolverError("step 1 of " + where + ": the rotation rows cannot all hold (" +
                       sys.row_names[worst] + " misses by " + std::to_string(residual) + " rad)");
   }

@@ -1,5 +1,8 @@
 #include "cuv/solve_island.h"
 
+#include <cmath>
+#include <complex>
+
 #include "cuv/errors.h"
 #include "cuv/frames.h"
 #include "cuv/homology.h"
@@ -11,53 +14,94 @@
 namespace cuv {
 namespace {
 
-// Moves the island to its centroid and scales it to a unit bounding-box
+// Moves the island to its centre and scales it to a unit bounding-box
 // diagonal; returns the scale to multiply the UVs by.
 double normalise(TriMesh& mesh) {
-  OpenMesh::Vec3d lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300), centre(0, 0, 0);
+  OpenMesh::Vec3d lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
   for (auto v : mesh.vertices()) {
-    const auto& p = mesh.point(v);
-    lo.minimize(p);
-    hi.maximize(p);
+    lo.minimize(mesh.point(v));
+    hi.maximize(mesh.point(v));
   }
-  centre = (lo + hi) / 2;
+  const OpenMesh::Vec3d centre = (lo + hi) / 2;
   const double diagonal = (hi - lo).norm();
   for (auto v : mesh.vertices()) mesh.set_point(v, (mesh.point(v) - centre) / diagonal);
   return diagonal;
 }
 
+void rotate_all(std::vector<double>& theta, double angle) {
+  for (double& t : theta) t += angle;
+}
+
+// The first axis edge along u (or v): the smallest turn of the whole island.
+void align_to_axis(const TriMesh& mesh, const LocalFrames& frames, const AxisEdge& axis,
+                   std::vector<double>& theta) {
+  const double now = uv_direction(mesh, frames, theta, axis.halfedge);
+  const double want = axis.axis == 'u' ? 0.0 : M_PI / 2;
+  rotate_all(theta, std::remainder(want - now, M_PI));
+}
+
+// The rotation that best maps the free solution's pinned vertices onto the
+// pins (complex least squares about their centroids).
+double pin_rotation(const MatX2d& uv, const std::vector<PinTarget>& pins) {
+  std::complex<double> cu, cp;
+  for (const auto& p : pins) {
+    cu += std::complex<double>(uv(p.vertex, 0), uv(p.vertex, 1));
+    cp += std::complex<double>(p.uv.x(), p.uv.y());
+  }
+  cu /= double(pins.size());
+  cp /= double(pins.size());
+  std::complex<double> z;
+  for (const auto& p : pins)
+    z += std::conj(std::complex<double>(uv(p.vertex, 0), uv(p.vertex, 1)) - cu) *
+         (std::complex<double>(p.uv.x(), p.uv.y()) - cp);
+  return std::abs(z) > 0 ? std::arg(z) : 0.0;
+}
+
 }  // namespace
 
-IslandSolution solve_island(Island& island, const Options& options) {
+PreparedIsland prepare_island(Island& island) {
+  PreparedIsland p;
+  p.topology = analyse_topology(island);
+  p.scale = normalise(island.mesh);
+  p.frames = compute_local_frames(island.mesh);
+  return p;
+}
+
+IslandSolution solve_island(const Island& island, const PreparedIsland& prepared,
+                            const IslandConstraints& constraints, const Options& options) {
   IslandSolution out;
   StageTimer timer(out.timings);
-  TriMesh& mesh = island.mesh;
-  const Topology topology = analyse_topology(island);
-  out.boundary_loops = static_cast<int>(topology.loops.size());
-  const double scale = normalise(mesh);
-  const LocalFrames frames = compute_local_frames(mesh);
-  timer.lap("islands");
-
+  const TriMesh& mesh = island.mesh;
+  const LocalFrames& frames = prepared.frames;
   const std::string where = describe_island(island);
-  const RotationSystem system = build_rotation_system(mesh, frames, topology);
+
+  const RotationSystem system = build_rotation_system(mesh, frames, prepared.topology, &constraints);
   const std::vector<double> w = solve_rotations(system, where);
-  const std::vector<double> theta = propagate_frames(mesh, frames, w);
+  std::vector<double> theta = propagate_frames(mesh, frames, w);
   // Holds by construction when step 1 is right; a cheap guard against garbage.
   const double mismatch = max_transport_mismatch(mesh, frames, w, theta);
   if (!(mismatch < 1e-6)) {
     throw SolverError("step 1 of " + where + ": frames do not close up (mismatch " +
                       std::to_string(mismatch) + " rad)");
   }
+  if (!constraints.axes.empty()) align_to_axis(mesh, frames, constraints.axes.front(), theta);
   timer.lap("step1");
 
-  Stitcher stitcher(mesh, frames, theta);
+  if (constraints.pins.size() >= 2 && constraints.axes.empty()) {
+    Stitcher free(mesh, frames, theta, &constraints, false);
+    const StitchResult r = free.solve(std::vector<double>(mesh.n_faces(), 1.0),
+                                      std::vector<double>(free.scale_unknowns(), 1.0));
+    rotate_all(theta, pin_rotation(r.uv, constraints.pins));
+  }
+  Stitcher stitcher(mesh, frames, theta, &constraints, true);
   InjectivityOutcome stitched = stitch_without_flips(stitcher, mesh, options);
   timer.lap("step2");
 
   out.distortion = distortion_sums(mesh, frames, stitched.uv);
-  out.uv = stitched.uv * scale;
+  out.uv = stitched.uv * prepared.scale;
   out.iterations = stitched.iterations;
   out.flipped = std::move(stitched.flipped);
+  out.placed = !constraints.pins.empty();
   timer.lap("metrics");
   return out;
 }

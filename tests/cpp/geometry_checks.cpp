@@ -57,3 +57,44 @@ double rigid_fit_error(const cuv::MeshInput& in, const cuv::Result& r) {
 }
 
 }  // namespace cuv_test
+
+namespace cuv_test {
+
+Eigen::MatrixXd vertex_uv(const cuv::MeshInput& in, const cuv::Result& r) {
+  Eigen::MatrixXd uv = Eigen::MatrixXd::Zero(in.vertices.rows(), 2);
+  for (int t = 0; t < in.triangles.rows(); ++t)
+    for (int k = 0; k < 3; ++k) uv.row(in.triangles(t, k)) = corner_uv(r, t, k).transpose();
+  return uv;
+}
+
+double line_residual(const Eigen::MatrixXd& uv, const std::vector<int>& chain) {
+  Eigen::MatrixXd P(chain.size(), 2);
+  for (size_t k = 0; k < chain.size(); ++k) P.row(k) = uv.row(chain[k]);
+  const Eigen::RowVector2d c = P.colwise().mean();
+  P.rowwise() -= c;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(P, Eigen::ComputeThinV);
+  double length = 0;
+  for (size_t k = 1; k < chain.size(); ++k) length += (uv.row(chain[k]) - uv.row(chain[k - 1])).norm();
+  return (P * svd.matrixV().col(1)).cwiseAbs().maxCoeff() / length;
+}
+
+double circle_residual(const Eigen::MatrixXd& uv, const std::vector<int>& chain) {
+  // circle through three well-spread points, then every point's distance
+  const int n = static_cast<int>(chain.size());
+  const Eigen::Vector2d a = uv.row(chain[0]), b = uv.row(chain[n / 3]), c = uv.row(chain[2 * n / 3]);
+  Eigen::Matrix2d A;
+  A << 2 * (b - a).transpose(), 2 * (c - a).transpose();
+  const Eigen::Vector2d rhs(b.squaredNorm() - a.squaredNorm(), c.squaredNorm() - a.squaredNorm());
+  const Eigen::Vector2d centre = A.partialPivLu().solve(rhs);
+  const double radius = (a - centre).norm();
+  double worst = 0;
+  for (int v : chain) worst = std::max(worst, std::abs((Eigen::Vector2d(uv.row(v)) - centre).norm() - radius));
+  return worst / radius;
+}
+
+double uv_angle(const Eigen::MatrixXd& uv, int a, int b, int c, int d) {
+  const Eigen::Vector2d e1 = uv.row(b) - uv.row(a), e2 = uv.row(d) - uv.row(c);
+  return std::atan2(e1.x() * e2.y() - e1.y() * e2.x(), e1.dot(e2));
+}
+
+}  // namespace cuv_test

@@ -1,6 +1,8 @@
 #pragma once
 // Figures computed from the UVs of a result alone (never the solver's report).
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "cuv/result.h"
@@ -45,5 +47,18 @@ double max_corner_gap(const cuv::MeshInput& in, const cuv::Result& r, bool seam_
 // UVs and the mesh's own plane coordinates (oriented by its faces) after the
 // best rigid motion; a mirror image counts as a failure.
 double rigid_fit_error(const cuv::MeshInput& planar, const cuv::Result& r);
+
+}  // namespace cuv_test
+
+namespace cuv_test {
+
+// UV of each vertex, for a result without seams (every corner agrees).
+Eigen::MatrixXd vertex_uv(const cuv::MeshInput& in, const cuv::Result& r);
+
+// Residuals of chains of vertex UVs, relative to the chain's size.
+double line_residual(const Eigen::MatrixXd& uv, const std::vector<int>& chain);
+double circle_residual(const Eigen::MatrixXd& uv, const std::vector<int>& chain);
+// Angle (radians, counter-clockwise) from UV edge a->b to UV edge c->d.
+double uv_angle(const Eigen::MatrixXd& uv, int a, int b, int c, int d);
 
 }  // namespace cuv_test

@@ -22,12 +22,20 @@ struct Distortion {
   double isometric = 0;  // area-weighted mean of (s1-1)^2+(s2-1)^2, UV area normalised to 3D area
 };
 
+// One per input constraint, measured on the output UVs.
+struct ConstraintReport {
+  std::string type;
+  double residual = 0;  // relative to the chain's size; radians for angles; UV distance for pins
+  bool satisfied = false;  // residual < 1e-6
+};
+
 struct Result {
   CornerUV uv;                       // 3*m rows: per triangle corner
   std::vector<int> island_of_face;   // island index per triangle
   std::vector<IslandReport> islands;
   std::vector<int> flipped_faces;    // triangle indices with signed UV area <= 0
   int iterations = 0;                // max over islands
+  std::vector<ConstraintReport> constraints;
   Distortion distortion;
   std::map<std::string, double> timings;  // seconds per stage, summed over islands
 };

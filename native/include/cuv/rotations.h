@@ -4,7 +4,8 @@
 // unfoldings close up in the plane:
 //   interior vertex v:  sum of w around v (counter-clockwise) = 2 pi - angle sum at v
 //   hole loop H:        sum over v in H of (pi - UV angle at v) = -2 pi
-// The outer boundary needs no row (Gauss-Bonnet).
+// The outer boundary needs no row (Gauss-Bonnet). Constraints add their
+// angle rows, fix w = 0 across their edges and may replace a hole's row.
 // Sign convention: w_e rotates the frame of face(h0) into face(h1), with
 // h0 = mesh.halfedge_handle(e, 0); crossing the other way counts -w_e.
 
@@ -16,6 +17,7 @@
 
 #include "cuv/homology.h"
 #include "cuv/local_frames.h"
+#include "cuv/lower_constraints.h"
 
 namespace cuv {
 
@@ -24,14 +26,18 @@ struct RotationSystem {
   Eigen::VectorXd b;
   std::vector<int> unknown_of_edge;  // edge index -> column, -1 where w_e = 0
   std::vector<std::string> row_names;  // "vertex 12", "hole 2": for diagnostics
+  std::vector<int> row_owner;          // constraint index, -1 for vertex and hole rows
 };
 
+// Throws InputError naming the constraint when one of its rows has no free
+// rotation left and does not hold as it is (e.g. an angle inside one triangle).
 RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& frames,
-                                     const Topology& topology);
+                                     const Topology& topology,
+                                     const IslandConstraints* constraints = nullptr);
 
-// w per edge (0 on boundary edges), from the minimum-norm solution.
-// Throws SolverError naming the row with the largest residual if the rows
-// cannot all hold.
+// w per edge (0 on boundary and fixed edges), the minimum-norm solution.
+// If the rows cannot all hold: InputError naming the constraints whose rows
+// miss, or SolverError naming the row if no constraint is involved.
 std::vector<double> solve_rotations(const RotationSystem& system, const std::string& where);
 
 // Sign of w_e when crossing the edge of h from face(h) to face(opposite(h)).

@@ -1,0 +1,492 @@
+#include "cuv/lower_constraints.h"
+
+#include <cmath>
+#include <map>
+#include <queue>
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+
+#include "cuv/chains.h"
+#include "cuv/cyclic_polygon.h"
+#include "cuv/errors.h"
+#include "cuv/fan_walk.h"
+#include "cuv/union_find.h"
+
+namespace cuv {
+namespace {
+
+using Halfedge = TriMesh::HalfedgeHandle;
+constexpr double kTwoPi = 2 * M_PI;
+
+// Direction of halfedge h in the frame of the face on its left (or, on the
+// boundary, of the opposite face, reversed), and that face.
+std::pair<TriMesh::FaceHandle, double> local_direction(const TriMesh& mesh,
+                                                       const LocalFrames& frames, Halfedge h) {
+  if (!mesh.is_boundary(h)) return {mesh.face_handle(h), frames.halfedge_angle[h.idx()]};
+  const Halfedge o = mesh.opposite_halfedge_handle(h);
+  return {mesh.face_handle(o), frames.halfedge_angle[o.idx()] + M_PI};
+}
+
+class Lowering {
+ public:
+  Lowering(const MeshInput& input, const std::vector<Island>& islands,
+           const std::vector<PreparedIsland>& prepared)
+      : input_(input), islands_(islands), prepared_(prepared), index_(index_island_edges(islands)) {
+    out_.resize(islands.size());
+    for (size_t i = 0; i < islands.size(); ++i) {
+      out_[i].zero_edge.assign(islands[i].mesh.n_edges(), 0);
+      out_[i].hole_replaced.assign(prepared[i].topology.loops.size(), 0);
+      for (size_t l = 0; l < prepared[i].topology.loops.size(); ++l)
+        for (Halfedge h : prepared[i].topology.loops[l]) loop_of_halfedge_[{int(i), h.idx()}] = int(l);
+    }
+  }
+
+  std::vector<IslandConstraints> run() {
+    const auto& cs = input_.constraints;
+    for (size_t i = 0; i < cs.size(); ++i) check_indices(int(i), cs[i]);
+    // Pass 1: every edge with a fixed (zero) extra rotation, so that the
+    // dual paths of pass 2 can avoid them.
+    sides_.resize(cs.size());
+    for (size_t i = 0; i < cs.size(); ++i) fix_edges(int(i), cs[i]);
+    for (size_t i = 0; i < cs.size(); ++i) lower(int(i), cs[i]);
+    return std::move(out_);
+  }
+
+ private:
+  std::string name(int ci) const { return describe_constraint(ci, input_.constraints[ci]); }
+  [[noreturn]] void fail(int ci, const std::string& what) const { throw InputError(name(ci) + ": " + what); }
+
+  void check_indices(int ci, const Constraint& c) const {
+    const int n = static_cast<int>(input_.vertices.rows());
+    const int m = static_cast<int>(input_.triangles.rows());
+    auto vertex = [&](int v) {
+      if (v < 0 || v >= n) fail(ci, "vertex " + std::to_string(v) + " is out of range 0.." + std::to_string(n - 1));
+    };
+    for (int v : c.vertices) vertex(v);
+    for (int f : c.faces)
+      if (f < 0 || f >= m) fail(ci, "face " + std::to_string(f) + " is out of range 0.." + std::to_string(m - 1));
+    switch (c.type) {
+      case ConstraintType::Line:
+        if (c.vertices.size() < 2) fail(ci, "a line needs at least 2 vertices");
+        break;
+      case ConstraintType::Circle:
+        if (c.vertices.size() < 3) fail(ci, "a circle needs at least 3 vertices");
+        break;
+      case ConstraintType::Shape:
+        if (c.vertices.size() < (c.closed ? 3u : 2u)) fail(ci, "a shape needs at least 2 vertices (3 when closed)");
+        break;
+      case ConstraintType::Angle:
+        for (const auto& e : c.edges) {
+          vertex(e[0]);
+          vertex(e[1]);
+          if (!index_.count(EdgeKey(e[0], e[1])))
+            fail(ci, "(" + std::to_string(e[0]) + ", " + std::to_string(e[1]) + ") is not a mesh edge");
+        }
+        break;
+      case ConstraintType::Pin:
+        vertex(c.vertex);
+        break;
+      case ConstraintType::Region:
+        break;
+    }
+  }
+
+  // ---- pass 1 -----------------------------------------------------------
+
+  void zero(int island, Halfedge h) {
+    const TriMesh& mesh = islands_[island].mesh;
+    out_[island].zero_edge[mesh.edge_handle(h).idx()] = 1;
+  }
+
+  void fix_edges(int ci, const Constraint& c) {
+    switch (c.type) {
+      case ConstraintType::Line:
+      case ConstraintType::Circle:
+      case ConstraintType::Shape:
+        sides_[ci] = find_chain_sides(islands_, index_, c.vertices, c.closed, name(ci));
+        for (const ChainSide& s : sides_[ci])
+          for (Halfedge h : s.halfedges) zero(s.island, h);
+        break;
+      case ConstraintType::Angle:
+        for (const auto& e : c.edges) {
+          const auto found = find_directed_edge(islands_, index_, e[0], e[1]);
+          angle_edges_[ci].push_back(found.front());
+          zero(found.front().first, found.front().second);
+        }
+        if (angle_edges_[ci][0].first != angle_edges_[ci][1].first)
+          fail(ci, "the two edges lie in different islands (a seam separates them)");
+        break;
+      case ConstraintType::Region:
+        fix_region_edges(ci, c);
+        break;
+      case ConstraintType::Pin:
+        break;
+    }
+  }
+
+  // Island face handle of each region face; zero w on edges inside the region.
+  void fix_region_edges(int ci, const Constraint& c) {
+    std::map<int, std::pair<int, int>> where;  // input face -> (island, island face)
+    for (const Island& island : islands_)
+      for (size_t k = 0; k < island.triangles.size(); ++k) where[island.triangles[k]] = {island.index, int(k)};
+    int island = -1;
+    std::vector<char>& in_region = region_faces_[ci];
+    for (int f : c.faces) {
+      const auto [i, k] = where.at(f);
+      if (island >= 0 && i != island) fail(ci, "its faces lie in different islands (a seam separates them)");
+      island = i;
+      if (in_region.empty()) in_region.assign(islands_[i].mesh.n_faces(), 0);
+      in_region[k] = 1;
+    }
+    region_island_[ci] = island;
+    const TriMesh& mesh = islands_[island].mesh;
+    for (auto e : mesh.edges()) {
+      if (mesh.is_boundary(e)) continue;
+      const auto h = mesh.halfedge_handle(e, 0);
+      if (in_region[mesh.face_handle(h).idx()] &&
+          in_region[mesh.face_handle(mesh.opposite_halfedge_handle(h)).idx()])
+        out_[island].zero_edge[e.idx()] = 1;
+    }
+  }
+
+  // ---- pass 2 -----------------------------------------------------------
+
+  void lower(int ci, const Constraint& c) {
+    switch (c.type) {
+      case ConstraintType::Line: return lower_line(ci, c);
+      case ConstraintType::Circle: return lower_circle(ci);
+      case ConstraintType::Shape: return lower_shape(ci, c);
+      case ConstraintType::Angle: return lower_angle(ci, c);
+      case ConstraintType::Region: return lower_region(ci);
+      case ConstraintType::Pin: return lower_pin(ci, c);
+    }
+  }
+
+  int source(int island, TriMesh::VertexHandle v) const { return islands_[island].source_vertex[v.idx()]; }
+
+  // Row: the UV angle on the chain's left at the vertex between h_in (a->v)
+  // and h_out (v->b) equals left_target; where the left side leaves the
+  // surface, the right side gets 2 pi - left_target (angles in the plane).
+  void add_vertex_angle_row(int ci, int island, Halfedge h_in, Halfedge h_out, double left_target) {
+    const TriMesh& mesh = islands_[island].mesh;
+    const LocalFrames& frames = prepared_[island].frames;
+    const Halfedge back = mesh.opposite_halfedge_handle(h_in);
+    AngleRow row;
+    row.owner = ci;
+    ArcWalk walk = walk_arc(mesh, frames, h_out, back);
+    row.target = left_target;
+    if (!walk.complete) {
+      walk = walk_arc(mesh, frames, back, h_out);
+      row.target = kTwoPi - left_target;
+    }
+    if (!walk.complete) throw SolverError(name(ci) + ": no side of the chain lies in the surface");
+    row.crossed = walk.crossed;
+    row.fixed_angle = walk.angle_sum;
+    row.where = "at vertex " + std::to_string(source(island, mesh.from_vertex_handle(h_out)));
+    if (walk.faces == 1) {
+      row.where += " (inside the single triangle " +
+                   std::to_string(islands_[island].triangles[walk.first_face.idx()]) + ")";
+    }
+    out_[island].rows.push_back(std::move(row));
+  }
+
+  // Angle rows along one side of a chain. left_angle[k] is the target at
+  // chain vertex k; a closed loop drops the one row that Gauss-Bonnet makes
+  // dependent (the hole's own row if the loop is a hole, else its last vertex).
+  void add_chain_rows(int ci, const ChainSide& side, bool closed, const std::vector<double>& left_angle) {
+    const size_t n = side.halfedges.size();
+    const int hole = closed ? hole_loop_of(side) : -1;
+    if (hole >= 0) out_[side.island].hole_replaced[hole] = 1;
+    const size_t first = closed ? 0 : 1, last = closed ? (hole >= 0 ? n : n - 1) : n;
+    for (size_t k = first; k < last; ++k) {
+      const Halfedge h_in = side.halfedges[(k + n - 1) % n], h_out = side.halfedges[k % n];
+      add_vertex_angle_row(ci, side.island, h_in, h_out, left_angle[k]);
+    }
+  }
+
+  // Index of the hole loop this closed side runs along, or -1.
+  int hole_loop_of(const ChainSide& side) const {
+    const TriMesh& mesh = islands_[side.island].mesh;
+    int loop = -1;
+    for (Halfedge h : side.halfedges) {
+      Halfedge b = mesh.is_boundary(h) ? h : mesh.opposite_halfedge_handle(h);
+      if (!mesh.is_boundary(b)) return -1;
+      const int l = loop_of_halfedge_.at({side.island, b.idx()});
+      if (loop >= 0 && l != loop) return -1;
+      loop = l;
+    }
+    return loop == prepared_[side.island].topology.outer_loop ? -1 : loop;
+  }
+
+  void add_group(int island, EdgeGroup group) { out_[island].groups.push_back(std::move(group)); }
+
+  void lower_line(int ci, const Constraint& c) {
+    for (const ChainSide& side : sides_[ci]) {
+      add_chain_rows(ci, side, false, std::vector<double>(c.vertices.size(), M_PI));
+      EdgeGroup g{side.halfedges, std::vector<double>(side.halfedges.size(), 1.0), true, ci};
+      add_group(side.island, std::move(g));
+      if (c.axis) add_axis(ci, side.island, side.halfedges.front(), c.axis);
+    }
+  }
+
+  void add_axis(int ci, int island, Halfedge h, char axis) {
+    auto& axes = out_[island].axes;
+    if (!axes.empty()) {  // relative to the first axis edge: parallel or perpendicular
+      const double target = axes.front().axis == axis ? 0.0 : M_PI / 2;
+      add_path_row(ci, island, axes.front().halfedge, h, target, M_PI);
+    }
+    axes.push_back({h, axis, ci});
+  }
+
+  std::vector<double> edge_lengths(int island, const std::vector<Halfedge>& hs) const {
+    std::vector<double> l;
+    for (Halfedge h : hs) l.push_back(islands_[island].mesh.calc_edge_length(h));
+    return l;
+  }
+
+  void lower_circle(int ci) {
+    for (const ChainSide& side : sides_[ci]) {
+      std::vector<double> lengths = edge_lengths(side.island, side.halfedges);
+      std::vector<double> interior;
+      try {
+        interior = cyclic_polygon_angles(lengths);
+      } catch (const InputError& e) {
+        fail(ci, e.what());
+      }
+      // interior[k] is the angle at vertex k between sides k-1 and k, inside the circle.
+      const bool inside_left = left_is_inside(side);
+      std::vector<double> left(interior.size());
+      for (size_t k = 0; k < interior.size(); ++k) left[k] = inside_left ? interior[k] : kTwoPi - interior[k];
+      add_chain_rows(ci, side, true, left);
+      std::vector<Halfedge> hs(side.halfedges.begin(), side.halfedges.end() - 1);  // closing edge follows
+      add_group(side.island, EdgeGroup{hs, std::vector<double>(hs.size(), 1.0), false, ci});
+    }
+  }
+
+  // Whether the disk the closed side bounds (the side away from the outer
+  // boundary; for a hole loop, the hole) is on the side's left.
+  bool left_is_inside(const ChainSide& side) const {
+    const TriMesh& mesh = islands_[side.island].mesh;
+    const Topology& topo = prepared_[side.island].topology;
+    bool left_empty = true, right_empty = true;
+    for (Halfedge h : side.halfedges) {
+      left_empty = left_empty && mesh.is_boundary(h);
+      right_empty = right_empty && mesh.is_boundary(mesh.opposite_halfedge_handle(h));
+    }
+    if (left_empty || right_empty) {
+      const Halfedge b = left_empty ? side.halfedges[0] : mesh.opposite_halfedge_handle(side.halfedges[0]);
+      const bool outer = loop_of_halfedge_.at({side.island, b.idx()}) == topo.outer_loop;
+      // along the outer loop the surface is inside; along a hole the hole is
+      return left_empty ? !outer : outer;
+    }
+    // flood the faces on the left without crossing the loop
+    std::vector<char> on_loop(mesh.n_edges(), 0), seen(mesh.n_faces(), 0);
+    for (Halfedge h : side.halfedges) on_loop[mesh.edge_handle(h).idx()] = 1;
+    std::vector<char> outer_edge(mesh.n_edges(), 0);
+    for (Halfedge h : topo.loops[topo.outer_loop]) outer_edge[mesh.edge_handle(h).idx()] = 1;
+    std::queue<TriMesh::FaceHandle> queue;
+    for (Halfedge h : side.halfedges)
+      if (!mesh.is_boundary(h) && !seen[mesh.face_handle(h).idx()]) {
+        seen[mesh.face_handle(h).idx()] = 1;
+        queue.push(mesh.face_handle(h));
+      }
+    while (!queue.empty()) {
+      const auto f = queue.front();
+      queue.pop();
+      for (Halfedge h : mesh.fh_range(f)) {
+        const int e = mesh.edge_handle(h).idx();
+        if (outer_edge[e] && !on_loop[e]) return false;
+        const Halfedge o = mesh.opposite_halfedge_handle(h);
+        if (on_loop[e] || mesh.is_boundary(o) || seen[mesh.face_handle(o).idx()]) continue;
+        seen[mesh.face_handle(o).idx()] = 1;
+        queue.push(mesh.face_handle(o));
+      }
+    }
+    return true;
+  }
+
+  void lower_shape(int ci, const Constraint& c) {
+    for (const ChainSide& side : sides_[ci]) {
+      const TriMesh& mesh = islands_[side.island].mesh;
+      const size_t n = c.vertices.size();
+      std::vector<Eigen::Vector3d> p(n);
+      for (size_t k = 0; k < n; ++k) {
+        const Halfedge h = side.halfedges[std::min(k, side.halfedges.size() - 1)];
+        const auto q = mesh.point(k < side.halfedges.size() ? mesh.from_vertex_handle(h) : mesh.to_vertex_handle(h));
+        p[k] = Eigen::Vector3d(q[0], q[1], q[2]);
+      }
+      const auto [e1, e2] = plane_basis(side, p);
+      std::vector<Eigen::Vector2d> q(n);
+      for (size_t k = 0; k < n; ++k) q[k] = Eigen::Vector2d(p[k].dot(e1), p[k].dot(e2));
+      std::vector<double> left(n, M_PI);
+      for (size_t k = 0; k < n; ++k) {
+        if (!c.closed && (k == 0 || k + 1 == n)) continue;
+        const Eigen::Vector2d out = q[(k + 1) % n] - q[k], back = q[(k + n - 1) % n] - q[k];
+        double a = std::atan2(out.x() * back.y() - out.y() * back.x(), out.dot(back));
+        left[k] = a < 0 ? a + kTwoPi : a;
+      }
+      add_chain_rows(ci, side, c.closed, left);
+      EdgeGroup g;
+      g.owner = ci;
+      const size_t edges = side.halfedges.size() - (c.closed ? 1 : 0);
+      for (size_t k = 0; k < edges; ++k) {
+        g.halfedges.push_back(side.halfedges[k]);
+        g.factor.push_back((q[(k + 1) % n] - q[k]).norm() / (p[(k + 1) % n] - p[k]).norm());
+      }
+      add_group(side.island, std::move(g));
+    }
+  }
+
+  // Best-fit plane of the chain, oriented like the surface next to it.
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> plane_basis(const ChainSide& side,
+                                                          const std::vector<Eigen::Vector3d>& p) const {
+    const TriMesh& mesh = islands_[side.island].mesh;
+    Eigen::MatrixXd X(p.size(), 3);
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& x : p) centre += x / double(p.size());
+    for (size_t k = 0; k < p.size(); ++k) X.row(k) = (p[k] - centre).transpose();
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(X, Eigen::ComputeThinV);
+    Eigen::Vector3d e1 = svd.matrixV().col(0), normal = svd.matrixV().col(2);
+    Eigen::Vector3d surface = Eigen::Vector3d::Zero();
+    for (Halfedge h : side.halfedges)
+      for (Halfedge g : {h, mesh.opposite_halfedge_handle(h)})
+        if (!mesh.is_boundary(g)) {
+          const auto n = mesh.calc_face_normal(mesh.face_handle(g));
+          surface += Eigen::Vector3d(n[0], n[1], n[2]);
+        }
+    if (normal.dot(surface) < 0) normal = -normal;
+    return {e1, normal.cross(e1)};
+  }
+
+  void lower_angle(int ci, const Constraint& c) {
+    const auto [island, h1] = angle_edges_[ci][0];
+    const Halfedge h2 = angle_edges_[ci][1].second;
+    add_path_row(ci, island, h1, h2, c.degrees * M_PI / 180, kTwoPi);
+    for (Halfedge h : {h1, h2}) add_group(island, EdgeGroup{{h}, {1.0}, true, ci});
+  }
+
+  // Row: the UV direction of h2 minus that of h1 = target (mod modulus),
+  // through a dual path of faces (breadth first, around fixed edges if it can).
+  void add_path_row(int ci, int island, Halfedge h1, Halfedge h2, double target, double modulus) {
+    const TriMesh& mesh = islands_[island].mesh;
+    const LocalFrames& frames = prepared_[island].frames;
+    const auto [f1, phi1] = local_direction(mesh, frames, h1);
+    const auto [f2, phi2] = local_direction(mesh, frames, h2);
+    std::vector<Halfedge> path = dual_path(island, f1, f2, true);
+    if (path.empty() && f1 != f2) path = dual_path(island, f1, f2, false);
+    AngleRow row;
+    row.owner = ci;
+    row.modulus = modulus;
+    row.crossed = path;
+    row.target = target;
+    double unfold = 0;
+    for (Halfedge x : path) unfold += unfolding_rotation(mesh, frames, x);
+    row.fixed_angle = phi2 - phi1 + unfold;
+    row.where = f1 == f2 ? "between two edges of the single triangle " +
+                               std::to_string(islands_[island].triangles[f1.idx()])
+                         : "between its edges";
+    out_[island].rows.push_back(std::move(row));
+  }
+
+  // Crossings (each halfedge in the face being left) from f1 to f2.
+  std::vector<Halfedge> dual_path(int island, TriMesh::FaceHandle f1, TriMesh::FaceHandle f2,
+                                  bool avoid_fixed) const {
+    const TriMesh& mesh = islands_[island].mesh;
+    const auto& fixed = out_[island].zero_edge;
+    std::vector<Halfedge> via(mesh.n_faces());
+    std::vector<char> seen(mesh.n_faces(), 0);
+    std::queue<TriMesh::FaceHandle> queue;
+    queue.push(f1);
+    seen[f1.idx()] = 1;
+    while (!queue.empty() && !seen[f2.idx()]) {
+      const auto f = queue.front();
+      queue.pop();
+      for (Halfedge h : mesh.fh_range(f)) {
+        const Halfedge o = mesh.opposite_halfedge_handle(h);
+        if (mesh.is_boundary(o) || (avoid_fixed && fixed[mesh.edge_handle(h).idx()])) continue;
+        const auto g = mesh.face_handle(o);
+        if (seen[g.idx()]) continue;
+        seen[g.idx()] = 1;
+        via[g.idx()] = h;
+        queue.push(g);
+      }
+    }
+    std::vector<Halfedge> path;
+    if (!seen[f2.idx()]) return path;
+    for (auto f = f2; f != f1; f = mesh.face_handle(via[f.idx()])) path.push_back(via[f.idx()]);
+    return {path.rbegin(), path.rend()};
+  }
+
+  void lower_region(int ci) {
+    const int island = region_island_[ci];
+    const TriMesh& mesh = islands_[island].mesh;
+    const LocalFrames& frames = prepared_[island].frames;
+    const std::vector<char>& in_region = region_faces_[ci];
+    // Developable: every vertex surrounded by region faces is flat.
+    for (auto v : mesh.vertices()) {
+      if (mesh.is_boundary(v)) continue;
+      bool inside = true;
+      for (auto f : mesh.vf_range(v)) inside = inside && in_region[f.idx()];
+      if (!inside) continue;
+      const double defect = kTwoPi - walk_arc(mesh, frames, mesh.halfedge_handle(v), Halfedge()).angle_sum;
+      if (std::abs(defect) > 1e-8) {
+        fail(ci, "the region is not developable: vertex " + std::to_string(source(island, v)) +
+                     " has angle defect " + std::to_string(defect) + " rad, so it cannot keep its shape");
+      }
+    }
+    // A spanning forest of the region's edges keeps the equations independent.
+    UnionFind forest(static_cast<int>(mesh.n_vertices()));
+    EdgeGroup g;
+    g.owner = ci;
+    for (auto f : mesh.faces()) {
+      if (!in_region[f.idx()]) continue;
+      for (Halfedge h : mesh.fh_range(f)) {
+        const int a = mesh.from_vertex_handle(h).idx(), b = mesh.to_vertex_handle(h).idx();
+        if (forest.find(a) == forest.find(b)) continue;
+        forest.unite(a, b);
+        g.halfedges.push_back(h);
+        g.factor.push_back(1.0);
+      }
+    }
+    add_group(island, std::move(g));
+  }
+
+  void lower_pin(int ci, const Constraint& c) {
+    bool found = false;
+    for (const Island& island : islands_)
+      for (size_t v = 0; v < island.source_vertex.size(); ++v)
+        if (island.source_vertex[v] == c.vertex) {
+          out_[island.index].pins.push_back({int(v), c.uv / prepared_[island.index].scale, ci});
+          found = true;
+        }
+    if (!found) fail(ci, "vertex " + std::to_string(c.vertex) + " belongs to no face");
+  }
+
+  const MeshInput& input_;
+  const std::vector<Island>& islands_;
+  const std::vector<PreparedIsland>& prepared_;
+  EdgeIndex index_;
+  std::vector<IslandConstraints> out_;
+  std::map<std::pair<int, int>, int> loop_of_halfedge_;  // (island, boundary halfedge) -> loop
+  std::vector<std::vector<ChainSide>> sides_;
+  std::map<int, std::vector<std::pair<int, Halfedge>>> angle_edges_;
+  std::map<int, std::vector<char>> region_faces_;
+  std::map<int, int> region_island_;
+};
+
+}  // namespace
+
+std::vector<IslandConstraints> lower_constraints(const MeshInput& input,
+                                                 const std::vector<Island>& islands,
+                                                 const std::vector<PreparedIsland>& prepared) {
+  return Lowering(input, islands, prepared).run();
+}
+
+double uv_direction(const TriMesh& mesh, const LocalFrames& frames,
+                    const std::vector<double>& theta, TriMesh::HalfedgeHandle h) {
+  const auto [f, phi] = local_direction(mesh, frames, h);
+  return theta[f.idx()] + phi;
+}
+
+}  // namespace cuv

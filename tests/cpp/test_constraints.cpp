@@ -1,0 +1,309 @@
+// Each constraint type on synthetic meshes, measured from the UVs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cuv/errors.h"
+#include "geometry_checks.h"
+#include "mesh_fixtures.h"
+
+namespace cuv_test {
+namespace {
+
+constexpr int N = 16;
+int vid(int s, int r) { return r * (N + 1) + s; }
+
+// A grid with a smooth bump of compact support: flat near the border.
+cuv::MeshInput bumpy_grid() {
+  return grid(N, [](double x, double y) {
+    const double rho2 = ((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5)) / 0.09;
+    return rho2 < 1 ? 0.3 * std::pow(1 - rho2, 3) : 0.0;
+  });
+}
+
+std::vector<int> row_chain(int r, int s0, int s1) {
+  std::vector<int> c;
+  for (int s = s0; s <= s1; ++s) c.push_back(vid(s, r));
+  return c;
+}
+
+// A hexagon along grid edges and diagonals (the grid's triangles form a
+// triangular lattice), side k, lower-left corner (s0, r0), counter-clockwise.
+std::vector<int> hexagon(int s0, int r0, int k) {
+  const int steps[6][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 0}, {-1, -1}, {0, -1}};
+  std::vector<int> c;
+  int s = s0, r = r0;
+  for (const auto& d : steps)
+    for (int i = 0; i < k; ++i) {
+      c.push_back(vid(s, r));
+      s += d[0];
+      r += d[1];
+    }
+  return c;
+}
+
+cuv::Constraint line(std::vector<int> v, char axis = 0) {
+  cuv::Constraint c;
+  c.type = cuv::ConstraintType::Line;
+  c.vertices = std::move(v);
+  c.axis = axis;
+  return c;
+}
+
+cuv::Constraint circle(std::vector<int> v) {
+  cuv::Constraint c;
+  c.type = cuv::ConstraintType::Circle;
+  c.vertices = std::move(v);
+  c.closed = true;
+  return c;
+}
+
+cuv::Constraint angle(int a, int b, int c_, int d, double degrees) {
+  cuv::Constraint c;
+  c.type = cuv::ConstraintType::Angle;
+  c.edges = {{{a, b}, {c_, d}}};
+  c.degrees = degrees;
+  return c;
+}
+
+cuv::Constraint pin(int v, double u, double w) {
+  cuv::Constraint c;
+  c.type = cuv::ConstraintType::Pin;
+  c.vertex = v;
+  c.uv = Eigen::Vector2d(u, w);
+  return c;
+}
+
+std::string error_of(const cuv::MeshInput& in) {
+  try {
+    cuv::unwrap(in);
+  } catch (const cuv::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Constraints, LineAcrossTheBumpIsStraight) {
+  cuv::MeshInput in = bumpy_grid();
+  const auto chain = row_chain(N / 2, 1, N - 1);
+  ASSERT_GT(line_residual(vertex_uv(in, cuv::unwrap(in)), chain), 1e-3);  // bent without it
+  in.constraints = {line(chain)};
+  const cuv::Result r = cuv::unwrap(in);
+  EXPECT_LT(line_residual(vertex_uv(in, r), chain), 1e-9);
+  EXPECT_EQ(count_flipped(r), 0);
+  EXPECT_LT(max_corner_gap(in, r, false), 1e-12);
+}
+
+TEST(Constraints, AxisLinesPointAlongUAndV) {
+  cuv::MeshInput in = bumpy_grid();
+  const auto across = row_chain(N / 2, 1, N - 1);
+  std::vector<int> up;
+  for (int r = 2; r <= N - 2; ++r) up.push_back(vid(3, r));
+  in.constraints = {line(across, 'u'), line(up, 'v')};
+  const cuv::Result r = cuv::unwrap(in);
+  const Eigen::MatrixXd uv = vertex_uv(in, r);
+  EXPECT_LT(line_residual(uv, across), 1e-9);
+  EXPECT_LT(line_residual(uv, up), 1e-9);
+  const Eigen::Vector2d du = uv.row(across.back()) - uv.row(across.front());
+  const Eigen::Vector2d dv = uv.row(up.back()) - uv.row(up.front());
+  EXPECT_LT(std::abs(du.y()) / du.norm(), 1e-9);
+  EXPECT_LT(std::abs(dv.x()) / dv.norm(), 1e-9);
+  EXPECT_EQ(count_flipped(r), 0);
+}
+
+TEST(Constraints, HexagonLoopBecomesACircle) {
+  cuv::MeshInput in = bumpy_grid();
+  const auto loop = hexagon(5, 5, 3);  // around the bump's top
+  ASSERT_GT(circle_residual(vertex_uv(in, cuv::unwrap(in)), loop), 1e-3);
+  in.constraints = {circle(loop)};
+  const cuv::Result r = cuv::unwrap(in);
+  EXPECT_LT(circle_residual(vertex_uv(in, r), loop), 1e-9);
+  EXPECT_EQ(count_flipped(r), 0);
+}
+
+TEST(Constraints, CircleOnAHoleAndOnTheOuterBoundary) {
+  cuv::MeshInput in = spherical_band(5, 24);
+  // perturb the rings so that nothing is round by symmetry
+  for (int i = 0; i < in.vertices.rows(); ++i) in.vertices.row(i) *= 1 + 0.05 * std::sin(7.0 * i);
+  std::vector<int> inner, outer;
+  for (int s = 0; s < 24; ++s) inner.push_back(s);
+  for (int s = 23; s >= 0; --s) outer.push_back(5 * 24 + s);
+  in.constraints = {circle(inner), circle(outer)};
+  const cuv::Result r = cuv::unwrap(in);
+  const Eigen::MatrixXd uv = vertex_uv(in, r);
+  EXPECT_LT(circle_residual(uv, inner), 1e-9);
+  EXPECT_LT(circle_residual(uv, outer), 1e-9);
+  EXPECT_EQ(count_flipped(r), 0);
+}
+
+TEST(Constraints, AngleBetweenSeparateEdges) {
+  cuv::MeshInput in = bumpy_grid();
+  const int a = vid(2, 2), b = vid(3, 2), c = vid(12, 10), d = vid(12, 11);
+  for (double degrees : {90.0, 45.0, -120.0}) {
+    in.constraints = {angle(a, b, c, d, degrees)};
+    const cuv::Result r = cuv::unwrap(in);
+    const double measured = uv_angle(vertex_uv(in, r), a, b, c, d);
+    EXPECT_LT(std::abs(std::remainder(measured - degrees * M_PI / 180, 2 * M_PI)), 1e-9) << degrees;
+    EXPECT_EQ(count_flipped(r), 0);
+  }
+}
+
+TEST(Constraints, AngleBetweenAdjacentEdges) {
+  cuv::MeshInput in = bumpy_grid();
+  const int v = vid(8, 6);
+  in.constraints = {angle(v, vid(9, 6), v, vid(8, 7), 100.0)};  // 90 degrees in 3D
+  const cuv::Result r = cuv::unwrap(in);
+  EXPECT_LT(std::abs(uv_angle(vertex_uv(in, r), v, vid(9, 6), v, vid(8, 7)) - 100 * M_PI / 180), 1e-9);
+  EXPECT_EQ(count_flipped(r), 0);
+}
+
+TEST(Constraints, ShapeKeepsThePlanarProfile) {
+  cuv::MeshInput in = bumpy_grid();
+  const auto chain = row_chain(N / 2, 0, N);  // the profile through the bump: a planar curve
+  cuv::Constraint c;
+  c.type = cuv::ConstraintType::Shape;
+  c.vertices = chain;
+  in.constraints = {c};
+  const cuv::Result r = cuv::unwrap(in);
+  const Eigen::MatrixXd uv = vertex_uv(in, r);
+  // compare with the 3D profile (x, z) up to a similarity, through edge lengths
+  // and turning angles, which a similarity keeps
+  double scale = (uv.row(chain[1]) - uv.row(chain[0])).norm() /
+                 (in.vertices.row(chain[1]) - in.vertices.row(chain[0])).norm();
+  for (size_t k = 1; k < chain.size(); ++k) {
+    const double l2 = (uv.row(chain[k]) - uv.row(chain[k - 1])).norm();
+    const double l3 = (in.vertices.row(chain[k]) - in.vertices.row(chain[k - 1])).norm();
+    EXPECT_NEAR(l2 / l3, scale, 1e-9 * scale);
+  }
+  for (size_t k = 1; k + 1 < chain.size(); ++k) {
+    auto turn2 = uv_angle(uv, chain[k - 1], chain[k], chain[k], chain[k + 1]);
+    const Eigen::Vector3d p = in.vertices.row(chain[k - 1]), q = in.vertices.row(chain[k]),
+                          s = in.vertices.row(chain[k + 1]);
+    const double turn3 = std::atan2((q - p).x() * (s - q).z() - (q - p).z() * (s - q).x(),
+                                    (q - p).x() * (s - q).x() + (q - p).z() * (s - q).z());
+    EXPECT_NEAR(std::abs(turn2), std::abs(turn3), 1e-9);
+  }
+  EXPECT_EQ(count_flipped(r), 0);
+}
+
+TEST(Constraints, FlatRegionKeepsItsShape) {
+  cuv::MeshInput in = bumpy_grid();
+  cuv::Constraint c;
+  c.type = cuv::ConstraintType::Region;
+  for (int r = 0; r < 3; ++r)  // the flat strip along the bottom
+    for (int s = 0; s < N; ++s) c.faces.insert(c.faces.end(), {2 * (r * N + s), 2 * (r * N + s) + 1});
+  in.constraints = {c};
+  const cuv::Result r = cuv::unwrap(in);
+  double lo = 1e300, hi = 0;
+  for (int f : c.faces)
+    for (int k = 0; k < 3; ++k) {
+      const double l2 = (corner_uv(r, f, (k + 1) % 3) - corner_uv(r, f, k)).norm();
+      const double l3 = (in.vertices.row(in.triangles(f, (k + 1) % 3)) - in.vertices.row(in.triangles(f, k))).norm();
+      lo = std::min(lo, l2 / l3);
+      hi = std::max(hi, l2 / l3);
+    }
+  EXPECT_LT(hi / lo - 1, 1e-9);  // one common scale: the region is rigid up to similarity
+  EXPECT_EQ(count_flipped(r), 0);
+}
+
+TEST(Constraints, PinsAreReproducedExactly) {
+  cuv::MeshInput in = bumpy_grid();
+  in.constraints = {pin(vid(0, 0), 0.1, 0.2), pin(vid(N, N), 0.9, 0.85), pin(vid(N, 0), 0.95, 0.1)};
+  const cuv::Result r = cuv::unwrap(in);
+  const Eigen::MatrixXd uv = vertex_uv(in, r);
+  EXPECT_LT((uv.row(vid(0, 0)) - Eigen::RowVector2d(0.1, 0.2)).norm(), 1e-12);
+  EXPECT_LT((uv.row(vid(N, N)) - Eigen::RowVector2d(0.9, 0.85)).norm(), 1e-12);
+  EXPECT_LT((uv.row(vid(N, 0)) - Eigen::RowVector2d(0.95, 0.1)).norm(), 1e-12);
+  EXPECT_EQ(count_flipped(r), 0);
+}
+
+TEST(Constraints, EverythingTogether) {
+  cuv::MeshInput in = bumpy_grid();
+  const auto across = row_chain(2, 1, N - 1), loop = hexagon(5, 5, 3);
+  in.constraints = {line(across, 'u'), circle(loop), angle(vid(1, 13), vid(2, 13), vid(1, 2), vid(2, 2), 10.0)};
+  const cuv::Result r = cuv::unwrap(in);
+  const Eigen::MatrixXd uv = vertex_uv(in, r);
+  EXPECT_LT(line_residual(uv, across), 1e-9);
+  EXPECT_LT(circle_residual(uv, loop), 1e-9);
+  EXPECT_LT(std::abs(uv_angle(uv, vid(1, 13), vid(2, 13), vid(1, 2), vid(2, 2)) - 10 * M_PI / 180), 1e-9);
+  EXPECT_EQ(count_flipped(r), 0);
+}
+
+// ---- conflicts and malformed constraints ----------------------------------
+
+TEST(ConstraintErrors, TwoEdgesOfOneTriangleCannotBeParallel) {
+  cuv::MeshInput in = bumpy_grid();  // triangle 0 is (0, 1, N+2)
+  in.constraints = {angle(vid(0, 0), vid(1, 0), vid(1, 0), vid(1, 1), 0.0)};
+  EXPECT_NE(error_of(in).find("constraint 0: the angle between two edges of the single triangle 0 cannot change"),
+            std::string::npos)
+      << error_of(in);
+}
+
+TEST(ConstraintErrors, NonDevelopableRegion) {
+  cuv::MeshInput in = bumpy_grid();
+  cuv::Constraint c;
+  c.type = cuv::ConstraintType::Region;
+  for (int f = 0; f < in.triangles.rows(); ++f) c.faces.push_back(f);
+  in.constraints = {line(row_chain(1, 1, 4)), c};
+  EXPECT_NE(error_of(in).find("constraint 1 (region): the region is not developable: vertex"), std::string::npos)
+      << error_of(in);
+}
+
+TEST(ConstraintErrors, CircleThatIsNotClosed) {
+  cuv::MeshInput in = bumpy_grid();
+  in.constraints = {circle(row_chain(4, 2, 8))};
+  EXPECT_EQ(error_of(in), "constraint 0 (circle): vertices " + std::to_string(vid(8, 4)) + " and " +
+                              std::to_string(vid(2, 4)) + " (closing the loop) are not joined by a mesh edge");
+}
+
+TEST(ConstraintErrors, AnglesThatCannotAllHold) {
+  cuv::MeshInput in = bumpy_grid();
+  const int a = vid(2, 2), b = vid(3, 2), c = vid(12, 10), d = vid(12, 11), e = vid(6, 13), f = vid(7, 14);
+  in.constraints = {angle(a, b, c, d, 90), angle(c, d, e, f, 90), angle(a, b, e, f, 45)};
+  EXPECT_NE(error_of(in).find("constraints 0, 1, 2 conflict"), std::string::npos) << error_of(in);
+}
+
+TEST(ConstraintErrors, LineThroughASingleTriangleCorner) {
+  cuv::MeshInput in = bumpy_grid();
+  // (1,1) -> (2,1) -> (2,2): the corner's inside is one triangle of quad (1,1)
+  in.constraints = {line({vid(1, 1), vid(2, 1), vid(2, 2)})};
+  EXPECT_NE(error_of(in).find("constraint 0: the angle at vertex " + std::to_string(vid(2, 1)) +
+                              " (inside the single triangle"),
+            std::string::npos)
+      << error_of(in);
+}
+
+TEST(ConstraintErrors, Malformed) {
+  cuv::MeshInput in = bumpy_grid();
+  in.constraints = {line({0, 999})};
+  EXPECT_EQ(error_of(in), "constraint 0 (line): vertex 999 is out of range 0..288");
+  in.constraints = {line({vid(0, 0), vid(5, 5)})};
+  EXPECT_NE(error_of(in).find("are not joined by a mesh edge"), std::string::npos);
+  in.constraints = {circle({vid(0, 0), vid(1, 0)})};
+  EXPECT_EQ(error_of(in), "constraint 0 (circle): a circle needs at least 3 vertices");
+  in.constraints = {line({vid(3, 3), vid(4, 3), vid(3, 3)})};
+  EXPECT_NE(error_of(in).find("appears twice"), std::string::npos);
+}
+
+TEST(ConstraintErrors, ChainCrossingASeam) {
+  cuv::MeshInput in = grid(4);  // cut along the column x = 0.5
+  in.seams.resize(4, 2);
+  for (int r = 0; r < 4; ++r) in.seams.row(r) << 5 * r + 2, 5 * (r + 1) + 2;
+  in.constraints = {line({5 * 2 + 1, 5 * 2 + 2, 5 * 2 + 3})};
+  EXPECT_EQ(error_of(in), "constraint 0 (line): the chain crosses a seam at vertex 12; split it there");
+}
+
+TEST(Constraints, LineAlongASeamIsStraightOnBothSides) {
+  cuv::MeshInput in = open_tube_with_seam(6, 24);
+  std::vector<int> seam_line;
+  for (int r = 0; r <= 6; ++r) seam_line.push_back(r * 24);
+  // bend the tube so that the seam is not straight by itself
+  for (int i = 0; i < in.vertices.rows(); ++i) in.vertices(i, 0) += 0.3 * std::sin(in.vertices(i, 2) * 2);
+  in.constraints = {line(seam_line)};
+  const cuv::Result r = cuv::unwrap(in);
+  EXPECT_LT(r.constraints.at(0).residual, 1e-9);
+  EXPECT_EQ(count_flipped(r), 0);
+}
+
+}  // namespace
+}  // namespace cuv_test
