@@ -39,19 +39,21 @@ Matrix to_matrix(const py::array_t<T, py::array::c_style | py::array::forcecast>
 nlohmann::json to_json(const py::handle& obj) {
   if (obj.is_none()) return nullptr;
   if (py::isinstance<py::bool_>(obj)) return obj.cast<bool>();
-  if (py::isinstance<py::int_>(obj) || py::hasattr(obj, "__index__")) return obj.cast<long long>();
-  if (py::isinstance<py::float_>(obj) || py::hasattr(obj, "__float__")) return obj.cast<double>();
   if (py::isinstance<py::str>(obj)) return obj.cast<std::string>();
   if (py::isinstance<py::dict>(obj)) {
     nlohmann::json out = nlohmann::json::object();
     for (auto item : obj.cast<py::dict>()) out[py::str(item.first).cast<std::string>()] = to_json(item.second);
     return out;
   }
-  if (py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj) || py::isinstance<py::array>(obj)) {
+  const bool array = py::isinstance<py::array>(obj) && obj.cast<py::array>().ndim() > 0;
+  if (array || py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) {
     nlohmann::json out = nlohmann::json::array();
     for (auto item : obj) out.push_back(to_json(item));
     return out;
   }
+  if (py::isinstance<py::float_>(obj)) return obj.cast<double>();
+  if (py::hasattr(obj, "__index__")) return obj.cast<long long>();  // int, numpy integers
+  if (py::hasattr(obj, "__float__")) return obj.cast<double>();
   throw cuv::InputError("constraints: cannot read a value of type " +
                         py::str(obj.get_type().attr("__name__")).cast<std::string>());
 }

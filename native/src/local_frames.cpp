@@ -15,6 +15,7 @@ LocalFrames compute_local_frames(const TriMesh& mesh) {
   LocalFrames frames;
   frames.corner.resize(m);
   frames.angle.resize(m);
+  frames.cot.resize(m);
   frames.area.resize(m);
   frames.halfedge_angle.assign(mesh.n_halfedges(), 0.0);
   for (auto f : mesh.faces()) {
@@ -39,6 +40,10 @@ LocalFrames compute_local_frames(const TriMesh& mesh) {
       // atan2 of cross and dot: accurate for needle triangles, unlike acos.
       frames.angle[f.idx()][k] = std::atan2(std::abs(a.x() * b.y() - a.y() * b.x()), a.dot(b));
       frames.halfedge_angle[h[k].idx()] = std::atan2(a.y(), a.x());
+    }
+    for (int k = 0; k < 3; ++k) {  // angle at corner k+2, opposite the edge k -> k+1
+      const Eigen::Vector2d a = c[k] - c[(k + 2) % 3], b = c[(k + 1) % 3] - c[(k + 2) % 3];
+      frames.cot[f.idx()][k] = a.dot(b) / std::abs(a.x() * b.y() - a.y() * b.x());
     }
   }
   return frames;

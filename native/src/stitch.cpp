@@ -10,15 +10,6 @@ namespace cuv {
 Stitcher::Stitcher(const TriMesh& mesh, const LocalFrames& frames, std::vector<double> theta,
                    const IslandConstraints* constraints, bool use_pins)
     : mesh_(mesh), frames_(frames), theta_(std::move(theta)), cholesky_("step 2") {
-  cot_.resize(mesh.n_faces());
-  for (auto f : mesh.faces()) {
-    const auto& c = frames.corner[f.idx()];
-    for (int k = 0; k < 3; ++k) {
-      // angle at corner k+2, opposite the edge k -> k+1
-      const Eigen::Vector2d a = c[k] - c[(k + 2) % 3], b = c[(k + 1) % 3] - c[(k + 2) % 3];
-      cot_[f.idx()][k] = a.dot(b) / std::abs(a.x() * b.y() - a.y() * b.x());
-    }
-  }
   const int n = static_cast<int>(mesh.n_vertices());
   fixed_uv_ = MatX2d::Zero(n, 2);
   free_index_.assign(n, 0);
@@ -80,7 +71,7 @@ void Stitcher::assemble_laplacian(const std::vector<double>& face_weight, int bl
       const auto h = face_halfedge(mesh_, f, k);
       const int vi = mesh_.from_vertex_handle(h).idx(), vj = mesh_.to_vertex_handle(h).idx();
       const int i = free_index_[vi], j = free_index_[vj];
-      const double w = face_weight[f.idx()] * cot_[f.idx()][k];
+      const double w = face_weight[f.idx()] * frames_.cot[f.idx()][k];
       const Eigen::Vector2d target = R * (c[(k + 1) % 3] - c[k]);
       // 1/2 w |u_j - u_i - target|^2: its normal equations on i and j
       for (int axis = 0; axis < 2; ++axis) {

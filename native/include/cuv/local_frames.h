@@ -16,6 +16,7 @@ struct LocalFrames {
   // corner k of face f is from_vertex of the k-th halfedge from the reference.
   std::vector<std::array<Eigen::Vector2d, 3>> corner;
   std::vector<std::array<double, 3>> angle;  // interior angle at corner k
+  std::vector<std::array<double, 3>> cot;    // cotangent weight of halfedge k (angle opposite it)
   std::vector<double> area;                  // 3D area of face f
   std::vector<double> halfedge_angle;        // direction of halfedge h in face(h)'s frame
 };

@@ -51,7 +51,6 @@ class Stitcher {
   const TriMesh& mesh_;
   const LocalFrames& frames_;
   std::vector<double> theta_;
-  std::vector<std::array<double, 3>> cot_;  // cot of the angle opposite halfedge k
   std::vector<int> free_index_;             // vertex -> unknown, -1 if fixed
   MatX2d fixed_uv_;                         // value of each fixed vertex
   int n_free_ = 0, n_alpha_ = 0;
