@@ -5,8 +5,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 CMAKE=/usr/bin/cmake
 BUILD_TYPE=${CUV_BUILD_TYPE:-Release}
-if [ ! -f build/CMakeCache.txt ]; then
-  "$CMAKE" -S . -B build -DCMAKE_BUILD_TYPE="$BUILD_TYPE" \
+BUILD_DIR=${CUV_BUILD_DIR:-build}   # another directory for a second, independent build
+if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+  "$CMAKE" -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE="$BUILD_TYPE" \
     -DPython_EXECUTABLE=/usr/bin/python3 >/dev/null
 fi
-"$CMAKE" --build build -j "$(nproc)" -- --no-print-directory
+"$CMAKE" --build "$BUILD_DIR" -j "$(nproc)" -- --no-print-directory
