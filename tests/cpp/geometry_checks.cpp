@@ -1,5 +1,6 @@
 #include "geometry_checks.h"
 
+#include <complex>
 #include <map>
 #include <set>
 #include <utility>
@@ -95,6 +96,73 @@ double circle_residual(const Eigen::MatrixXd& uv, const std::vector<int>& chain)
 double uv_angle(const Eigen::MatrixXd& uv, int a, int b, int c, int d) {
   const Eigen::Vector2d e1 = uv.row(b) - uv.row(a), e2 = uv.row(d) - uv.row(c);
   return std::atan2(e1.x() * e2.y() - e1.y() * e2.x(), e1.dot(e2));
+}
+
+}  // namespace cuv_test
+
+namespace cuv_test {
+
+double shape_residual(const cuv::MeshInput& in, const Eigen::MatrixXd& uv, const std::vector<int>& chain) {
+  const int n = static_cast<int>(chain.size());
+  Eigen::MatrixXd X(n, 3), P(n, 2);
+  for (int k = 0; k < n; ++k) {
+    X.row(k) = in.vertices.row(chain[k]);
+    P.row(k) = uv.row(chain[k]);
+  }
+  X.rowwise() -= X.colwise().mean().eval();
+  P.rowwise() -= P.colwise().mean().eval();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(X, Eigen::ComputeThinV);
+  const Eigen::MatrixXd Q = X * svd.matrixV().leftCols(2);  // plane coordinates
+  double diameter = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < i; ++j) diameter = std::max(diameter, (P.row(i) - P.row(j)).norm());
+  double best = 1e300;
+  for (double mirror : {1.0, -1.0}) {
+    Eigen::MatrixXd A = Q;
+    A.col(1) *= mirror;
+    // complex least squares: P ~ z A
+    std::complex<double> num, den;
+    for (int k = 0; k < n; ++k) {
+      const std::complex<double> a(A(k, 0), A(k, 1)), p(P(k, 0), P(k, 1));
+      num += std::conj(a) * p;
+      den += std::conj(a) * a;
+    }
+    const std::complex<double> z = num / den;
+    double worst = 0;
+    for (int k = 0; k < n; ++k)
+      worst = std::max(worst, std::abs(std::complex<double>(P(k, 0), P(k, 1)) - z * std::complex<double>(A(k, 0), A(k, 1))));
+    best = std::min(best, worst);
+  }
+  return best / diameter;
+}
+
+double region_residual(const cuv::MeshInput& in, const cuv::Result& r, const std::vector<int>& faces) {
+  std::vector<double> ratio;
+  for (int f : faces)
+    for (int k = 0; k < 3; ++k) {
+      const double l2 = (corner_uv(r, f, (k + 1) % 3) - corner_uv(r, f, k)).norm();
+      const double l3 = (in.vertices.row(in.triangles(f, (k + 1) % 3)) - in.vertices.row(in.triangles(f, k))).norm();
+      ratio.push_back(l2 / l3);
+    }
+  double mean = 0, worst = 0;
+  for (double x : ratio) mean += x / double(ratio.size());
+  for (double x : ratio) worst = std::max(worst, std::abs(x / mean - 1));
+  return worst;
+}
+
+std::vector<int> boundary_loop(const cuv::MeshInput& in, int start) {
+  std::map<std::pair<int, int>, int> count;
+  for (int t = 0; t < in.triangles.rows(); ++t)
+    for (int k = 0; k < 3; ++k) ++count[std::minmax(in.triangles(t, k), in.triangles(t, (k + 1) % 3))];
+  std::map<int, int> next;  // boundary edges in the faces' direction
+  for (int t = 0; t < in.triangles.rows(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = in.triangles(t, k), b = in.triangles(t, (k + 1) % 3);
+      if (count[std::minmax(a, b)] == 1) next[a] = b;
+    }
+  std::vector<int> loop{start};
+  for (int v = next.at(start); v != start; v = next.at(v)) loop.push_back(v);
+  return loop;
 }
 
 }  // namespace cuv_test

@@ -62,3 +62,19 @@ double circle_residual(const Eigen::MatrixXd& uv, const std::vector<int>& chain)
 double uv_angle(const Eigen::MatrixXd& uv, int a, int b, int c, int d);
 
 }  // namespace cuv_test
+
+namespace cuv_test {
+
+// Largest distance between the UV chain and the chain's 3D points projected
+// on their best-fit plane, after the best similarity (either orientation of
+// the plane), relative to the UV chain's diameter.
+double shape_residual(const cuv::MeshInput& in, const Eigen::MatrixXd& uv, const std::vector<int>& chain);
+
+// For a set of triangles: largest |UV length / (s 3D length) - 1| over their
+// edges, s the mean ratio (0 for a rigid copy up to scale).
+double region_residual(const cuv::MeshInput& in, const cuv::Result& r, const std::vector<int>& faces);
+
+// The boundary loop through vertex `start`, in the faces' direction.
+std::vector<int> boundary_loop(const cuv::MeshInput& in, int start);
+
+}  // namespace cuv_test
