@@ -23,7 +23,10 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string tmp_path(const std::string& name) {
-  const fs::path dir = fs::path(CUV_TEST_TMPDIR) / "io";
+  // one directory per test: ctest runs tests in parallel processes
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::path(CUV_TEST_TMPDIR) / "io" /
+                       (std::string(test->test_suite_name()) + "." + test->name());
   fs::create_directories(dir);
   return (dir / name).string();
 }
