@@ -1,0 +1,27 @@
+#pragma once
+// The step-2 constraint rows over all of an island's vertices:
+//   u_j - u_i - alpha_g t_x = 0,  v_j - v_i - alpha_g t_y = 0
+// for every constrained edge (t its rotated, scaled 3D vector), and
+// u_p = pin_p for every pin. Unknowns: [u (n); v (n); alpha (scales)].
+
+#include <vector>
+
+#include <Eigen/SparseCore>
+
+#include "cuv/local_frames.h"
+#include "cuv/lower_constraints.h"
+
+namespace cuv {
+
+struct EdgeRows {
+  Eigen::SparseMatrix<double> C;  // rows x (2 n + scales)
+  Eigen::VectorXd d;
+  std::vector<int> owner;         // constraint index per row
+  int scales = 0;                 // number of alpha unknowns
+};
+
+EdgeRows build_edge_rows(const TriMesh& mesh, const LocalFrames& frames,
+                         const std::vector<double>& theta, const IslandConstraints& constraints,
+                         bool with_pins);
+
+}  // namespace cuv
