@@ -2,7 +2,7 @@
 """Rebuild every .blend fixture from code.
 
     blender -b --factory-startup --python-exit-code 1 \
-        -P blend-fixtures/make_fixtures.py [-- OUT_DIR]
+        -P blend-fixtures/make_fixtures.py [-- [OUT_DIR] [--only FILE ...]]
 
 Each file holds one mesh object (named below), in Object Mode, all faces
 selected, built with bmesh so the geometry is exact and reproducible:
@@ -19,6 +19,29 @@ selected, built with bmesh so the geometry is exact and reproducible:
                       triangles; UV layer "UVMap" with every UV at (-1, -1).
 - demo.blend          "Suzanne": monkey with seams around its smart-project charts,
                       then subdivided twice; a UV checker material, camera and light.
+
+Tagged fixtures (constraints from Blender's own tags; vertex (i, j) of an
+NX x NY grid is vertex j * (NX + 1) + i):
+
+- sharp_open.blend    "Sheet": 16 x 12 quads over [-1.6, 1.6] x [-1.2, 1.2], a
+                      non-developable bump; sharp edges along row j = 3 (boundary to
+                      boundary) and column i = 11 from j = 6 to the boundary j = 12:
+                      two open chains -> lines.
+- sharp_hole.blend    "Washer": annulus of 32 segments x 6 rings (radii 0.5..1.5) on a
+                      saddle; the hole's boundary loop (ring 0) and ring 3 marked
+                      sharp: two closed loops -> circles.
+- face_map.blend      "Panel": 16 x 12 quads, developable (z = 0.3 x^2) for y < 0 and
+                      curved beyond; face group "Roof" (face map in 3.x, boolean face
+                      attribute in 4.x+) on the faces with centre y < -0.2, |x| < 0.8.
+- pins.blend          "Pinned": 10 x 10 quads, gently curved, UV layer "UVMap" = the
+                      grid's (x, y) mapped to 0..1; the loops of vertices (0, 0),
+                      (10, 0) and (5, 10) pinned.
+- ngon_tags.blend     "NgonTags": the n-gon disk of ngons.blend with the ring of
+                      radius 1 (vertices 12..23) marked sharp (a loop -> circle) and
+                      face group "Center" on the 12-gon.
+- cylinder_rings.blend "Rings": cylinder_seam.blend's cylinder with its bottom, middle
+                      and top rings sharp: the seam cuts each loop open -> lines.
+- two_objects.blend   "Sheet" and "Washer" (as above) in one file.
 """
 
 from __future__ import annotations
@@ -33,6 +56,9 @@ import bpy
 from mathutils import Matrix, Vector
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+# Face groups and pins through the add-on's one module of version switches.
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "addon"))
+from constrained_uv import mesh_data  # noqa: E402
 
 
 def new_scene() -> None:
@@ -205,6 +231,123 @@ def demo() -> None:
     bpy.context.view_layer.objects.active = ob
 
 
+def grid_bmesh(nx: int, ny: int, width: float, height: float, height_of):
+    """(nx x ny quads, vertex (i, j) -> index j * (nx + 1) + i, height_of(x, y) -> z)."""
+    bm = bmesh.new()
+    verts = []
+    for j in range(ny + 1):
+        for i in range(nx + 1):
+            x = -width / 2 + width * i / nx
+            y = -height / 2 + height * j / ny
+            verts.append(bm.verts.new((x, y, height_of(x, y))))
+    for j in range(ny):
+        for i in range(nx):
+            a = j * (nx + 1) + i
+            bm.faces.new((verts[a], verts[a + 1], verts[a + nx + 2], verts[a + nx + 1]))
+    bm.verts.ensure_lookup_table()
+    return bm, verts
+
+
+def mark_sharp_path(bm, verts, indices) -> None:
+    for a, b in zip(indices, indices[1:]):
+        bm.edges.get((verts[a], verts[b])).smooth = False
+
+
+def sheet() -> bpy.types.Object:
+    nx, ny = 16, 12
+    bm, verts = grid_bmesh(
+        nx, ny, 3.2, 2.4, lambda x, y: 0.25 * math.sin(1.5 * x) * math.cos(1.2 * y) + 0.1 * x * y
+    )
+    mark_sharp_path(bm, verts, [3 * (nx + 1) + i for i in range(nx + 1)])
+    mark_sharp_path(bm, verts, [j * (nx + 1) + 11 for j in range(6, ny + 1)])
+    return add_object("Sheet", bm)
+
+
+def washer(segments: int = 32, rings: int = 6) -> bpy.types.Object:
+    bm = bmesh.new()
+    grid = []
+    for j in range(rings + 1):
+        radius = 0.5 + 1.0 * j / rings
+        row = []
+        for i in range(segments):
+            angle = 2 * math.pi * i / segments
+            x, y = radius * math.cos(angle), radius * math.sin(angle)
+            row.append(bm.verts.new((x, y, 0.15 * (x * x - y * y))))
+        grid.append(row)
+    for j in range(rings):
+        for i in range(segments):
+            k = (i + 1) % segments
+            bm.faces.new((grid[j][i], grid[j][k], grid[j + 1][k], grid[j + 1][i]))
+    for ring in (0, 3):
+        for i in range(segments):
+            bm.edges.get((grid[ring][i], grid[ring][(i + 1) % segments])).smooth = False
+    return add_object("Washer", bm)
+
+
+def panel() -> None:
+    nx, ny = 16, 12
+
+    def height(x, y):
+        return 0.3 * x * x + (0.35 * y * y * x if y > 0 else 0.0)
+
+    bm, _ = grid_bmesh(nx, ny, 3.2, 2.4, height)
+    roof = [
+        f.index
+        for f in bm.faces
+        if f.calc_center_median().y < -0.2 and abs(f.calc_center_median().x) < 0.8
+    ]
+    ob = add_object("Panel", bm)
+    mesh_data.add_face_group(ob, "Roof", roof)
+
+
+def pinned() -> None:
+    nx = ny = 10
+    bm, verts = grid_bmesh(nx, ny, 2.0, 2.0, lambda x, y: 0.15 * math.sin(2 * x) * math.cos(y))
+    layer = bm.loops.layers.uv.new("UVMap")
+    for face in bm.faces:
+        for loop in face.loops:
+            loop[layer].uv = ((loop.vert.co.x + 1) / 2, (loop.vert.co.y + 1) / 2)
+    ob = add_object("Pinned", bm)
+    mesh = ob.data
+    pinned_vertices = {0, nx, ny * (nx + 1) + 5}
+    pins = [loop.vertex_index in pinned_vertices for loop in mesh.loops]
+    mesh_data.write_loop_pins(mesh, mesh.uv_layers["UVMap"], pins)
+
+
+def ngon_tags(sides: int = 12) -> None:
+    ngons(sides)
+    ob = bpy.data.objects["Ngons"]
+    ob.name = ob.data.name = "NgonTags"
+    mesh = ob.data
+    center = next(p.index for p in mesh.polygons if p.loop_total == sides)
+    middle = set(range(sides, 2 * sides))  # the ring of radius 1 (vertices 12..23)
+    for edge in mesh.edges:
+        a, b = edge.vertices
+        if a in middle and b in middle:
+            edge.use_edge_sharp = True
+    mesh_data.add_face_group(ob, "Center", [center])
+
+
+def cylinder_rings() -> None:
+    cylinder()
+    ob = bpy.data.objects["Cylinder"]
+    ob.name = ob.data.name = "Rings"
+    mesh = ob.data
+    z = [v.co.z for v in mesh.vertices]
+    levels = sorted(set(round(h, 6) for h in z))
+    chosen = {levels[0], levels[len(levels) // 2], levels[-1]}
+    for edge in mesh.edges:
+        a, b = (round(z[v], 6) for v in edge.vertices)
+        if a == b and a in chosen:
+            edge.use_edge_sharp = True
+
+
+def two_objects() -> None:
+    sheet()
+    ob = washer()
+    ob.location.x = 4.0
+
+
 FIXTURES = {
     "grid.blend": grid,
     "cylinder_seam.blend": cylinder,
@@ -212,15 +355,28 @@ FIXTURES = {
     "closed_cube.blend": closed_cube,
     "ngons.blend": ngons,
     "demo.blend": demo,
+    "sharp_open.blend": sheet,
+    "sharp_hole.blend": washer,
+    "face_map.blend": panel,
+    "pins.blend": pinned,
+    "ngon_tags.blend": ngon_tags,
+    "cylinder_rings.blend": cylinder_rings,
+    "two_objects.blend": two_objects,
 }
 
 
 def main(argv: list[str]) -> None:
     parser = argparse.ArgumentParser(description="Rebuild the .blend fixtures.")
     parser.add_argument("out_dir", nargs="?", default=HERE, help="where to write (default: here)")
+    parser.add_argument("--only", nargs="+", metavar="FILE", help="rebuild only these files")
     args = parser.parse_args(argv)
     os.makedirs(args.out_dir, exist_ok=True)
+    unknown = set(args.only or []) - set(FIXTURES)
+    if unknown:
+        parser.error(f"unknown fixtures: {', '.join(sorted(unknown))}")
     for filename, build in FIXTURES.items():
+        if args.only and filename not in args.only:
+            continue
         new_scene()
         build()
         save(args.out_dir, filename)

@@ -38,3 +38,6 @@ for lib in libblas.so.3 liblapack.so.3; do
     $SUDO update-alternatives --quiet --set "$lib-$arch" "$alt" 2>/dev/null || true
   fi
 done
+
+# The newest bpy (Blender as a Python module) and pytest for the python3 first on PATH: tests/blender/run_bpy.py.
+python3 -c "import importlib.util as u, sys; sys.exit(not (u.find_spec('bpy') and u.find_spec('pytest')))" || python3 -m pip install --quiet bpy pytest

@@ -15,5 +15,9 @@ blender -b --factory-startup --python-exit-code 1 -P tests/blender/run.py -- -q 
   >build/blender-tests.log 2>&1 || status=1
 grep -v -E '^(Blender quit|Read prefs|Color management)' build/blender-tests.log || true
 
+echo "== Blender tests (bpy module from PyPI, pytest)"
+python3 tests/blender/run_bpy.py -q >build/blender-bpy-tests.log 2>&1 || status=1
+cat build/blender-bpy-tests.log
+
 if [ $status -eq 0 ]; then echo "== all tests passed"; else echo "== TESTS FAILED"; fi
 exit $status

@@ -54,6 +54,7 @@ def shelf_layout(
     islands_of_faces: list[np.ndarray],
     island_counts: list[int],
     margin: float = 0.001,
+    keep: list[np.ndarray | None] | None = None,
 ) -> list[np.ndarray]:
     """Lay the islands of several solves out in rows and fit them into 0..1.
 
@@ -66,10 +67,19 @@ def shelf_layout(
     :arg islands_of_faces: per solve, (m,) island index of each triangle.
     :arg island_counts: per solve, the number of islands.
     :arg margin: space around and between islands, in UV units (0..0.5).
+    :arg keep: per solve, None or an (n_islands,) bool mask of islands that
+       stay where they are (pinned islands, already in UV units); they take
+       no part in the layout.
     :return: per solve, the (m, 3, 2) float64 corner UVs in the unit square.
     :raises ValueError: when the islands have no extent at all.
     """
     margin = min(max(float(margin), 0.0), 0.49)
+    if keep is None:
+        keep = [None] * len(uvs)
+    keep = [
+        np.zeros(count, dtype=bool) if k is None else np.asarray(k, dtype=bool)
+        for k, count in zip(keep, island_counts)
+    ]
     lowers, uppers = [], []
     for uv, island_of_face, count in zip(uvs, islands_of_faces, island_counts):
         lower, upper = island_bounds(uv, island_of_face, count)
@@ -77,31 +87,41 @@ def shelf_layout(
         uppers.append(upper)
     if not lowers:
         return []
+    kept_all = np.concatenate(keep)
+    if kept_all.all():
+        return [np.array(uv, dtype=np.float64) for uv in uvs]
     lower = np.concatenate(lowers)
     size = np.concatenate(uppers) - lower
+    size[kept_all] = 0.0
     if len(size) == 0 or size.max() <= 0.0 or not np.isfinite(size).all():
         raise ValueError("the solved islands have no extent")
 
-    side = np.sqrt(max((size[:, 0] * size[:, 1]).sum(), size.max() ** 2 / len(size)))
+    n_placed = int((~kept_all).sum())
+    side = np.sqrt(max((size[:, 0] * size[:, 1]).sum(), size.max() ** 2 / n_placed))
     gap = max(margin, 1e-3) * side
     row_width = max(size[:, 0].max(), np.sqrt(((size + gap) ** 2).sum()))
 
     place = np.zeros_like(lower)
     x = y = row_height = 0.0
     for k in np.argsort(-size[:, 1], kind="stable"):
+        if kept_all[k]:
+            continue
         if x > 0.0 and x + size[k, 0] > row_width:
             y += row_height + gap
             x = row_height = 0.0
         place[k] = (x, y)
         x += size[k, 0] + gap
         row_height = max(row_height, size[k, 1])
-    extent = (place + size).max()
+    extent = (place + size)[~kept_all].max()
     scale = (1.0 - 2.0 * margin) / extent
 
     result = []
     first = 0
-    for uv, island_of_face, count in zip(uvs, islands_of_faces, island_counts):
+    for uv, island_of_face, count, kept in zip(uvs, islands_of_faces, island_counts, keep):
         shift = (place - lower)[first : first + count]
-        result.append((uv + shift[island_of_face][:, None, :]) * scale + margin)
+        placed = (uv + shift[island_of_face][:, None, :]) * scale + margin
+        stays = kept[island_of_face]
+        placed[stays] = uv[stays]
+        result.append(placed)
         first += count
     return result

@@ -2,7 +2,8 @@
 """Blender mesh <-> numpy, in bulk (``foreach_get`` / ``foreach_set``).
 
 Everything that depends on Blender's data API or its version lives here, so
-the rest of the add-on (``solve.py``, ``layout.py``) works on numpy arrays.
+the rest of the add-on (``cut.py``, ``tags.py``, ``layout.py``, ``solve.py``)
+works on numpy arrays.
 
 Conventions:
 
@@ -11,69 +12,214 @@ Conventions:
   Unwrap works on the unscaled mesh as well).
 - Polygons are triangulated by Blender itself (``mesh.loop_triangles``), so
   quads, n-gons and concave polygons all work; each triangle corner is a
-  Blender *loop*, which is where per-corner UVs go.
-- The mesh arrays are only valid in Object Mode: the callers switch mode
-  once per operator call with :func:`object_mode`.
+  Blender *loop*, which is where per-corner UVs and pins live.
+- The mesh arrays are only valid in Object Mode (or after
+  ``Object.update_from_editmode``): the unwrap switches mode once per
+  operator call with :func:`object_mode`.
 
-Version notes (the add-on targets Blender 3.4+):
+Version switches (the add-on runs on Blender 3.4 up to the newest ``bpy``):
 
-- ``MeshUVLoopLayer.data[i].uv`` exists from 2.8 to 4.x (3.5 added the
-  ``uv_layer.uv`` attribute view and moved pins to ``uv_layer.pin``).
+- Pins: ``uv_layer.data[i].pin_uv`` everywhere (3.5 added the ``uv_layer.pin``
+  attribute view, which is empty until something is pinned); see
+  :func:`read_loop_pins` and :func:`write_loop_pins`.
+- Face groups: face maps up to 3.x (``mesh.face_maps`` + ``object.face_maps``
+  for the names), boolean face attributes from 4.0 on, when face maps were
+  removed; see :func:`read_face_groups`.
+- Sharp edges: ``MeshEdge.use_edge_sharp`` (an attribute, ``sharp_edge``,
+  behind it from 4.0 on).
 - 3.4's ``uv.pack_islands`` reads the UV-editor selection unless UV sync
   selection is on; see :func:`pack_islands`.
+- Internal boolean face attributes that are not face groups: names starting
+  with ``.``, ``sharp_face`` (4.1+ flat shading) and this add-on's own
+  ``cuv_flipped``.
 """
 
 from __future__ import annotations
 
 import contextlib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import bpy
 import numpy as np
 
 DEFAULT_UV_LAYER_NAME = "UVMap"
 
+# Attributes this add-on stores in the mesh (saved with the .blend).
+EDGE_CONSTRAINT_ATTRIBUTE = "cuv_constraint"  # INT, EDGE: tags.EdgeTag values
+FACE_REGION_ATTRIBUTE = "cuv_region"  # INT, FACE: >0 region id, -1 none, 0 default
+FLIPPED_ATTRIBUTE = "cuv_flipped"  # BOOLEAN, FACE: written by the unwrap
+
+HAS_FACE_MAPS = bpy.app.version < (4, 0, 0)
+NOT_FACE_GROUPS = {"sharp_face", FLIPPED_ATTRIBUTE}
+
 
 @dataclass
-class MeshSelection:
-    """The part of a mesh handed to the solver, with the way back to Blender.
+class FaceGroup:
+    """A face map (3.x) or boolean face attribute (4.x+): a Keep Shape region."""
 
-    ``n`` used vertices, ``m`` triangles, ``k`` seams.
+    label: str  # "face map 'Roof'" / "face attribute 'Roof'"
+    polygons: np.ndarray  # (p,) polygon indices, ascending
+
+
+@dataclass
+class MeshSnapshot:
+    """A mesh read into numpy (Object Mode), with the part handed to the solver.
+
+    Blender indices throughout: ``V`` vertices, ``E`` edges, ``P`` polygons,
+    ``L`` loops; ``m`` triangles of the included polygons.
     """
 
-    vertices: np.ndarray  # (n, 3) float64, positions of the used vertices
-    triangles: np.ndarray  # (m, 3) int32, indices into ``vertices``, counter-clockwise
-    seams: np.ndarray  # (k, 2) int32, indices into ``vertices``; each a triangle edge
-    corner_loops: np.ndarray  # (m, 3) int32, the Blender loop of each triangle corner
-    triangle_polygons: np.ndarray  # (m,) int32, the Blender polygon of each triangle
-    vertex_ids: np.ndarray  # (n,) int32, the Blender vertex of each used vertex
-    polygons: np.ndarray  # (p,) int32, the Blender polygons included, ascending
+    name: str  # object name, for messages
+    positions: np.ndarray  # (V, 3) float64
+    edge_vertices: np.ndarray  # (E, 2) int64
+    edge_seam: np.ndarray  # (E,) bool
+    edge_sharp: np.ndarray  # (E,) bool
+    edge_constraint: np.ndarray  # (E,) int32, tags.EdgeTag; 0 where unset
+    face_region: np.ndarray  # (P,) int32: >0 marked region, -1 explicitly none, 0 default
+    face_groups: list[FaceGroup]
+    polygons: np.ndarray  # (p,) int32, the included polygons, ascending
+    tri_vertices: np.ndarray  # (m, 3) int64 Blender vertices, counter-clockwise
+    tri_loops: np.ndarray  # (m, 3) int64 Blender loop of each corner
+    tri_polygons: np.ndarray  # (m,) int64 Blender polygon of each triangle
+    uv_layer: str | None  # the target UV layer's name (None: to be created)
+    loop_uv: np.ndarray | None  # (L, 2) float32 target layer UVs, None without the layer
+    loop_pin: np.ndarray  # (L,) bool pinned loops of the target layer (all False without)
+    angles: list[dict] = field(default_factory=list)  # stored angle constraints (read_angles)
+    n_loops: int = 0
+    edge_selected: np.ndarray | None = None  # (E,) bool, filled by the tag list
 
     @property
     def face_count(self) -> int:
         return len(self.polygons)
 
+    def edge_key_index(self) -> dict[int, int]:
+        """Blender edge index by key ``low * V + high`` of its vertices."""
+        n = len(self.positions)
+        low = self.edge_vertices.min(axis=1)
+        high = self.edge_vertices.max(axis=1)
+        return dict(zip((low * n + high).tolist(), range(len(low))))
+
 
 def _get(collection, attribute: str, count: int, dtype) -> np.ndarray:
     buffer = np.empty(count, dtype=dtype)
-    collection.foreach_get(attribute, buffer)
+    if count:
+        collection.foreach_get(attribute, buffer)
     return buffer
 
 
-def read_selection(mesh: bpy.types.Mesh, only_selected: bool = True) -> MeshSelection:
-    """Gather the triangles of the selected (or all visible) polygons.
+def _attribute(mesh: bpy.types.Mesh, name: str, domain: str, data_type: str):
+    attribute = mesh.attributes.get(name)
+    if attribute is None or attribute.domain != domain or attribute.data_type != data_type:
+        return None
+    return attribute
 
-    Only the used vertices are passed on, renumbered in ascending Blender
-    order, so edges between included and excluded polygons become boundary.
-    Seam edges become vertex pairs when they are edges of the included
-    triangles (a seam elsewhere cannot cut anything that is solved).
 
-    :arg mesh: a mesh in Object Mode.
-    :arg only_selected: include only selected polygons (else all visible ones).
+def _int_attribute(mesh: bpy.types.Mesh, name: str, domain: str, count: int) -> np.ndarray:
+    attribute = _attribute(mesh, name, domain, "INT")
+    if attribute is None:
+        return np.zeros(count, dtype=np.int32)
+    return _get(attribute.data, "value", count, np.int32)
+
+
+def target_uv_layer(mesh: bpy.types.Mesh, name: str = ""):
+    """The UV layer to write: the named one, else the active one (None if missing)."""
+    if name:
+        return mesh.uv_layers.get(name)
+    return mesh.uv_layers.active
+
+
+def read_loop_pins(mesh: bpy.types.Mesh, layer) -> np.ndarray:
+    """(L,) bool: the loops pinned in ``layer`` (3.4: ``pin_uv``; 3.5+: same view)."""
+    n_loops = len(mesh.loops)
+    if layer is None:
+        return np.zeros(n_loops, dtype=bool)
+    pins = getattr(layer, "pin", None)  # 3.5+: an attribute view, empty until used
+    if pins is not None and len(pins) != n_loops:
+        return np.zeros(n_loops, dtype=bool)
+    if pins is not None:
+        return _get(pins, "value", n_loops, bool)
+    return _get(layer.data, "pin_uv", n_loops, bool)
+
+
+def write_loop_pins(mesh: bpy.types.Mesh, layer, pins: np.ndarray) -> None:
+    """Set the pinned loops of ``layer`` (tests and fixtures use this)."""
+    pins = np.asarray(pins, dtype=bool)
+    view = getattr(layer, "pin", None)
+    if view is not None and len(view) == len(pins):
+        view.foreach_set("value", pins)
+    else:  # 3.4, or 3.5+ before anything was pinned (setting pin_uv creates the layer)
+        layer.data.foreach_set("pin_uv", pins)
+
+
+def read_face_groups(ob: bpy.types.Object) -> list[FaceGroup]:
+    """Face maps (3.x) or boolean face attributes (4.x+), each a polygon list."""
+    mesh = ob.data
+    n_polygons = len(mesh.polygons)
+    groups = []
+    if HAS_FACE_MAPS:
+        if len(mesh.face_maps) and len(ob.face_maps):
+            index = _get(mesh.face_maps[0].data, "value", n_polygons, np.int32)
+            for face_map in ob.face_maps:
+                polygons = np.flatnonzero(index == face_map.index)
+                if len(polygons):
+                    groups.append(FaceGroup(f"face map '{face_map.name}'", polygons))
+    for attribute in mesh.attributes:
+        if attribute.domain != "FACE" or attribute.data_type != "BOOLEAN":
+            continue
+        if attribute.name.startswith(".") or attribute.name in NOT_FACE_GROUPS:
+            continue
+        if HAS_FACE_MAPS:
+            continue  # 3.x: face maps are the groups (attributes there are rare)
+        mask = _get(attribute.data, "value", n_polygons, bool)
+        if mask.any():
+            groups.append(FaceGroup(f"face attribute '{attribute.name}'", np.flatnonzero(mask)))
+    return groups
+
+
+def add_face_group(ob: bpy.types.Object, name: str, polygons) -> None:
+    """Create a face group (face map in 3.x, boolean face attribute in 4.x+).
+
+    Object Mode; used by the fixtures and tests.
     """
+    mesh = ob.data
+    mask = np.zeros(len(mesh.polygons), dtype=bool)
+    mask[np.asarray(polygons, dtype=np.int64)] = True
+    if HAS_FACE_MAPS:
+        face_map = ob.face_maps.new(name=name)
+        face_map.add([int(i) for i in np.flatnonzero(mask)])
+    else:
+        attribute = mesh.attributes.new(name, "BOOLEAN", "FACE")
+        attribute.data.foreach_set("value", mask)
+
+
+def read_angles(mesh: bpy.types.Mesh) -> list[dict]:
+    """The angle constraints stored with the mesh (``Mesh.cuv_angles``)."""
+    stored = getattr(mesh, "cuv_angles", None)
+    if stored is None:
+        return []
+    return [
+        {
+            "index": i,
+            "edge_a": tuple(item.edge_a),
+            "edge_b": tuple(item.edge_b),
+            "kind": item.kind,
+            "degrees": float(item.degrees),
+        }
+        for i, item in enumerate(stored)
+    ]
+
+
+def read_mesh(ob: bpy.types.Object, only_selected: bool = True, uv_layer: str = "") -> MeshSnapshot:
+    """Read a mesh object (Object Mode) into a :class:`MeshSnapshot`.
+
+    :arg only_selected: include only selected polygons (else all visible ones).
+    :arg uv_layer: the target UV layer's name ("" for the active layer).
+    """
+    mesh = ob.data
     n_vertices = len(mesh.vertices)
     n_polygons = len(mesh.polygons)
     n_edges = len(mesh.edges)
+    n_loops = len(mesh.loops)
 
     include = ~_get(mesh.polygons, "hide", n_polygons, bool)
     if only_selected:
@@ -81,71 +227,106 @@ def read_selection(mesh: bpy.types.Mesh, only_selected: bool = True) -> MeshSele
 
     mesh.calc_loop_triangles()
     n_triangles = len(mesh.loop_triangles)
-    tri_polygons = _get(mesh.loop_triangles, "polygon_index", n_triangles, np.int32)
+    tri_polygons = _get(mesh.loop_triangles, "polygon_index", n_triangles, np.int64)
     keep = include[tri_polygons]
-    tri_vertices = _get(mesh.loop_triangles, "vertices", 3 * n_triangles, np.int32)
-    tri_vertices = tri_vertices.reshape(-1, 3)[keep]
-    tri_loops = _get(mesh.loop_triangles, "loops", 3 * n_triangles, np.int32)
-    tri_loops = tri_loops.reshape(-1, 3)[keep]
-    tri_polygons = tri_polygons[keep]
+    tri_vertices = _get(mesh.loop_triangles, "vertices", 3 * n_triangles, np.int64)
+    tri_loops = _get(mesh.loop_triangles, "loops", 3 * n_triangles, np.int64)
 
-    used = np.unique(tri_vertices).astype(np.int32)
-    remap = np.full(n_vertices, -1, dtype=np.int32)
-    remap[used] = np.arange(len(used), dtype=np.int32)
+    layer = target_uv_layer(mesh, uv_layer)
+    loop_uv = None
+    # In Edit Mode (after update_from_editmode, for the tag list) the UV
+    # layers read as empty: tags only, no UVs or pins.
+    uvs_readable = layer is not None and not mesh.is_editmode
+    if uvs_readable:
+        loop_uv = _get(layer.data, "uv", 2 * n_loops, np.float32).reshape(-1, 2)
 
-    positions = _get(mesh.vertices, "co", 3 * n_vertices, np.float64).reshape(-1, 3)
-
-    edge_vertices = _get(mesh.edges, "vertices", 2 * n_edges, np.int32).reshape(-1, 2)
-    seam_edges = edge_vertices[_get(mesh.edges, "use_seam", n_edges, bool)]
-    seams = np.empty((0, 2), dtype=np.int32)
-    if len(seam_edges) and len(tri_vertices):
-        tri_edges = np.sort(tri_vertices[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-        tri_keys = tri_edges[:, 0].astype(np.int64) * n_vertices + tri_edges[:, 1]
-        seam_sorted = np.sort(seam_edges, axis=1)
-        seam_keys = seam_sorted[:, 0].astype(np.int64) * n_vertices + seam_sorted[:, 1]
-        seams = remap[seam_edges[np.isin(seam_keys, tri_keys)]]
-
-    return MeshSelection(
-        vertices=np.ascontiguousarray(positions[used]),
-        triangles=np.ascontiguousarray(remap[tri_vertices]),
-        seams=np.ascontiguousarray(seams, dtype=np.int32),
-        corner_loops=np.ascontiguousarray(tri_loops),
-        triangle_polygons=np.ascontiguousarray(tri_polygons),
-        vertex_ids=used,
+    return MeshSnapshot(
+        name=ob.name,
+        positions=_get(mesh.vertices, "co", 3 * n_vertices, np.float64).reshape(-1, 3),
+        edge_vertices=_get(mesh.edges, "vertices", 2 * n_edges, np.int64).reshape(-1, 2),
+        edge_seam=_get(mesh.edges, "use_seam", n_edges, bool),
+        edge_sharp=_get(mesh.edges, "use_edge_sharp", n_edges, bool),
+        edge_constraint=_int_attribute(mesh, EDGE_CONSTRAINT_ATTRIBUTE, "EDGE", n_edges),
+        face_region=_int_attribute(mesh, FACE_REGION_ATTRIBUTE, "FACE", n_polygons),
+        face_groups=read_face_groups(ob),
         polygons=np.flatnonzero(include).astype(np.int32),
+        tri_vertices=tri_vertices.reshape(-1, 3)[keep],
+        tri_loops=tri_loops.reshape(-1, 3)[keep],
+        tri_polygons=tri_polygons[keep],
+        uv_layer=layer.name if layer is not None else (uv_layer or None),
+        loop_uv=loop_uv,
+        loop_pin=read_loop_pins(mesh, layer if uvs_readable else None),
+        angles=read_angles(mesh),
+        n_loops=n_loops,
     )
 
 
-def read_loop_uvs(mesh: bpy.types.Mesh) -> np.ndarray | None:
-    """The active UV layer as a (loops, 2) float32 array, or None without one."""
-    layer = mesh.uv_layers.active
+def read_edge_selection(mesh: bpy.types.Mesh) -> np.ndarray:
+    """(E,) bool: the selected edges (Object Mode)."""
+    return _get(mesh.edges, "select", len(mesh.edges), bool)
+
+
+def read_loop_uvs(mesh: bpy.types.Mesh, name: str = "") -> np.ndarray | None:
+    """The target UV layer as a (loops, 2) float32 array, or None without one."""
+    layer = target_uv_layer(mesh, name)
     if layer is None:
         return None
     return _get(layer.data, "uv", 2 * len(mesh.loops), np.float32).reshape(-1, 2)
 
 
-def write_corner_uvs(mesh: bpy.types.Mesh, corner_loops: np.ndarray, uv: np.ndarray) -> str:
-    """Write per-corner UVs into the active UV layer (created if missing).
+def write_corner_uvs(
+    mesh: bpy.types.Mesh, corner_loops: np.ndarray, uv: np.ndarray, name: str = ""
+) -> str:
+    """Write per-corner UVs into the target UV layer (created if missing).
 
     Loops not listed in ``corner_loops`` keep their UVs. Call only with
     finite values: this is the single place the add-on writes UVs.
 
     :arg corner_loops: (m, 3) Blender loop indices.
     :arg uv: (m, 3, 2) UVs of those corners.
+    :arg name: the layer's name ("" for the active layer, or "UVMap" when
+       the mesh has none); a new layer becomes active only when the mesh had
+       no active layer.
     :return: the name of the layer written.
     """
     assert np.isfinite(uv).all(), "non-finite UVs must be rejected before writing"
-    layer = mesh.uv_layers.active
+    layer = target_uv_layer(mesh, name)
     if layer is None:
-        layer = mesh.uv_layers.new(name=DEFAULT_UV_LAYER_NAME)
+        layer = mesh.uv_layers.new(name=name or DEFAULT_UV_LAYER_NAME)
         if layer is None:
-            raise RuntimeError(f"mesh {mesh.name!r}: cannot add a UV layer")
-        mesh.uv_layers.active = layer
+            raise RuntimeError(f"mesh {mesh.name!r}: cannot add a UV layer (8 at most)")
+        if mesh.uv_layers.active is None or not name:
+            mesh.uv_layers.active = layer
     loop_uvs = _get(layer.data, "uv", 2 * len(mesh.loops), np.float32).reshape(-1, 2)
     loop_uvs[corner_loops.reshape(-1)] = uv.reshape(-1, 2)
     layer.data.foreach_set("uv", loop_uvs.reshape(-1))
     mesh.update()
     return layer.name
+
+
+def write_flipped(mesh: bpy.types.Mesh, polygons: np.ndarray, flipped: np.ndarray) -> None:
+    """Store the flip state of the unwrapped polygons in the ``cuv_flipped`` attribute.
+
+    :arg polygons: the polygons that were unwrapped (others keep their value).
+    :arg flipped: the polygons among them with a flipped triangle.
+    """
+    attribute = _attribute(mesh, FLIPPED_ATTRIBUTE, "FACE", "BOOLEAN")
+    if attribute is None:
+        if FLIPPED_ATTRIBUTE in mesh.attributes:
+            mesh.attributes.remove(mesh.attributes[FLIPPED_ATTRIBUTE])
+        attribute = mesh.attributes.new(FLIPPED_ATTRIBUTE, "BOOLEAN", "FACE")
+    values = _get(attribute.data, "value", len(mesh.polygons), bool)
+    values[np.asarray(polygons, dtype=np.int64)] = False
+    values[np.asarray(flipped, dtype=np.int64)] = True
+    attribute.data.foreach_set("value", values)
+
+
+def read_flipped(mesh: bpy.types.Mesh) -> np.ndarray:
+    """Polygons marked in ``cuv_flipped`` (empty without the attribute)."""
+    attribute = _attribute(mesh, FLIPPED_ATTRIBUTE, "FACE", "BOOLEAN")
+    if attribute is None:
+        return np.zeros(0, dtype=np.int64)
+    return np.flatnonzero(_get(attribute.data, "value", len(mesh.polygons), bool))
 
 
 def has_non_uniform_scale(ob: bpy.types.Object) -> bool:
@@ -183,41 +364,116 @@ def object_mode(context: bpy.types.Context):
             ob.select_set(ob in selected)
 
 
-def pack_islands(context: bpy.types.Context, margin: float, rotate: bool = True) -> bool:
+def pack_islands(
+    context: bpy.types.Context,
+    margin: float,
+    rotate: bool = True,
+    uv_layers: dict[bpy.types.Mesh, str] | None = None,
+) -> bool:
     """Run Blender's island packer on the selected faces (Edit Mode).
 
     Works in ``blender -b``: the packer needs no UV editor. Without UV sync
     selection, 3.4's packer takes only UVs selected in the UV editor (none on
     a new layer), so sync selection is switched on for the call: then it packs
-    the selected faces of every object in Edit Mode, together.
+    the selected faces of every object in Edit Mode, together. The packer
+    works on the active UV layer, so each mesh's target layer is made active
+    for the call.
 
+    :arg uv_layers: the layer to pack, per mesh (None: the active ones).
     :return: True when the packer ran.
     """
     tool_settings = context.scene.tool_settings
     sync = tool_settings.use_uv_select_sync
     tool_settings.use_uv_select_sync = True
+    active = {}
+    for mesh, name in (uv_layers or {}).items():
+        layer = mesh.uv_layers.get(name)
+        if layer is not None and mesh.uv_layers.active != layer:
+            active[mesh] = mesh.uv_layers.active.name
+            mesh.uv_layers.active = layer
     try:
         result = bpy.ops.uv.pack_islands(rotate=rotate, margin=margin)
     finally:
         tool_settings.use_uv_select_sync = sync
+        for mesh, name in active.items():
+            mesh.uv_layers.active = mesh.uv_layers[name]
     return "FINISHED" in result
 
 
-def select_only_faces(context: bpy.types.Context, faces: dict[bpy.types.Mesh, np.ndarray]) -> None:
-    """In Edit Mode, make the given polygons the whole face selection.
+def selected_faces(context: bpy.types.Context) -> dict[bpy.types.Mesh, np.ndarray]:
+    """The selected polygons of each mesh in Edit Mode."""
+    import bmesh
 
-    :arg faces: polygon indices per edit mesh; other meshes in Edit Mode are
-       deselected too.
+    out = {}
+    for ob in context.objects_in_mode_unique_data:
+        if ob.type != "MESH":
+            continue
+        bm = bmesh.from_edit_mesh(ob.data)
+        out[ob.data] = np.array([f.index for f in bm.faces if f.select], dtype=np.int64)
+    return out
+
+
+def select_only(
+    context: bpy.types.Context,
+    faces: dict[bpy.types.Mesh, np.ndarray] | None = None,
+    edges: dict[bpy.types.Mesh, np.ndarray] | None = None,
+    vertices: dict[bpy.types.Mesh, np.ndarray] | None = None,
+) -> None:
+    """In Edit Mode, make the given elements the whole selection.
+
+    Meshes not named are deselected too. Faces select their edges and
+    vertices; edges their vertices.
     """
     import bmesh
 
-    bpy.ops.mesh.select_all(action="DESELECT")
-    for mesh, polygons in faces.items():
-        if len(polygons) == 0:
+    faces, edges, vertices = faces or {}, edges or {}, vertices or {}
+    for ob in context.objects_in_mode_unique_data:
+        if ob.type != "MESH":
             continue
+        mesh = ob.data
         bm = bmesh.from_edit_mesh(mesh)
-        bm.faces.ensure_lookup_table()
-        for index in polygons:
-            bm.faces[int(index)].select_set(True)
+        for sequence in (bm.faces, bm.edges, bm.verts):
+            for element in sequence:
+                element.select_set(False)
+        for sequence, chosen in (
+            (bm.verts, vertices.get(mesh)),
+            (bm.edges, edges.get(mesh)),
+            (bm.faces, faces.get(mesh)),
+        ):
+            if chosen is None or len(chosen) == 0:
+                continue
+            sequence.ensure_lookup_table()
+            for index in np.asarray(chosen, dtype=np.int64).tolist():
+                if 0 <= index < len(sequence):
+                    sequence[index].select_set(True)
         bm.select_flush_mode()
         bmesh.update_edit_mesh(mesh, loop_triangles=False, destructive=False)
+
+
+def select_only_faces(context: bpy.types.Context, faces: dict[bpy.types.Mesh, np.ndarray]) -> None:
+    """In Edit Mode, make the given polygons the whole face selection."""
+    select_only(context, faces=faces)
+
+
+def ensure_select_mode(
+    context: bpy.types.Context, edges: bool = False, faces: bool = False
+) -> None:
+    """Turn on edge (or face) select mode so a selection of that kind is visible."""
+    mode = list(context.scene.tool_settings.mesh_select_mode)
+    if edges and not (mode[1] or mode[0]):
+        mode[1] = True
+    if faces and not mode[2] and not (mode[0] or mode[1]):
+        mode[2] = True
+    context.scene.tool_settings.mesh_select_mode = mode
+
+
+# --- edit-mode tags (bmesh layers; the mark operators) ---------------------------
+
+
+def edit_int_layer(bm, domain: str, name: str, create: bool = True):
+    """The bmesh INT layer ``name`` on edges or faces (created when asked)."""
+    layers = (bm.edges if domain == "EDGE" else bm.faces).layers.int
+    layer = layers.get(name)
+    if layer is None and create:
+        layer = layers.new(name)
+    return layer

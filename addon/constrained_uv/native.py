@@ -10,9 +10,16 @@ an explanation instead of breaking the add-on's registration.
 
 A compiled module cannot be reloaded, so the outcome of the first attempt is
 kept for the whole session (see :func:`reset` for tests).
+
+The packaged zip (``scripts/package.sh``) carries the shared libraries the
+module needs in ``libs/``; they are loaded first, in the order of
+``libs/load_order.txt``, so the module finds them already loaded by their
+names and needs no -dev packages (nor any library) on the system.
 """
 
 from __future__ import annotations
+
+import os
 
 _NOT_TRIED = object()
 _module = _NOT_TRIED
@@ -23,7 +30,30 @@ class NativeUnavailable(ImportError):
     """``cuv_native`` could not be imported; the message says why."""
 
 
+def _preload_bundled_libraries() -> None:
+    folder = os.path.join(os.path.dirname(os.path.abspath(__file__)), "libs")
+    order = os.path.join(folder, "load_order.txt")
+    if not os.path.isfile(order):
+        return  # a checkout: the system's libraries
+    import ctypes
+
+    with open(order, encoding="utf-8") as handle:
+        for name in handle.read().split():
+            try:  # already in the process (Blender's own libgomp, say): use that one
+                ctypes.CDLL(name, mode=os.RTLD_NOLOAD | ctypes.RTLD_GLOBAL)
+                continue
+            except OSError:
+                pass
+            try:
+                ctypes.CDLL(os.path.join(folder, name), mode=ctypes.RTLD_GLOBAL)
+            except OSError as error:
+                raise NativeUnavailable(
+                    f"cuv_native: bundled library {name} failed to load: {error}"
+                )
+
+
 def _import():
+    _preload_bundled_libraries()
     try:
         from . import cuv_native  # the copy the build places in the add-on
     except ImportError as bundled_error:

@@ -8,6 +8,7 @@ judge the UVs as stored in the UV layer.
 from __future__ import annotations
 
 import os
+import sys
 from dataclasses import dataclass
 
 import bmesh
@@ -77,11 +78,23 @@ class RecordingOperator:
     returned set) and other reports are only printed.
     """
 
-    max_iterations = 40
-    pack_islands = True
-    margin = 0.001
-
     def __init__(self, **options):
+        from constrained_uv import solve
+
+        defaults = solve.Settings()
+        for name in (
+            "max_iterations",
+            "pack_islands",
+            "margin",
+            "uv_map",
+            "sharp_edges",
+            "face_groups",
+            "use_marked",
+            "use_angles",
+            "align_to_axes",
+            "use_pins",
+        ):
+            setattr(self, name, getattr(defaults, name))
         self.__dict__.update(options)
         self.reports = []
 
@@ -173,9 +186,7 @@ def polygon_sides(arrays: MeshArrays, polygons=None) -> Sides:
     total = arrays.polygon_total[owner]
     loop_a = start + corner
     loop_b = start + (corner + 1) % total
-    return Sides(
-        loop_a, loop_b, arrays.loop_vertex[loop_a], arrays.loop_vertex[loop_b], owner
-    )
+    return Sides(loop_a, loop_b, arrays.loop_vertex[loop_a], arrays.loop_vertex[loop_b], owner)
 
 
 def length_ratios(arrays: MeshArrays, uv: np.ndarray, polygons=None) -> np.ndarray:
@@ -265,3 +276,146 @@ def triangle_uvs(arrays: MeshArrays, uv: np.ndarray, polygons=None) -> np.ndarra
     if polygons is not None:
         loops = loops[np.isin(arrays.triangle_polygon, polygons)]
     return uv[loops]
+
+
+# --- constraints, measured on the stored UVs -------------------------------------
+
+
+def vertex_uvs(arrays: MeshArrays, uv: np.ndarray, vertices) -> np.ndarray:
+    """(k, 2) UV of each vertex (all its loops agree: no seam through it)."""
+    vertices = np.asarray(vertices)
+    out = np.empty((len(vertices), 2))
+    for row, vertex in enumerate(vertices.tolist()):
+        loops = np.flatnonzero(arrays.loop_vertex == vertex)
+        assert len(loops), f"vertex {vertex} has no loop"
+        spread = np.abs(uv[loops] - uv[loops[0]]).max()
+        assert spread < 1e-6, f"vertex {vertex}: its loops differ by {spread} in UV"
+        out[row] = uv[loops[0]]
+    return out
+
+
+def line_residual(points: np.ndarray) -> float:
+    """Largest distance from the best-fit line, relative to the points' extent along it."""
+    centred = points - points.mean(axis=0)
+    direction, normal = np.linalg.svd(centred)[2]
+    return float(np.abs(centred @ normal).max() / np.ptp(centred @ direction))
+
+
+def circle_residual(points: np.ndarray) -> float:
+    """Largest deviation of the radius from its mean, relative to the mean radius."""
+    a = np.c_[2 * points, np.ones(len(points))]
+    b = (points**2).sum(axis=1)
+    cx, cy, _ = np.linalg.lstsq(a, b, rcond=None)[0]
+    radii = np.linalg.norm(points - (cx, cy), axis=1)
+    return float(np.abs(radii - radii.mean()).max() / radii.mean())
+
+
+def similarity_residual(reference: np.ndarray, points: np.ndarray) -> float:
+    """Best similarity (no mirror) from 2D ``reference`` onto ``points``:
+    largest miss relative to the points' diameter."""
+    x = reference[:, 0] + 1j * reference[:, 1]
+    p = points[:, 0] + 1j * points[:, 1]
+    x, p = x - x.mean(), p - p.mean()
+    z = (np.conj(x) @ p) / (np.conj(x) @ x)
+    diameter = np.abs(p[:, None] - p[None, :]).max()
+    return float(np.abs(p - z * x).max() / diameter)
+
+
+def plane_projection(points3d: np.ndarray) -> np.ndarray:
+    """3D points on their best-fit plane, as 2D coordinates (orientation free)."""
+    centred = points3d - points3d.mean(axis=0)
+    basis = np.linalg.svd(centred)[2]
+    return centred @ basis[:2].T
+
+
+def direction_degrees(points: np.ndarray) -> float:
+    d = points[-1] - points[0]
+    return float(np.degrees(np.arctan2(d[1], d[0])))
+
+
+def select_edges(ob: bpy.types.Object, pairs) -> None:
+    """Edit Mode on ``ob``, edge select mode, exactly the edges (vertex pairs) selected."""
+    object_mode()
+    for other in bpy.context.view_layer.objects:
+        other.select_set(other == ob)
+    bpy.context.view_layer.objects.active = ob
+    bpy.context.scene.tool_settings.mesh_select_mode = (False, True, False)
+    bpy.ops.object.mode_set(mode="EDIT")
+    bm = bmesh.from_edit_mesh(ob.data)
+    bm.verts.ensure_lookup_table()
+    for sequence in (bm.faces, bm.edges, bm.verts):
+        for element in sequence:
+            element.select_set(False)
+    for a, b in pairs:
+        edge = bm.edges.get((bm.verts[a], bm.verts[b]))
+        assert edge is not None, (a, b)
+        edge.select_set(True)
+    bmesh.update_edit_mesh(ob.data, loop_triangles=False, destructive=False)
+
+
+def path_pairs(vertices) -> list[tuple[int, int]]:
+    vertices = list(vertices)
+    return list(zip(vertices, vertices[1:]))
+
+
+def edge_attribute(mesh: bpy.types.Mesh, name: str) -> np.ndarray:
+    attribute = mesh.attributes[name]
+    return _get(attribute.data, "value", len(attribute.data), np.int64)
+
+
+# --- other processes ----------------------------------------------------------------
+
+ROOT = os.path.dirname(FIXTURES)
+BATCH = os.path.join(ROOT, "addon", "constrained_uv", "batch.py")
+
+
+def in_blender_binary() -> bool:
+    """True inside the Blender program, False inside the ``bpy`` module."""
+    return bool(bpy.app.binary_path)
+
+
+def script_command(script: str, blend_file: str | None = None, args=()) -> list[str]:
+    """Run ``script`` in a fresh Blender of the same kind as this one.
+
+    Blender: ``blender -b --factory-startup [FILE] --python-exit-code 1 -P SCRIPT -- ARGS``.
+    The bpy module: ``python SCRIPT [--input FILE] ARGS`` (batch.py takes both forms).
+    """
+    if in_blender_binary():
+        command = [bpy.app.binary_path, "-b", "--factory-startup"]
+        if blend_file:
+            command.append(blend_file)
+        return [*command, "--python-exit-code", "1", "-P", script, "--", *args]
+    command = [sys.executable, script]
+    if blend_file:
+        command += ["--input", blend_file]
+    return [*command, *args]
+
+
+def code_command(code: str) -> list[str]:
+    """Run Python ``code`` in a fresh Blender of the same kind as this one."""
+    if in_blender_binary():
+        return [
+            bpy.app.binary_path,
+            "-b",
+            "--factory-startup",
+            "--python-exit-code",
+            "1",
+            "--python-expr",
+            code,
+        ]
+    return [sys.executable, "-c", "import bpy\n" + code]
+
+
+def run(command, env=None, cwd=None, timeout=120):
+    """Run a command; returns the CompletedProcess (output captured as text)."""
+    import subprocess
+
+    return subprocess.run(
+        command,
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=cwd or ROOT,
+        timeout=timeout,
+        check=False,
+    )

@@ -224,3 +224,72 @@ def test_flipped_faces_are_counted_selected_and_warned(solver):
     selected = np.empty(len(ob.data.polygons), dtype=bool)
     ob.data.polygons.foreach_get("select", selected)
     assert np.flatnonzero(selected).tolist() == [polygon]
+    # ... and stored for inspection, in a face attribute.
+    stored = np.empty(len(ob.data.polygons), dtype=bool)
+    ob.data.attributes["cuv_flipped"].data.foreach_get("value", stored)
+    assert np.flatnonzero(stored).tolist() == [polygon]
+
+    # A clean unwrap clears the attribute again.
+    edit_faces(ob)
+    assert bpy.ops.uv.constrained_unwrap() == {"FINISHED"}
+    object_mode()
+    ob.data.attributes["cuv_flipped"].data.foreach_get("value", stored)
+    assert not stored.any()
+
+
+class UnmetSolver:
+    """The real module, except that it reports the first constraint as missed."""
+
+    def __init__(self, real):
+        self.real = real
+        self.InputError, self.SolverError = real.InputError, real.SolverError
+
+    def unwrap(self, *args, **kwargs):
+        result = self.real.unwrap(*args, **kwargs)
+        result["constraints"][0] = {"type": "line", "residual": 0.0042, "satisfied": False}
+        return result
+
+
+def test_unmet_constraints_are_named_in_the_report(solver):
+    from constrained_uv import native
+    from constrained_uv.operators import UV_OT_constrained_unwrap
+
+    ob = open_fixture("sharp_open.blend")
+    edit_faces(ob)
+    native.reset(UnmetSolver(solver))
+    try:
+        op = RecordingOperator()
+        assert UV_OT_constrained_unwrap.execute(op, bpy.context) == {"FINISHED"}
+    finally:
+        native.reset()
+    assert op.reports == [
+        (
+            {"WARNING"},
+            "Sheet: sharp chain through vertices 51..67 (line) not met (residual 0.0042)",
+        ),
+        ({"WARNING"}, "Unwrapped 192 faces in 1 islands, 0 flipped; 1 of 2 constraints met"),
+    ]
+
+
+def test_constraints_met_are_counted_in_the_info_report():
+    from constrained_uv.operators import UV_OT_constrained_unwrap
+
+    ob = open_fixture("sharp_hole.blend")
+    edit_faces(ob)
+    op = RecordingOperator()
+    assert UV_OT_constrained_unwrap.execute(op, bpy.context) == {"FINISHED"}
+    assert op.reports == [
+        ({"INFO"}, "Unwrapped 192 faces in 1 islands, 0 flipped; 2 of 2 constraints met")
+    ]
+
+
+def test_named_uv_map_is_created_and_others_untouched():
+    ob = open_fixture("grid.blend")
+    before = uv_layer_bytes(ob.data)
+    edit_faces(ob)
+    assert unwrap(uv_map="Constrained") == {"FINISHED"}
+    after = uv_layer_bytes(ob.data)
+    assert after["UVMap"] == before["UVMap"]
+    assert set(after) == {"UVMap", "Constrained"}
+    assert ob.data.uv_layers.active.name == "UVMap"
+    assert np.isfinite(loop_uvs(ob.data, "Constrained")).all()

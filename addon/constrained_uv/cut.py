@@ -1,0 +1,235 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Cutting the triangles along seams, in the add-on (numpy only, no bpy).
+
+The add-on hands the solver a mesh that is already cut: every Blender vertex
+becomes one *copy* per fan sector that seams separate (a UV vertex, in
+Blender's terms), and the solver gets no seam list. Then each side of a seam
+is its own edge sequence, so a tagged chain along a seam becomes one
+constraint per side, a loop that a seam cuts open becomes an open chain, and
+a pin (stored per loop) belongs to exactly one copy. Islands are the
+connected components of the copies.
+
+Corners are numbered ``3 * t + k`` (corner ``k`` of triangle ``t``); side
+``3 * t + k`` of a triangle runs from its corner ``k`` to corner ``k + 1``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def components(n: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Connected components of the graph on ``n`` nodes with edges ``a[i] - b[i]``.
+
+    Union by minimum label with pointer jumping, vectorised.
+
+    :return: (n,) int64 component label, 0..k-1 in order of each component's
+       smallest node.
+    """
+    parent = np.arange(n, dtype=np.int64)
+    a = np.asarray(a, dtype=np.int64)
+    b = np.asarray(b, dtype=np.int64)
+    while len(a):
+        pa, pb = parent[a], parent[b]
+        open_ = pa != pb
+        if not open_.any():
+            break
+        a, b, pa, pb = a[open_], b[open_], pa[open_], pb[open_]
+        np.minimum.at(parent, np.maximum(pa, pb), np.minimum(pa, pb))
+        while True:  # every node points at its root again
+            jumped = parent[parent]
+            if np.array_equal(jumped, parent):
+                break
+            parent = jumped
+    _, labels = np.unique(parent, return_inverse=True)
+    return labels.astype(np.int64)
+
+
+@dataclass
+class Cut:
+    """The triangles of a mesh cut along its seams.
+
+    ``m`` triangles, ``c`` copies (solver vertices), ``n`` Blender vertices.
+    """
+
+    copy_of_corner: np.ndarray  # (3m,) copy of each corner
+    copy_vertex: np.ndarray  # (c,) Blender vertex of each copy
+    triangles: np.ndarray  # (m, 3) int32, copies: the solver's triangles
+    island_of_triangle: np.ndarray  # (m,) island label (connected components)
+    island_of_copy: np.ndarray  # (c,)
+    side_key: np.ndarray  # (3m,) Blender edge key low * n + high of each triangle side
+    side_copies: np.ndarray  # (3m, 2) copies at the low and the high vertex of each side
+    n_vertices: int  # Blender vertex count (for keys)
+    side_order: np.ndarray  # sides sorted by key (for copy_edges)
+    sorted_side_key: np.ndarray  # side_key[side_order]
+
+    @property
+    def n_islands(self) -> int:
+        return int(self.island_of_triangle.max()) + 1 if len(self.island_of_triangle) else 0
+
+    def copy_edges(self, key: int) -> np.ndarray:
+        """(s, 2) the distinct copy pairs (at low, at high vertex) of one Blender edge."""
+        lo, hi = np.searchsorted(self.sorted_side_key, [key, key + 1])
+        rows = self.side_copies[self.side_order[lo:hi]]
+        return np.unique(rows, axis=0) if len(rows) else rows
+
+
+def edge_keys(vertex_pairs: np.ndarray, n_vertices: int) -> np.ndarray:
+    """Keys ``low * n + high`` of (k, 2) vertex pairs."""
+    pairs = np.asarray(vertex_pairs, dtype=np.int64).reshape(-1, 2)
+    return pairs.min(axis=1) * n_vertices + pairs.max(axis=1)
+
+
+def cut_along_seams(tri_vertices: np.ndarray, n_vertices: int, seam_keys: np.ndarray) -> Cut:
+    """Split vertices into copies along seams; islands = components.
+
+    Triangle sides shared by two triangles join the triangles' corners at
+    both ends unless the edge is a seam. Sides shared by more than two
+    triangles join them all (the solver then names the non-manifold edge),
+    and so do inconsistently oriented neighbours (the solver names those too).
+
+    :arg tri_vertices: (m, 3) Blender vertex indices.
+    :arg seam_keys: edge keys (:func:`edge_keys`) of the seam edges.
+    """
+    tri = np.asarray(tri_vertices, dtype=np.int64).reshape(-1, 3)
+    m = len(tri)
+    flat = tri.reshape(-1)
+    side_start = np.arange(3 * m, dtype=np.int64)
+    side_end = 3 * (side_start // 3) + (side_start % 3 + 1) % 3
+    va, vb = flat[side_start], flat[side_end]
+    key = np.minimum(va, vb) * n_vertices + np.maximum(va, vb)
+
+    order = np.argsort(key, kind="stable")
+    sorted_key = key[order]
+    same = sorted_key[1:] == sorted_key[:-1]
+    s1, s2 = order[:-1][same], order[1:][same]
+    joined = ~np.isin(sorted_key[1:][same], np.asarray(seam_keys, dtype=np.int64))
+    s1, s2 = s1[joined], s2[joined]
+
+    same_direction = flat[side_start[s1]] == flat[side_start[s2]]
+    partner_of_start = np.where(same_direction, side_start[s2], side_end[s2])
+    partner_of_end = np.where(same_direction, side_end[s2], side_start[s2])
+    copy_of_corner = components(
+        3 * m,
+        np.concatenate([side_start[s1], side_end[s1]]),
+        np.concatenate([partner_of_start, partner_of_end]),
+    )
+    n_copies = int(copy_of_corner.max()) + 1 if m else 0
+    copy_vertex = np.zeros(n_copies, dtype=np.int64)
+    copy_vertex[copy_of_corner] = flat
+
+    island_of_triangle = components(m, s1 // 3, s2 // 3)
+    island_of_copy = np.zeros(n_copies, dtype=np.int64)
+    island_of_copy[copy_of_corner] = np.repeat(island_of_triangle, 3)
+
+    low_is_start = va <= vb
+    copy_start, copy_end = copy_of_corner[side_start], copy_of_corner[side_end]
+    side_copies = np.stack(
+        [
+            np.where(low_is_start, copy_start, copy_end),
+            np.where(low_is_start, copy_end, copy_start),
+        ],
+        axis=1,
+    )
+    return Cut(
+        copy_of_corner=copy_of_corner,
+        copy_vertex=copy_vertex,
+        triangles=copy_of_corner.reshape(-1, 3).astype(np.int32),
+        island_of_triangle=island_of_triangle,
+        island_of_copy=island_of_copy,
+        side_key=key,
+        side_copies=side_copies,
+        n_vertices=n_vertices,
+        side_order=order,
+        sorted_side_key=sorted_key,
+    )
+
+
+# --- chains ------------------------------------------------------------------------
+
+
+@dataclass
+class Chain:
+    """An ordered path (or loop) of edges in a graph."""
+
+    nodes: list[int]  # vertices along the path; a loop does not repeat its first
+    edges: list[int]  # edge ids, edges[i] joins nodes[i] and nodes[i + 1] (mod len for loops)
+    closed: bool
+    kind: int = 0  # the class the chain was split by
+
+
+def split_chains(pairs: np.ndarray, kinds: np.ndarray | None = None) -> list[Chain]:
+    """Split a graph of edges into maximal chains.
+
+    Chains end at branch and end vertices (degree other than 2) and where the
+    edge class changes; what is left are closed loops.
+
+    :arg pairs: (k, 2) vertex pairs of the edges (edge id = row).
+    :arg kinds: (k,) class of each edge (None: all one class).
+    """
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    kinds = np.zeros(len(pairs), dtype=np.int64) if kinds is None else np.asarray(kinds)
+    incident: dict[int, list[int]] = {}
+    for edge, (a, b) in enumerate(pairs.tolist()):
+        incident.setdefault(a, []).append(edge)
+        incident.setdefault(b, []).append(edge)
+
+    def passes_through(vertex: int) -> bool:
+        edges = incident[vertex]
+        return len(edges) == 2 and kinds[edges[0]] == kinds[edges[1]]
+
+    used = np.zeros(len(pairs), dtype=bool)
+    chains: list[Chain] = []
+
+    def walk(start: int, edge: int) -> Chain:
+        nodes, edges = [start], []
+        at = start
+        while True:
+            used[edge] = True
+            edges.append(edge)
+            a, b = pairs[edge]
+            at = int(b if a == at else a)
+            if at == start:
+                return Chain(nodes, edges, True, int(kinds[edge]))
+            nodes.append(at)
+            if not passes_through(at):
+                return Chain(nodes, edges, False, int(kinds[edge]))
+            edge = next(e for e in incident[at] if not used[e])
+
+    for vertex in sorted(incident):
+        if passes_through(vertex):
+            continue
+        for edge in incident[vertex]:
+            if not used[edge]:
+                chains.append(walk(vertex, edge))
+    for edge in range(len(pairs)):
+        if not used[edge]:
+            start = int(pairs[edge].min())
+            chains.append(walk(start, edge))
+    return chains
+
+
+def chain_sides(cut: Cut, vertex_pairs: np.ndarray) -> list[Chain]:
+    """The sides of a Blender-level chain in the cut mesh.
+
+    Each Blender edge of the chain has one copy per side (two along a seam);
+    the copies form paths and loops of their own, split where a seam meets
+    the chain from one side.
+
+    :arg vertex_pairs: (k, 2) Blender vertex pairs of the chain's edges.
+    :return: chains over copies; ``edges`` are row indices into ``vertex_pairs``.
+    """
+    keys = edge_keys(vertex_pairs, cut.n_vertices)
+    pairs, owners = [], []
+    for row, key in enumerate(keys.tolist()):
+        for copies in cut.copy_edges(key).tolist():
+            pairs.append(copies)
+            owners.append(row)
+    if not pairs:
+        return []
+    sides = split_chains(np.array(pairs, dtype=np.int64))
+    for side in sides:
+        side.edges = [owners[e] for e in side.edges]
+    return sides

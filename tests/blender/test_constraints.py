@@ -1,0 +1,219 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The default tag mapping, judged from the UV layer: every constraint is
+re-measured on the stored (float32) UVs, never taken from the solver's report.
+
+Each test also unwraps with the tag switched off, to show the constraint is
+what makes the difference (the free unwrap misses it by far more).
+"""
+
+from __future__ import annotations
+
+import bpy
+import numpy as np
+import pytest
+from helpers import (
+    append_object,
+    circle_residual,
+    edit_faces,
+    loop_uvs,
+    mesh_arrays,
+    object_mode,
+    open_fixture,
+    plane_projection,
+    similarity_residual,
+    triangle_uvs,
+    uv_overlap_fraction,
+    uv_signed_areas,
+    vertex_uvs,
+    line_residual,
+)
+
+pytestmark = pytest.mark.usefixtures("solver")
+
+TOLERANCE = 1e-6  # float32 storage of UVs in 0..1
+FREE = 1e-4  # what an unconstrained unwrap misses by, at least
+
+SHEET_ROW = [3 * 17 + i for i in range(17)]  # sharp_open.blend: row j = 3
+SHEET_COLUMN = [j * 17 + 11 for j in range(6, 13)]  # column i = 11 from j = 6
+WASHER_HOLE = list(range(32))  # sharp_hole.blend: ring 0, the hole
+WASHER_RING = list(range(96, 128))  # ring 3
+
+
+def unwrap_all(ob, **options):
+    edit_faces(ob)
+    result = bpy.ops.uv.constrained_unwrap(**options)
+    object_mode()
+    assert result == {"FINISHED"}
+    arrays = mesh_arrays(ob.data)
+    uv = loop_uvs(ob.data)
+    areas = uv_signed_areas(arrays, uv)
+    assert (areas > 0).all(), f"{int((areas <= 0).sum())} flipped"
+    return arrays, uv
+
+
+def test_sharp_open_chains_become_straight_lines():
+    ob = open_fixture("sharp_open.blend")
+    arrays, uv = unwrap_all(ob)
+    for chain in (SHEET_ROW, SHEET_COLUMN):
+        assert line_residual(vertex_uvs(arrays, uv, chain)) < TOLERANCE
+    arrays, uv = unwrap_all(ob, sharp_edges="IGNORE")
+    assert line_residual(vertex_uvs(arrays, uv, SHEET_ROW)) > FREE
+
+
+def test_sharp_loops_become_circles_hole_and_interior():
+    ob = open_fixture("sharp_hole.blend")
+    arrays, uv = unwrap_all(ob)
+    for loop in (WASHER_HOLE, WASHER_RING):
+        assert circle_residual(vertex_uvs(arrays, uv, loop)) < TOLERANCE
+    arrays, uv = unwrap_all(ob, sharp_edges="IGNORE")
+    assert circle_residual(vertex_uvs(arrays, uv, WASHER_HOLE)) > FREE
+
+
+def shape_residual(arrays, uv, chain):
+    """How far the chain's UVs are from a similar copy of its 3D shape (projected
+    on its best-fit plane; either orientation of that plane)."""
+    points = vertex_uvs(arrays, uv, chain)
+    reference = plane_projection(arrays.positions[list(chain)])
+    return min(similarity_residual(r, points) for r in (reference, reference * (1, -1)))
+
+
+def test_sharp_as_keep_shape_keeps_the_loops_shape():
+    ob = open_fixture("sharp_hole.blend")
+    arrays, uv = unwrap_all(ob, sharp_edges="SHAPE")
+    for loop in (WASHER_HOLE, WASHER_RING):
+        assert shape_residual(arrays, uv, loop) < TOLERANCE
+
+
+def region_ratios(arrays, uv, polygons):
+    """How far the polygons are from a scaled copy of their 3D shape: the largest
+    miss of a triangle side's UV length from one common scale times its 3D
+    length, relative to the region's size in UV."""
+    keep = np.isin(arrays.triangle_polygon, polygons)
+    loops = arrays.triangle_loops[keep]
+    vertex = arrays.loop_vertex[loops]
+    ratios = []
+    for k in range(3):
+        a, b = k, (k + 1) % 3
+        uv_len = np.linalg.norm(uv[loops[:, a]] - uv[loops[:, b]], axis=1)
+        xyz = np.linalg.norm(
+            arrays.positions[vertex[:, a]] - arrays.positions[vertex[:, b]], axis=1
+        )
+        ratios.append((uv_len, xyz))
+    uv_len = np.concatenate([r[0] for r in ratios])
+    xyz = np.concatenate([r[1] for r in ratios])
+    scale = (uv_len @ xyz) / (xyz @ xyz)
+    points = uv[loops.reshape(-1)]
+    size = np.ptp(points, axis=0).max()
+    return float(np.abs(uv_len - scale * xyz).max() / size)
+
+
+def face_group_polygons(ob, name):
+    from constrained_uv import mesh_data
+
+    groups = {g.label.split("'")[1]: g.polygons for g in mesh_data.read_face_groups(ob)}
+    return groups[name]
+
+
+def test_face_group_becomes_a_region_that_keeps_its_shape():
+    ob = open_fixture("face_map.blend")
+    roof = face_group_polygons(ob, "Roof")
+    assert 0 < len(roof) < len(ob.data.polygons)
+    arrays, uv = unwrap_all(ob)
+    assert region_ratios(arrays, uv, roof) < TOLERANCE
+    arrays, uv = unwrap_all(ob, face_groups=False)
+    assert region_ratios(arrays, uv, roof) > FREE
+
+
+def test_ngons_and_quads_circle_and_ngon_region():
+    ob = open_fixture("ngon_tags.blend")
+    center = face_group_polygons(ob, "Center")
+    assert ob.data.polygons[int(center[0])].loop_total == 12
+    arrays, uv = unwrap_all(ob)
+    assert circle_residual(vertex_uvs(arrays, uv, range(12, 24))) < TOLERANCE
+    assert region_ratios(arrays, uv, center) < TOLERANCE
+    # The 12-gon itself is a regular polygon in UV: its corners on a circle too.
+    assert circle_residual(vertex_uvs(arrays, uv, range(12))) < TOLERANCE
+    assert uv_overlap_fraction(triangle_uvs(arrays, uv)) == 0.0
+
+
+def test_sharp_loops_cut_open_by_a_seam_become_lines():
+    from constrained_uv import cut, mesh_data, tags
+
+    ob = open_fixture("cylinder_rings.blend")
+    snapshot = mesh_data.read_mesh(ob, only_selected=False)
+    n = len(snapshot.positions)
+    cutting = cut.cut_along_seams(
+        snapshot.tri_vertices, n, cut.edge_keys(snapshot.edge_vertices[snapshot.edge_seam], n)
+    )
+    built = tags.build(snapshot, cutting, tags.TagOptions())
+    assert [c["type"] for c in built.constraints] == ["line"] * 3
+    assert all("cut open by a seam" in o.label for o in built.origins)
+
+    arrays, uv = unwrap_all(ob)
+    for first in (0, 128, 256):
+        loops = np.flatnonzero(np.isin(arrays.loop_vertex, range(first, first + 32)))
+        assert line_residual(uv[loops]) < TOLERANCE
+
+
+def pinned_loops(mesh):
+    from constrained_uv import mesh_data
+
+    pins = mesh_data.read_loop_pins(mesh, mesh.uv_layers.active)
+    return np.flatnonzero(pins)
+
+
+def test_pins_stay_where_they_are():
+    ob = open_fixture("pins.blend")
+    loops = pinned_loops(ob.data)
+    assert len(loops) == 1 + 1 + 2  # two corners, one vertex on the top side
+    before = loop_uvs(ob.data)
+    arrays, uv = unwrap_all(ob)  # packing must leave the pinned island alone
+    assert np.abs(uv[loops] - before[loops]).max() < TOLERANCE
+    assert np.abs(uv - before).max() > 1e-3  # the rest did move
+
+
+def test_moved_pins_are_reproduced_and_ignored_without_use_pins():
+    from constrained_uv import mesh_data
+
+    ob = open_fixture("pins.blend")
+    loops = pinned_loops(ob.data)
+    layer = ob.data.uv_layers.active
+    moved = loop_uvs(ob.data)
+    moved[np.flatnonzero(mesh_arrays(ob.data).loop_vertex == 115)] += (0.05, 0.03)
+    layer.data.foreach_set("uv", moved.astype(np.float32).reshape(-1))
+    arrays, uv = unwrap_all(ob)
+    assert np.abs(uv[loops] - moved[loops]).max() < TOLERANCE
+    assert len(mesh_data.read_loop_pins(ob.data, ob.data.uv_layers.active).nonzero()[0]) == 4
+
+    arrays, uv = unwrap_all(ob, use_pins=False)
+    assert np.abs(uv[loops] - moved[loops]).max() > 1e-3
+
+
+def test_several_objects_each_keep_their_constraints():
+    ob = open_fixture("two_objects.blend", "Sheet")
+    washer = bpy.data.objects["Washer"]
+    edit_faces([ob, washer])
+    assert bpy.ops.uv.constrained_unwrap() == {"FINISHED"}
+    object_mode()
+    triangles = []
+    for mesh_ob, chains, measure in (
+        (ob, (SHEET_ROW, SHEET_COLUMN), line_residual),
+        (washer, (WASHER_HOLE, WASHER_RING), circle_residual),
+    ):
+        arrays = mesh_arrays(mesh_ob.data)
+        uv = loop_uvs(mesh_ob.data)
+        assert (uv_signed_areas(arrays, uv) > 0).all()
+        for chain in chains:
+            assert measure(vertex_uvs(arrays, uv, chain)) < TOLERANCE
+        triangles.append(triangle_uvs(arrays, uv))
+    assert uv_overlap_fraction(np.concatenate(triangles)) == 0.0
+
+
+def test_appended_objects_with_and_without_tags():
+    grid = open_fixture("grid.blend")
+    sheet = append_object("sharp_open.blend", "Sheet")
+    edit_faces([grid, sheet])
+    assert bpy.ops.uv.constrained_unwrap() == {"FINISHED"}
+    object_mode()
+    arrays = mesh_arrays(sheet.data)
+    assert line_residual(vertex_uvs(arrays, loop_uvs(sheet.data), SHEET_ROW)) < TOLERANCE
