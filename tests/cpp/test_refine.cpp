@@ -1,0 +1,100 @@
+// The flip-free refinement where the paper's re-weighting stalls.
+#include <gtest/gtest.h>
+
+#include "cuv/edge_rows.h"
+#include "cuv/frames.h"
+#include "cuv/injectivity.h"
+#include "cuv/metrics.h"
+#include "cuv/refine.h"
+#include "cuv/rotations.h"
+#include "cuv/solve_island.h"
+#include "cuv/tutte.h"
+#include "geometry_checks.h"
+#include "mesh_fixtures.h"
+
+namespace cuv_test {
+namespace {
+
+struct Prepared {
+  std::vector<cuv::Island> islands;
+  std::vector<cuv::PreparedIsland> prepared;
+  std::vector<cuv::IslandConstraints> lowered;
+  std::vector<double> theta;
+};
+
+Prepared step1(const cuv::MeshInput& in) {
+  Prepared p;
+  p.islands = cuv::cut_along_seams(in);
+  for (auto& island : p.islands) p.prepared.push_back(cuv::prepare_island(island));
+  p.lowered = cuv::lower_constraints(in, p.islands, p.prepared);
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const auto& frames = p.prepared[0].frames;
+  const auto w = cuv::solve_rotations(
+      cuv::build_rotation_system(mesh, frames, p.prepared[0].topology, &p.lowered[0]), "test");
+  p.theta = cuv::propagate_frames(mesh, frames, w);
+  return p;
+}
+
+// Signed areas computed here, not by the library.
+int flipped(const cuv::TriMesh& mesh, const cuv::MatX2d& uv) {
+  int n = 0;
+  for (auto f : mesh.faces()) {
+    auto fv = mesh.cfv_iter(f);
+    const int a = (fv++)->idx(), b = (fv++)->idx(), c = fv->idx();
+    const Eigen::Vector2d e1 = uv.row(b) - uv.row(a), e2 = uv.row(c) - uv.row(a);
+    n += !(e1.x() * e2.y() - e1.y() * e2.x() > 0);
+  }
+  return n;
+}
+
+TEST(Refine, TutteStartIsFlipFreeWithHoles) {
+  Prepared p = step1(spherical_band(5, 30));
+  const auto uv = cuv::tutte_embedding(p.islands[0].mesh, p.prepared[0].topology);
+  EXPECT_EQ(flipped(p.islands[0].mesh, uv), 0);
+}
+
+TEST(Refine, RemovesTheFlipsReweightingCannot) {
+  cuv::MeshInput in = sphere_with_hole(16, 32, 0.08);  // nearly closed: +5 re-weighting stalls
+  Prepared p = step1(in);
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const auto& frames = p.prepared[0].frames;
+  cuv::Stitcher stitcher(mesh, frames, p.theta, &p.lowered[0], true);
+  const cuv::InjectivityOutcome reweighted = cuv::stitch_without_flips(stitcher, mesh, cuv::Options{});
+  ASSERT_GT(flipped(mesh, reweighted.uv), 0);
+
+  const cuv::MatX2d start = cuv::tutte_embedding(mesh, p.prepared[0].topology);
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, frames, p.theta, p.lowered[0], true);
+  const cuv::RefineResult r = cuv::refine_flip_free(mesh, frames, rows, start, 200);
+  EXPECT_EQ(flipped(mesh, r.uv), 0);
+  EXPECT_TRUE(r.uv.allFinite());
+  EXPECT_LT(r.energy_end, r.energy_start);
+}
+
+TEST(Refine, KeepsConstraintRowsExact) {
+  cuv::MeshInput in = sphere_with_hole(12, 24, 0.3);
+  cuv::Constraint hole;
+  hole.type = cuv::ConstraintType::Circle;
+  hole.closed = true;
+  for (int s = 0; s < 24; ++s) hole.vertices.push_back(s);
+  cuv::Constraint line;
+  line.type = cuv::ConstraintType::Line;
+  for (int r = 3; r < 9; ++r) line.vertices.push_back(r * 24 + 5);
+  in.constraints = {hole, line};
+  Prepared p = step1(in);
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const auto& frames = p.prepared[0].frames;
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, frames, p.theta, p.lowered[0], true);
+  const cuv::RefineResult r =
+      cuv::refine_flip_free(mesh, frames, rows, cuv::tutte_embedding(mesh, p.prepared[0].topology), 300);
+  EXPECT_EQ(flipped(mesh, r.uv), 0);
+  // the rows measured here: every constrained edge equals alpha times its target
+  // up to the solver's scales, i.e. the circle's vertices are concyclic and the line straight
+  Eigen::MatrixXd uv(in.vertices.rows(), 2);
+  const auto& island = p.islands[0];
+  for (size_t v = 0; v < island.source_vertex.size(); ++v) uv.row(island.source_vertex[v]) = r.uv.row(v);
+  EXPECT_LT(circle_residual(uv, hole.vertices), 1e-9);
+  EXPECT_LT(line_residual(uv, line.vertices), 1e-9);
+}
+
+}  // namespace
+}  // namespace cuv_test
