@@ -5,6 +5,9 @@ project(constrained_uv VERSION 0.1.0 LANGUAGES CXX)
 
 option(CUV_BUILD_TESTS "Build the C++ tests (ctest)" ON)
 option(CUV_BUILD_BINDINGS "Build the pybind11 module cuv_native" ON)
+# libFuzzer harnesses of tests/fuzz with ASan + UBSan on everything; needs
+# clang (tests/fuzz/run.sh sets it up). Off by default.
+option(CUV_BUILD_FUZZ "Build the libFuzzer harnesses (clang, ASan + UBSan)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -22,6 +25,15 @@ find_package(SuiteSparse REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
+if(CUV_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CUV_BUILD_FUZZ needs clang (CXX=clang++)")
+  endif()
+  # Every target: the sanitizers, and libFuzzer's coverage without its main.
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 add_subdirectory(native)
 if(CUV_BUILD_BINDINGS)
   add_subdirectory(bindings)
@@ -29,4 +41,7 @@ endif()
 if(CUV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(CUV_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

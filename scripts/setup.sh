@@ -8,6 +8,7 @@ PACKAGES=(
   libopenmesh-dev libeigen3-dev libsuitesparse-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
   libgtest-dev nlohmann-json3-dev
+  clang libclang-rt-14-dev          # tests/fuzz: libFuzzer with ASan + UBSan (tests/fuzz/run.sh)
   libopenblas0-pthread             # threaded BLAS under CHOLMOD's supernodal factorisation
   blender
   libcgal-demo                     # real meshes (data/meshes/*.off) for the real-mesh tests

@@ -6,6 +6,7 @@ add_executable(cuv_tests ${CUV_TEST_SOURCES})
 target_link_libraries(cuv_tests PRIVATE cuv GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cuv_tests PRIVATE
   CUV_CLI_PATH="$<TARGET_FILE:cuv_cli>"
+  CUV_CATALOGUE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bad_input"
   CUV_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(cuv_tests cuv_cli)
 include(GoogleTest)

@@ -80,7 +80,7 @@ Points plane_projection(const MeshInput& in, const std::vector<int>& chain) {
   Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
   for (int v : chain) c += in.vertices.row(v) / double(chain.size());
   for (size_t k = 0; k < chain.size(); ++k) X.row(k) = in.vertices.row(chain[k]) - c;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(X, Eigen::ComputeThinV);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(X, Eigen::ComputeFullV);  // thin V has 2 columns for 2 points
   Eigen::Vector3d e1 = svd.matrixV().col(0), n = svd.matrixV().col(2);
   Eigen::Vector3d surface = Eigen::Vector3d::Zero();
   std::map<int, int> on_chain;

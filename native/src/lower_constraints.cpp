@@ -88,6 +88,7 @@ class Lowering {
         vertex(c.vertex);
         break;
       case ConstraintType::Region:
+        if (c.faces.empty()) fail(ci, "a region needs at least one face");
         break;
     }
   }
@@ -346,7 +347,7 @@ class Lowering {
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (const auto& x : p) centre += x / double(p.size());
     for (size_t k = 0; k < p.size(); ++k) X.row(k) = (p[k] - centre).transpose();
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(X, Eigen::ComputeThinV);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(X, Eigen::ComputeFullV);  // thin V has 2 columns for 2 points
     Eigen::Vector3d e1 = svd.matrixV().col(0), normal = svd.matrixV().col(2);
     Eigen::Vector3d surface = Eigen::Vector3d::Zero();
     for (Halfedge h : side.halfedges)

@@ -172,8 +172,8 @@ std::vector<int> triangles_of_faces(const Triangulation& triangulation,
   std::vector<int> out;
   for (int f : faces) {
     if (f < 0 || f >= n_faces) {
-      throw InputError("face " + std::to_string(f) + " is out of range (the mesh has " +
-                       std::to_string(n_faces) + " faces)");
+      // the same words as the library's own check (lower_constraints.cpp)
+      throw InputError("face " + std::to_string(f) + " is out of range 0.." + std::to_string(n_faces - 1));
     }
     const auto run = std::equal_range(owner.begin(), owner.end(), f);
     for (auto it = run.first; it != run.second; ++it) {

@@ -115,12 +115,12 @@ TEST(IoMesh, ObjKeepsVertexAndFaceOrderInDoublePrecision) {
 }
 
 TEST(IoMesh, OffKeepsVertexAndFaceOrder) {
-  // OpenMesh 9 parses OFF/PLY coordinates as float: equal to float precision.
-  expect_test_mesh(cuv::read_mesh(write_text("order.off", off_text())), 1e-7);
+  // Our own OFF / PLY readers parse doubles (OpenMesh's parse floats): exact.
+  expect_test_mesh(cuv::read_mesh(write_text("order.off", off_text())), 0.0);
 }
 
 TEST(IoMesh, PlyKeepsVertexAndFaceOrder) {
-  expect_test_mesh(cuv::read_mesh(write_text("order.PLY", ply_text())), 1e-7);
+  expect_test_mesh(cuv::read_mesh(write_text("order.PLY", ply_text())), 0.0);
 }
 
 TEST(IoMesh, ObjWithTexturesAndNormalsKeepsOnlyPositionIndices) {
@@ -226,7 +226,7 @@ TEST(IoTriangulate, TrianglesKeepTheirIndicesAndCornersMapBack) {
 
   EXPECT_EQ(cuv::triangles_of_faces(tri, {2, 1}), (std::vector<int>{3, 1, 2}));
   EXPECT_EQ(input_error([&] { cuv::triangles_of_faces(tri, {3}); }),
-            "face 3 is out of range (the mesh has 3 faces)");
+            "face 3 is out of range 0..2");
 
   // Corner UVs: write the corner index into each triangle corner's UV, map back.
   cuv::CornerUV uv(12, 2);

@@ -36,13 +36,14 @@ TEST(Validate, IndexOutOfRange) {
 TEST(Validate, RepeatedVertex) {
   cuv::MeshInput in = grid(2);
   in.triangles(1, 2) = in.triangles(1, 0);
-  EXPECT_EQ(error_of(in), "face 1 repeats a vertex");
+  EXPECT_EQ(error_of(in), "face 1 repeats vertex " + std::to_string(in.triangles(1, 0)));
 }
 
 TEST(Validate, ZeroArea) {
   cuv::MeshInput in = grid(2);  // face 0 is (0, 1, 4)
   in.vertices.row(1) = (in.vertices.row(0) + in.vertices.row(4)) / 2;
-  EXPECT_EQ(error_of(in), "1 face(s) have zero area: 0");
+  EXPECT_EQ(error_of(in),
+            "1 face(s) have zero area (collinear or coincident corners): 0; remove them or merge their vertices");
 }
 
 TEST(Validate, NonManifoldEdge) {
@@ -57,7 +58,8 @@ TEST(Validate, NonManifoldEdge) {
 TEST(Validate, InconsistentOrientation) {
   cuv::MeshInput in = grid(1);
   std::swap(in.triangles(1, 1), in.triangles(1, 2));
-  EXPECT_EQ(error_of(in), "faces 0 and 1 are oriented inconsistently across edge (0, 3)");
+  EXPECT_EQ(error_of(in),
+            "faces 0 and 1 are oriented inconsistently across edge (0, 3); flip face 1 (recalculate normals)");
 }
 
 TEST(Validate, SeamThatIsNotAnEdge) {

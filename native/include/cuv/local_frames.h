@@ -16,7 +16,11 @@ struct LocalFrames {
   // corner k of face f is from_vertex of the k-th halfedge from the reference.
   std::vector<std::array<Eigen::Vector2d, 3>> corner;
   std::vector<std::array<double, 3>> angle;  // interior angle at corner k
-  std::vector<std::array<double, 3>> cot;    // cotangent weight of halfedge k (angle opposite it)
+  // Cotangent weight of halfedge k (angle opposite it). Slivers (an angle
+  // below 1e-3 rad) get the cotangents of a slightly fatter triangle, so every
+  // weight is bounded by about 1e3 and each face's energy stays positive
+  // semi-definite (see local_frames.cpp).
+  std::vector<std::array<double, 3>> cot;
   std::vector<double> area;                  // 3D area of face f
   std::vector<double> halfedge_angle;        // direction of halfedge h in face(h)'s frame
 };

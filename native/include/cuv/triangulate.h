@@ -28,7 +28,7 @@ Triangulation triangulate(const PolygonMesh& mesh);
 
 /// The triangles of the given input faces, in face order: what a `region`
 /// constraint on polygon faces means for the solver.
-/// \throw InputError "face 17 is out of range (the mesh has 12 faces)".
+/// \throw InputError "face 17 is out of range 0..11".
 std::vector<int> triangles_of_faces(const Triangulation& triangulation,
                                     const std::vector<int>& faces);
 

@@ -1,6 +1,7 @@
 #include "cuv/io/mesh_file.h"
 
 #include "cuv/errors.h"
+#include "cuv/io/mesh_readers.h"
 
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
@@ -18,6 +19,7 @@
 #include <cstring>
 #include <fstream>
 #include <mutex>
+#include <sstream>
 
 namespace cuv {
 namespace {
@@ -137,88 +139,10 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-// What the OBJ text itself says: every `v` line in double precision and the
-// number of vertex references of every `f` line (same line rules as
-// OpenMesh's reader: trimmed, `#` lines skipped, first token is the keyword).
-struct ObjScan {
-  std::vector<OpenMesh::Vec3d> points;
-  std::vector<int> face_refs;
-  std::vector<int> face_lines;  // 1-based line numbers, for messages
-};
-
-ObjScan scan_obj(const std::string& path) {
-  ObjScan scan;
-  std::ifstream in(path);
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const auto start = line.find_first_not_of(" \t\r\n");
-    if (start == std::string::npos || line[start] == '#') continue;
-    const char* p = line.c_str() + start;
-    if (p[0] == 'v' && (p[1] == ' ' || p[1] == '\t')) {
-      double xyz[3];
-      char* end = const_cast<char*>(p + 1);
-      int k = 0;
-      for (; k < 3; ++k) {
-        const char* from = end;
-        xyz[k] = std::strtod(from, &end);
-        if (end == from) break;
-      }
-      if (k == 3) scan.points.emplace_back(xyz[0], xyz[1], xyz[2]);
-    } else if (p[0] == 'f' && (p[1] == ' ' || p[1] == '\t' || p[1] == '\0' || p[1] == '\r')) {
-      int refs = 0;
-      for (const char* c = p + 1; *c && *c != '#';) {
-        while (*c == ' ' || *c == '\t' || *c == '\r') ++c;
-        if (!*c || *c == '#') break;
-        ++refs;
-        while (*c && *c != ' ' && *c != '\t' && *c != '\r') ++c;
-      }
-      scan.face_refs.push_back(refs);
-      scan.face_lines.push_back(line_no);
-    }
-  }
-  return scan;
-}
-
-// Makes the OBJ result match the file: double-precision positions, and an
-// error instead of a silently dropped or shortened face.
-void check_against_obj_text(const std::string& path, RawImporter& raw) {
-  const ObjScan scan = scan_obj(path);
-  if (scan.points.size() != raw.points.size()) {
-    throw InputError(path + ": " + std::to_string(scan.points.size()) + " `v` lines, but " +
-                     std::to_string(raw.points.size()) + " could be read as x y z");
-  }
-  for (size_t i = 0; i < scan.points.size(); ++i) {
-    // Same line, parsed once as float (OpenMesh) and once as double (here).
-    const double tol = 1e-6 * (1.0 + scan.points[i].norm());
-    if ((scan.points[i] - raw.points[i]).norm() > tol) {
-      throw InputError(path + ": vertex " + std::to_string(i) + " could not be read consistently");
-    }
-    raw.points[i] = scan.points[i];
-  }
-  size_t read = 0;
-  for (size_t f = 0; f < scan.face_refs.size(); ++f) {
-    const int refs = scan.face_refs[f];
-    const std::string where =
-        path + ": face " + std::to_string(f) + " (line " + std::to_string(scan.face_lines[f]) + ")";
-    if (refs < 3) {
-      throw InputError(where + " has " + std::to_string(refs) + " vertices");
-    }
-    if (read >= raw.faces.size() || static_cast<int>(raw.faces[read].size()) != refs) {
-      throw InputError(where + " repeats a vertex or has an unreadable vertex reference");
-    }
-    ++read;
-  }
-  if (read != raw.faces.size()) {
-    throw InputError(path + ": could not match the faces read to the `f` lines");
-  }
-}
-
-void check_face_indices(const std::string& path, const RawImporter& raw) {
-  const long n = static_cast<long>(raw.points.size());
-  for (size_t f = 0; f < raw.faces.size(); ++f) {
-    for (int v : raw.faces[f]) {
+void check_face_indices(const std::string& path, size_t n_points, const std::vector<std::vector<int>>& faces) {
+  const long n = static_cast<long>(n_points);
+  for (size_t f = 0; f < faces.size(); ++f) {
+    for (int v : faces[f]) {
       if (v < 0 || v >= n) {
         throw InputError(path + ": face " + std::to_string(f) + " refers to vertex " +
                          std::to_string(v) + ", but the file has " + std::to_string(n) +
@@ -285,6 +209,27 @@ PolygonMesh read_mesh(const std::string& path) {
     }
   }
 
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    if (in.bad()) throw InputError(path + ": cannot read file (" + std::strerror(errno) + ")");
+    text = buffer.str();
+  }
+  {
+    PolygonMesh own;
+    const bool done = ext == "ply"   ? (own = read_ply(path, text), true)
+                      : ext == "obj" ? (own = read_obj(path, text), true)
+                                     : read_off_ascii(path, text, own);
+    if (done) {
+      if (own.faces.empty()) throw InputError(path + ": the file has no faces");
+      check_face_indices(path, static_cast<size_t>(own.vertices.rows()), own.faces);
+      return own;
+    }
+  }
+
+  // Only a binary OFF gets here: float32 coordinates by definition.
   RawImporter raw;
   bool ok = false;
   {
@@ -296,9 +241,8 @@ PolygonMesh read_mesh(const std::string& path) {
     ok = OpenMesh::IO::IOManager().read(path, raw, options);
   }
   if (!ok) throw InputError(path + ": not a readable " + ext + " file");
-  if (ext == "obj") check_against_obj_text(path, raw);
   if (raw.faces.empty()) throw InputError(path + ": the file has no faces");
-  check_face_indices(path, raw);
+  check_face_indices(path, raw.points.size(), raw.faces);
 
   PolygonMesh mesh;
   mesh.vertices.resize(static_cast<Eigen::Index>(raw.points.size()), 3);

@@ -18,16 +18,19 @@ struct PolygonMesh {
   std::vector<std::vector<int>> faces;   // #F vertex index lists (0-based)
 };
 
-/// Reads an .obj, .off or .ply file (extension decides, case-insensitive)
-/// through OpenMesh's readers, without building an OpenMesh mesh: its builder
-/// would drop non-manifold and duplicate faces and so change face indices.
-///
-/// Notes on OpenMesh 9's readers (why some checks live here):
-/// - they parse coordinates as 32-bit floats; for OBJ the `v` lines are
-///   re-read in double precision, OFF/PLY positions stay float-rounded;
-/// - the OBJ reader silently drops faces with fewer than 3 distinct vertices
-///   and removes repeated vertices; a count of the `v` / `f` lines detects
-///   this and reports the face instead of shifting every later index.
+/// Reads an .obj, .off or .ply file (extension decides, case-insensitive).
+/// OBJ, ASCII OFF and PLY (every encoding) are read by our own readers
+/// (cuv/io/mesh_readers.h); only binary OFF, whose coordinates are float32 by
+/// definition, goes through OpenMesh's reader (without building an OpenMesh
+/// mesh: its builder would drop non-manifold and duplicate faces and so
+/// change face indices). Why not OpenMesh's readers everywhere:
+/// - they parse coordinates as 32-bit floats (a mesh at 1e12 loses its
+///   shape); ours read doubles;
+/// - they stop at "nan" / "inf" and read the rest as garbage; ours keep the
+///   non-finite value, so validation names the vertex as the library does;
+/// - the OBJ reader drops faces with repeated vertices (shifting every later
+///   face index) and Debian's build aborts on an assertion for a reference
+///   like "/146"; ours report the face and its line.
 ///
 /// Safe to call from several threads (the OpenMesh read itself is serialised).
 /// \throw InputError "PATH: ..." (missing file, unknown extension,
