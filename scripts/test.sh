@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, runs the C++ tests (ctest) and the
-# Blender tests (pytest inside `blender -b`). Non-zero exit on any failure.
+# Installs what is missing, builds, and runs every suite: the C++ tests
+# (ctest), the Blender tests under Debian's Blender 3.4 (`blender -b`) and
+# under the newest bpy module from PyPI, the Python module's tests, and a
+# bounded fuzzing run under ASan + UBSan. Non-zero exit on any failure.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh || exit 1
@@ -18,6 +20,12 @@ grep -v -E '^(Blender quit|Read prefs|Color management)' build/blender-tests.log
 echo "== Blender tests (bpy module from PyPI, pytest)"
 python3 tests/blender/run_bpy.py -q >build/blender-bpy-tests.log 2>&1 || status=1
 cat build/blender-bpy-tests.log
+
+echo "== Python module tests (pytest, /usr/bin/python3)"
+tests/python/run.sh build || status=1
+
+echo "== Fuzzing (libFuzzer, ASan + UBSan, bounded)"
+tests/fuzz/run.sh 25 || status=1
 
 if [ $status -eq 0 ]; then echo "== all tests passed"; else echo "== TESTS FAILED"; fi
 exit $status

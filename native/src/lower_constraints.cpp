@@ -454,6 +454,12 @@ class Lowering {
   }
 
   void lower_pin(int ci, const Constraint& c) {
+    const auto [it, fresh] = pin_of_vertex_.emplace(c.vertex, ci);
+    if (!fresh && input_.constraints[it->second].uv != c.uv) {
+      throw InputError("constraints " + std::to_string(it->second) + ", " + std::to_string(ci) +
+                       ": vertex " + std::to_string(c.vertex) + " is pinned to two different places");
+    }
+    if (!fresh) return;  // the same pin twice
     bool found = false;
     for (const Island& island : islands_)
       for (size_t v = 0; v < island.source_vertex.size(); ++v)
@@ -474,6 +480,7 @@ class Lowering {
   std::map<int, std::vector<std::pair<int, Halfedge>>> angle_edges_;
   std::map<int, std::vector<char>> region_faces_;
   std::map<int, int> region_island_;
+  std::map<int, int> pin_of_vertex_;  // input vertex -> its first pin constraint
 };
 
 }  // namespace

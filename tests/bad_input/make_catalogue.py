@@ -554,8 +554,7 @@ def main():
     cc("BC-01e", "one vertex pinned to two places",
        [{"type": "pin", "vertex": 0, "uv": [0, 0]}, {"type": "pin", "vertex": 0, "uv": [1, 0]},
         {"type": "pin", "vertex": 16, "uv": [1, 0]}],
-       "constraints 0, 1: vertex 0 is pinned to two different places", reliability="BC-01",
-       known_bug="lower_constraints.cpp / stitch.cpp: the last pin silently wins")
+       "constraints 0, 1: vertex 0 is pinned to two different places", reliability="BC-01")
 
     # ---- the constraint file itself (CLI only) ---------------------------------------------
     case("BC-f1", "constraint file that is not JSON", g16, "error",

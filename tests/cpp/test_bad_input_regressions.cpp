@@ -50,10 +50,9 @@ TEST(BadInputRegression, ShapeOfTwoVertices) {
   EXPECT_LT(r.constraints.at(0).residual, 1e-9);
 }
 
-// catalogue BC-01e: the same vertex pinned twice to different places. The
-// second pin silently wins (Stitcher overwrites fixed_uv_) and the island is
-// solved as if the first did not exist. Expected: the conflict named.
-TEST(BadInputRegression, DISABLED_OneVertexPinnedToTwoPlaces) {
+// catalogue BC-01e: the same vertex pinned twice to different places is
+// a conflict named by both constraints, not the last pin silently winning.
+TEST(BadInputRegression, OneVertexPinnedToTwoPlaces) {
   cuv::MeshInput in = grid(4);
   cuv::Constraint a, b;
   a.type = b.type = cuv::ConstraintType::Pin;
@@ -61,7 +60,7 @@ TEST(BadInputRegression, DISABLED_OneVertexPinnedToTwoPlaces) {
   a.uv = Eigen::Vector2d(0, 0);
   b.uv = Eigen::Vector2d(1, 0);
   in.constraints = {a, b};
-  EXPECT_NE(error_of(in), "");
+  EXPECT_EQ(error_of(in), "constraints 0, 1: vertex 0 is pinned to two different places");
 }
 
 }  // namespace
