@@ -84,6 +84,12 @@ cuv::Options options_from_dict(const py::dict& options) {
       } else if (key == "flip_weight_increment") {
         o.flip_weight_increment = item.second.cast<double>();
         if (!(o.flip_weight_increment > 0)) throw py::cast_error();
+      } else if (key == "refine" || key == "minimize_distortion") {
+        if (!py::isinstance<py::bool_>(item.second)) throw py::cast_error();
+        (key == "refine" ? o.refine : o.minimize_distortion) = item.second.cast<bool>();
+      } else if (key == "refine_iterations") {
+        o.refine_iterations = item.second.cast<int>();
+        if (o.refine_iterations < 0) throw py::cast_error();
       } else if (key == "threads") {
         o.threads = item.second.cast<int>();
         if (o.threads < 0) throw py::cast_error();
@@ -109,6 +115,10 @@ py::dict result_to_dict(const cuv::Result& r) {
     d["boundary_loops"] = i.boundary_loops;
     d["iterations"] = i.iterations;
     d["flipped"] = i.flipped;
+    d["stage"] = i.stage;
+    d["refine_iterations"] = i.refine_iterations;
+    d["energy_before"] = i.energy_before;
+    d["energy_after"] = i.energy_after;
     islands.append(d);
   }
   py::dict distortion;

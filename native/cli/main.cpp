@@ -14,6 +14,8 @@
 #include "cuv/triangulate.h"
 #include "cuv/unwrap.h"
 
+#include <sys/resource.h>
+
 #include <cctype>
 #include <chrono>
 #include <cstdio>
@@ -181,6 +183,14 @@ int run(const Arguments& args) {
   report["timings"]["read"] = read_seconds;
   // The report's own write comes after this figure; it is small next to the OBJ.
   report["timings"]["write"] = seconds_since(start);
+  // Finer figures for the benchmark, outside `timings` (whose stages add up
+  // to the run): the solver's profile, each re-weighting solve, peak memory.
+  nlohmann::json profile = nlohmann::json::object();
+  for (const auto& [key, value] : result.profile) profile[key] = value;
+  profile["step2_iterations"] = result.step2_iterations;
+  report["profile"] = profile;
+  struct rusage usage {};
+  if (getrusage(RUSAGE_SELF, &usage) == 0) report["peak_memory_mb"] = usage.ru_maxrss / 1024.0;
   if (!args.report.empty()) {
     try {
       cuv::write_report(args.report, report);

@@ -9,6 +9,7 @@
 
 #include "cuv/linalg/sparse_cholesky.h"
 #include "cuv/metrics.h"
+#include "cuv/tutte.h"
 
 namespace cuv {
 namespace {
@@ -218,6 +219,41 @@ RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, co
   out.violation = rows.C.rows() ? (rows.C * stack(out.uv, alpha) - rows.d).cwiseAbs().maxCoeff() : 0.0;
   out.success = std::isfinite(energy) && out.violation < 1e-10 && flipped_faces(mesh, out.uv).empty();
   return out;
+}
+
+}  // namespace cuv
+
+namespace cuv {
+
+StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology,
+                         const std::vector<double>& theta, const IslandConstraints& constraints,
+                         const Options& options, MatX2d& uv, std::vector<int>& flipped) {
+  StageReport report;
+  report.energy_before = symmetric_dirichlet(mesh, frames, uv);
+  const bool wanted = flipped.empty() ? options.minimize_distortion : options.refine;
+  if (!wanted || options.refine_iterations <= 0) return report;
+  MatX2d start = uv;
+  if (!flipped.empty()) {
+    start = tutte_embedding(mesh, topology);
+    double area2 = 0, area3 = 0;  // at the mesh's own scale, where the energy is lowest
+    for (auto f : mesh.faces()) {
+      area2 += signed_uv_area(mesh, start, f);
+      area3 += frames.area[f.idx()];
+    }
+    start *= std::sqrt(area3 / area2);
+  }
+  const EdgeRows rows = build_edge_rows(mesh, frames, theta, constraints, true);
+  const RefineResult r = refine_flip_free(mesh, frames, rows, start, options.refine_iterations);
+  report.refine_iterations = r.iterations;
+  if (r.success && (!flipped.empty() || r.energy_end < report.energy_before)) {
+    uv = r.uv;
+    flipped.clear();
+    report.stage = "refinement";
+    report.energy_after = r.energy_end;
+  } else {
+    report.energy_after = report.energy_before;
+  }
+  return report;
 }
 
 }  // namespace cuv

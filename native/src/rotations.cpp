@@ -1,11 +1,13 @@
 #include "cuv/rotations.h"
 
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <set>
 
 #include "cuv/errors.h"
 #include "cuv/fan_walk.h"
+#include "cuv/linalg/sparse_cholesky.h"
 #include "cuv/linalg/sparse_qr.h"
 
 namespace cuv {
@@ -152,10 +154,62 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
   return sys;
 }
 
-std::vector<double> solve_rotations(const RotationSystem& sys, const std::string& where) {
+namespace {
+
+// Step 1 by the normal equations: w = A^T y with (A A^T) y = b, the same
+// minimum-norm solution as SPQR's when A has full row rank, for about a
+// third of the time. Returns false (and leaves x alone) when CHOLMOD finds
+// A A^T not positive definite (dependent rows) or the residual is not at
+// round-off even after one step of refinement: SPQR then decides.
+bool solve_by_normal_equations(const RotationSystem& sys, const std::string& where,
+                               Eigen::VectorXd& x, RotationSolveInfo& info) {
+  if (sys.A.rows() > sys.A.cols()) return false;  // more rows than unknowns: dependent
+  SparseCholesky normal("step 1 of " + where, SparseCholesky::Kind::NormalEquations);
+  struct Record {  // CHOLMOD's times into info, however this returns
+    const SparseCholesky& c;
+    RotationSolveInfo& info;
+    ~Record() {
+      info.analyse += c.stats().analyse;
+      info.factorize += c.stats().factorize;
+      info.solve += c.stats().solve;
+    }
+  } record{normal, info};
+  if (!normal.try_factorize(sys.A)) return false;
+  if (!(normal.rcond() > 1e-14)) return false;
+  Eigen::VectorXd y = normal.solve(sys.b);
+  Eigen::VectorXd w = sys.A.transpose() * y;
+  const double scale = 1 + sys.b.cwiseAbs().maxCoeff();
+  for (int refinement = 0;; ++refinement) {
+    const Eigen::VectorXd r = sys.b - sys.A * w;
+    const double residual = r.cwiseAbs().maxCoeff();
+    if (!std::isfinite(residual)) return false;
+    if (residual < 1e-12 * scale) break;
+    if (refinement == 2) {
+      if (residual < 1e-10 * scale) break;
+      return false;
+    }
+    w += sys.A.transpose() * normal.solve(r);
+  }
+  x = std::move(w);
+  return true;
+}
+
+}  // namespace
+
+std::vector<double> solve_rotations(const RotationSystem& sys, const std::string& where,
+                                    RotationSolveInfo* info) {
   std::vector<double> w(sys.unknown_of_edge.size(), 0.0);
   if (sys.A.rows() == 0) return w;
-  const Eigen::VectorXd x = min_norm_solve(sys.A, sys.b, "step 1 of " + where);
+  RotationSolveInfo local;
+  RotationSolveInfo& how = info ? *info : local;
+  Eigen::VectorXd x;
+  const bool normal = solve_by_normal_equations(sys, where, x, how);
+  if (!normal) {
+    const auto start = std::chrono::steady_clock::now();
+    x = min_norm_solve(sys.A, sys.b, "step 1 of " + where);
+    how.spqr += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  how.method = normal ? "normal equations" : "spqr";
   const Eigen::VectorXd r = sys.A * x - sys.b;
   Eigen::Index worst = 0;
   const double residual = r.cwiseAbs().maxCoeff(&worst);

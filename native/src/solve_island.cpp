@@ -1,5 +1,6 @@
 #include "cuv/solve_island.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 
@@ -7,6 +8,7 @@
 #include "cuv/frames.h"
 #include "cuv/homology.h"
 #include "cuv/injectivity.h"
+#include "cuv/refine.h"
 #include "cuv/rotations.h"
 #include "cuv/stitch.h"
 #include "cuv/timer.h"
@@ -75,8 +77,18 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   const LocalFrames& frames = prepared.frames;
   const std::string where = describe_island(island);
 
+  std::map<std::string, double>& profile = out.profile;
+  StageTimer detail(profile);
   const RotationSystem system = build_rotation_system(mesh, frames, prepared.topology, &constraints);
-  const std::vector<double> w = solve_rotations(system, where);
+  detail.lap("step1_build");
+  RotationSolveInfo how;
+  const std::vector<double> w = solve_rotations(system, where, &how);
+  detail.lap("step1_solve");
+  profile[how.method == "spqr" ? "step1_spqr" : "step1_normal_equations"] += 1;
+  profile["step1_analyse"] += how.analyse;
+  profile["step1_factorize"] += how.factorize;
+  profile["step1_cholmod_solve"] += how.solve;
+  profile["step1_spqr_seconds"] += how.spqr;
   std::vector<double> theta = propagate_frames(mesh, frames, w);
   // Holds by construction when step 1 is right; a cheap guard against garbage.
   const double mismatch = max_transport_mismatch(mesh, frames, w, theta);
@@ -85,17 +97,44 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
                       std::to_string(mismatch) + " rad)");
   }
   if (!constraints.axes.empty()) align_to_axis(mesh, frames, constraints.axes.front(), theta);
+  detail.lap("step1_frames");
   timer.lap("step1");
 
+  auto add_stats = [&](const StitchStats& s) {
+    profile["step2_setup"] += s.setup;
+    profile["step2_assemble"] += s.assemble;
+    profile["step2_analyse"] += s.cholesky.analyse;
+    profile["step2_factorize"] += s.cholesky.factorize;
+    profile["step2_solve"] += s.cholesky.solve;
+    profile["step2_factorizations"] += s.cholesky.factorizations;
+    profile["step2_multiplier_solves"] += s.multiplier_solves;
+    profile["step2_changed_faces"] += s.changed_faces;
+    profile["step2_updates"] += s.updated_solves;
+    profile["step2_update"] += s.cholesky.update;
+    profile["step2_factor_nonzeros"] = std::max(profile["step2_factor_nonzeros"],
+                                                s.cholesky.factor_nonzeros);
+  };
   if (constraints.pins.size() >= 2 && constraints.axes.empty()) {
     Stitcher free(mesh, frames, theta, &constraints, false);
     const StitchResult r = free.solve(std::vector<double>(mesh.n_faces(), 1.0),
                                       std::vector<double>(free.scale_unknowns(), 1.0));
     rotate_all(theta, pin_rotation(r.uv, constraints.pins));
+    add_stats(free.stats());
+    detail.lap("step2_free");
   }
   Stitcher stitcher(mesh, frames, theta, &constraints, true);
   InjectivityOutcome stitched = stitch_without_flips(stitcher, mesh, options);
+  add_stats(stitcher.stats());
+  detail.skip();
+  if (!stitched.seconds.empty()) profile["step2_first"] += stitched.seconds.front();
+  for (size_t k = 1; k < stitched.seconds.size(); ++k) {
+    profile["step2_reweighting"] += stitched.seconds[k];
+    out.step2_iterations.push_back(stitched.seconds[k]);
+  }
   timer.lap("step2");
+  out.stage = refine_stage(mesh, frames, prepared.topology, theta, constraints, options, stitched.uv,
+                           stitched.flipped);
+  timer.lap("refine");
 
   out.distortion = distortion_sums(mesh, frames, stitched.uv);
   out.uv = stitched.uv * prepared.scale;

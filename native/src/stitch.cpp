@@ -1,5 +1,7 @@
 #include "cuv/stitch.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <set>
 
@@ -7,9 +9,18 @@
 
 namespace cuv {
 
+namespace {
+
+double since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
 Stitcher::Stitcher(const TriMesh& mesh, const LocalFrames& frames, std::vector<double> theta,
                    const IslandConstraints* constraints, bool use_pins)
     : mesh_(mesh), frames_(frames), theta_(std::move(theta)), cholesky_("step 2") {
+  const auto start = std::chrono::steady_clock::now();
   const int n = static_cast<int>(mesh.n_vertices());
   fixed_uv_ = MatX2d::Zero(n, 2);
   free_index_.assign(n, 0);
@@ -21,9 +32,15 @@ Stitcher::Stitcher(const TriMesh& mesh, const LocalFrames& frames, std::vector<d
   } else {
     free_index_[0] = -1;  // gauge: vertex 0 at the origin
   }
-  for (int& i : free_index_)
-    if (i == 0) i = n_free_++;
+  for (int v = 0; v < n; ++v)
+    if (free_index_[v] == 0) {
+      free_index_[v] = n_free_++;
+      free_vertex_.push_back(v);
+    }
   if (constraints) build_constraint_rows(*constraints);
+  blocks_ = C_.rows() == 0 ? 1 : 2;
+  build_pattern();
+  stats_.setup = since(start);
 }
 
 void Stitcher::build_constraint_rows(const IslandConstraints& constraints) {
@@ -58,80 +75,210 @@ void Stitcher::build_constraint_rows(const IslandConstraints& constraints) {
   d_ = Eigen::Map<Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size()));
 }
 
-// Lower triangle of the weighted cotangent Laplacian over the free vertices,
-// once per block (1: shared by u and v; 2: u block then v block), and its
-// right-hand side (rotated frames, fixed vertices moved over).
-void Stitcher::assemble_laplacian(const std::vector<double>& face_weight, int blocks,
-                                  std::vector<Eigen::Triplet<double>>& triplets,
-                                  Eigen::MatrixXd& rhs) const {
-  for (auto f : mesh_.faces()) {
-    const auto& c = frames_.corner[f.idx()];
-    const Eigen::Rotation2D<double> R(theta_[f.idx()]);
-    for (int k = 0; k < 3; ++k) {
-      const auto h = face_halfedge(mesh_, f, k);
-      const int vi = mesh_.from_vertex_handle(h).idx(), vj = mesh_.to_vertex_handle(h).idx();
-      const int i = free_index_[vi], j = free_index_[vj];
-      const double w = face_weight[f.idx()] * frames_.cot[f.idx()][k];
-      const Eigen::Vector2d target = R * (c[(k + 1) % 3] - c[k]);
-      // 1/2 w |u_j - u_i - target|^2: its normal equations on i and j
-      for (int axis = 0; axis < 2; ++axis) {
-        const int col = blocks == 1 ? axis : 0;
-        const int offset = blocks == 1 ? 0 : axis * n_free_;
-        if (i >= 0) {
-          rhs(offset + i, col) -= w * target(axis);
-          if (j < 0) rhs(offset + i, col) += w * fixed_uv_(vj, axis);
-        }
-        if (j >= 0) {
-          rhs(offset + j, col) += w * target(axis);
-          if (i < 0) rhs(offset + j, col) += w * fixed_uv_(vi, axis);
-        }
-        if (blocks == 1 && axis == 1) continue;  // one matrix for both coordinates
-        if (i >= 0) triplets.emplace_back(offset + i, offset + i, w);
-        if (j >= 0) triplets.emplace_back(offset + j, offset + j, w);
-        if (i >= 0 && j >= 0) triplets.emplace_back(offset + std::max(i, j), offset + std::min(i, j), -w);
+// The lower triangle's pattern: per block, each free vertex's column holds
+// its diagonal and its free neighbours of higher index; then the scale
+// unknowns' diagonals, and C^T C's entries merged in. Values start at 0.
+void Stitcher::build_pattern() {
+  const int n = blocks_ == 1 ? n_free_ : 2 * n_free_ + n_alpha_;
+  Eigen::SparseMatrix<double> CtC;
+  if (blocks_ == 2) {
+    Ct_ = C_.transpose();
+    CtC = Eigen::SparseMatrix<double>(Ct_ * C_).triangularView<Eigen::Lower>();
+  }
+  std::vector<int> outer(n + 1, 0), inner, column;
+  inner.reserve(static_cast<size_t>(n) * 4);
+  for (int c = 0; c < n; ++c) {
+    column.clear();
+    column.push_back(c);
+    if (c < blocks_ * n_free_) {
+      const int block = c / n_free_ * n_free_;
+      const auto v = mesh_.vertex_handle(free_vertex_[c - block]);
+      for (auto h : mesh_.voh_range(v)) {
+        const int j = free_index_[mesh_.to_vertex_handle(h).idx()];
+        if (j >= 0 && block + j > c) column.push_back(block + j);
       }
+    }
+    if (blocks_ == 2)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(CtC, c); it; ++it)
+        if (it.row() > c) column.push_back(static_cast<int>(it.row()));
+    std::sort(column.begin() + 1, column.end());
+    column.erase(std::unique(column.begin(), column.end()), column.end());
+    inner.insert(inner.end(), column.begin(), column.end());
+    outer[c + 1] = static_cast<int>(inner.size());
+  }
+  std::vector<double> zeros(inner.size(), 0.0);
+  M_ = Eigen::Map<const Eigen::SparseMatrix<double>>(n, n, static_cast<Eigen::Index>(inner.size()),
+                                                     outer.data(), inner.data(), zeros.data());
+  if (blocks_ == 2) {
+    h_values_.assign(inner.size(), 0.0);
+    ctc_values_.assign(inner.size(), 0.0);
+    for (int c = 0; c < n; ++c)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(CtC, c); it; ++it)
+        ctc_values_[slot(static_cast<int>(it.row()), c)] += it.value();
+  }
+  rhs_ = Eigen::MatrixXd::Zero(n, blocks_ == 1 ? 2 : 1);
+  weight_.assign(mesh_.n_faces(), 0.0);
+  scale_weight_.assign(n_alpha_, 0.0);
+  lambda_ = Eigen::VectorXd::Zero(C_.rows());
+}
+
+int Stitcher::slot(int row, int col) const {
+  const int* begin = M_.innerIndexPtr() + M_.outerIndexPtr()[col];
+  const int* end = M_.innerIndexPtr() + M_.outerIndexPtr()[col + 1];
+  return static_cast<int>(std::lower_bound(begin, end, row) - M_.innerIndexPtr());
+}
+
+// delta times face f's share of 1/2 w |u_j - u_i - target|^2 over its three
+// halfedges: the weighted cotangent Laplacian (once per block) and its
+// right-hand side (rotated frames, fixed vertices moved over).
+void Stitcher::add_face(int f, double delta) {
+  const auto fh = mesh_.face_handle(f);
+  const auto& c = frames_.corner[f];
+  const Eigen::Rotation2D<double> R(theta_[f]);
+  double* values = blocks_ == 1 ? M_.valuePtr() : h_values_.data();
+  for (int k = 0; k < 3; ++k) {
+    const auto h = face_halfedge(mesh_, fh, k);
+    const int vi = mesh_.from_vertex_handle(h).idx(), vj = mesh_.to_vertex_handle(h).idx();
+    const int i = free_index_[vi], j = free_index_[vj];
+    const double w = delta * frames_.cot[f][k];
+    const Eigen::Vector2d target = R * (c[(k + 1) % 3] - c[k]);
+    for (int axis = 0; axis < 2; ++axis) {
+      const int col = blocks_ == 1 ? axis : 0;
+      const int offset = blocks_ == 1 ? 0 : axis * n_free_;
+      if (i >= 0) {
+        rhs_(offset + i, col) -= w * target(axis);
+        if (j < 0) rhs_(offset + i, col) += w * fixed_uv_(vj, axis);
+      }
+      if (j >= 0) {
+        rhs_(offset + j, col) += w * target(axis);
+        if (i < 0) rhs_(offset + j, col) += w * fixed_uv_(vi, axis);
+      }
+      if (blocks_ == 1 && axis == 1) continue;  // one matrix for both coordinates
+      if (i >= 0) values[slot(offset + i, offset + i)] += w;
+      if (j >= 0) values[slot(offset + j, offset + j)] += w;
+      if (i >= 0 && j >= 0) values[slot(offset + std::max(i, j), offset + std::min(i, j))] -= w;
     }
   }
 }
 
+StitchStats Stitcher::stats() const {
+  StitchStats s = stats_;
+  s.cholesky = cholesky_.stats();
+  return s;
+}
+
+// Face f's matrix terms sum_k c_k d_k d_k^T (d_k = e_{k+1} - e_k, corner
+// order) equal D^T G D with x = D u = (u_1 - u_0, u_2 - u_0) and
+// G = [[c0 + c1, -c1], [-c1, c1 + c2]], positive definite for any valid
+// triangle (c0 c1 + c1 c2 + c2 c0 = 1, local_frames.cpp). With G = R^T R,
+// the rows of R D are two vectors r with sum r r^T = the face's terms.
+bool Stitcher::face_update_columns(int f, double delta,
+                                   std::vector<Eigen::Triplet<double>>& columns,
+                                   int& next_column) const {
+  const auto& c = frames_.cot[f];
+  const double g00 = delta * (c[0] + c[1]), g01 = -delta * c[1], g11 = delta * (c[1] + c[2]);
+  if (!(g00 > 0)) return false;
+  const double a = std::sqrt(g00), b = g01 / a, rest = g11 - b * b;
+  if (!(rest > 0)) return false;
+  const double d = std::sqrt(rest);
+  int corner[3];
+  const auto fh = mesh_.face_handle(f);
+  for (int k = 0; k < 3; ++k)
+    corner[k] = free_index_[mesh_.from_vertex_handle(face_halfedge(mesh_, fh, k)).idx()];
+  const double r1[3] = {-(a + b), a, b}, r2[3] = {-d, 0, d};
+  for (int block = 0; block < blocks_; ++block) {
+    const int offset = block * n_free_;
+    for (const double* r : {r1, r2}) {
+      for (int k = 0; k < 3; ++k)
+        if (corner[k] >= 0 && r[k] != 0) columns.emplace_back(offset + corner[k], next_column, r[k]);
+      ++next_column;
+    }
+  }
+  return true;
+}
+
+void Stitcher::refactor_or_update(const std::vector<Eigen::Triplet<double>>& columns, int rank,
+                                  bool can_update) {
+  const CholeskyStats& cs = cholesky_.stats();
+  bool update = can_update && cs.factorizations > 0 && rank > 0;
+  if (update) {
+    if (cs.update_rank > 0) {  // measured: seconds per update column
+      update = cs.update / cs.update_rank * rank < 0.8 * cs.last_factorize;
+    } else {  // not tried yet: try when the rank is small against the size
+      update = rank <= M_.cols() / 20;
+    }
+  }
+  if (update) {
+    Eigen::SparseMatrix<double> U(M_.cols(), rank);
+    U.setFromTriplets(columns.begin(), columns.end());
+    if (cholesky_.update(U)) {
+      ++stats_.updated_solves;
+      return;
+    }
+  }
+  cholesky_.factorize(M_);
+}
+
 StitchResult Stitcher::solve(const std::vector<double>& face_weight,
                              const std::vector<double>& scale_weight) {
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(12 * mesh_.n_faces() + n_alpha_);
-  if (C_.rows() == 0) {  // u and v decouple: one matrix, two right-hand sides
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_free_, 2);
-    assemble_laplacian(face_weight, 1, triplets, rhs);
-    Eigen::SparseMatrix<double> L(n_free_, n_free_);
-    L.setFromTriplets(triplets.begin(), triplets.end());
-    cholesky_.factorize(L);
-    const Eigen::MatrixXd x = cholesky_.solve(rhs);
+  const auto start = std::chrono::steady_clock::now();
+  const bool first = cholesky_.stats().factorizations == 0;
+  std::vector<Eigen::Triplet<double>> columns;
+  int rank = 0;
+  bool can_update = !first;
+  for (size_t f = 0; f < weight_.size(); ++f) {
+    if (face_weight[f] == weight_[f]) continue;
+    const double delta = face_weight[f] - weight_[f];
+    add_face(static_cast<int>(f), delta);
+    weight_[f] = face_weight[f];
+    if (first) continue;
+    ++stats_.changed_faces;
+    if (can_update && !(delta > 0 && face_update_columns(static_cast<int>(f), delta, columns, rank)))
+      can_update = false;
+  }
+  const int a0 = 2 * n_free_;
+  for (int a = 0; a < n_alpha_; ++a) {  // W (alpha - 1)^2 prefers alpha = 1
+    const double delta = scale_weight[a] - scale_weight_[a];
+    if (delta == 0) continue;
+    h_values_[slot(a0 + a, a0 + a)] += delta;
+    rhs_(a0 + a, 0) += delta;
+    scale_weight_[a] = scale_weight[a];
+    if (delta > 0) columns.emplace_back(a0 + a, rank++, std::sqrt(delta));
+    else can_update = false;
+  }
+  if (blocks_ == 1) {  // u and v decouple: one matrix, two right-hand sides
+    stats_.assemble += since(start);
+    if (first) cholesky_.factorize(M_);
+    else refactor_or_update(columns, rank, can_update);
+    const Eigen::MatrixXd x = cholesky_.solve(rhs_);
     return expand(x.col(0), x.col(1), Eigen::VectorXd());
   }
 
-  const int n = 2 * n_free_ + n_alpha_;
-  Eigen::MatrixXd f = Eigen::MatrixXd::Zero(n, 1);
-  assemble_laplacian(face_weight, 2, triplets, f);
-  for (int a = 0; a < n_alpha_; ++a) {
-    triplets.emplace_back(2 * n_free_ + a, 2 * n_free_ + a, scale_weight[a]);
-    f(2 * n_free_ + a) = scale_weight[a];  // W (alpha - 1)^2 prefers alpha = 1
-  }
-  Eigen::SparseMatrix<double> H(n, n);
-  H.setFromTriplets(triplets.begin(), triplets.end());
   // rho large against H's diagonal: the multiplier converges in a few solves.
-  const double rho = 1e4 * H.diagonal().cwiseAbs().maxCoeff();
-  const Eigen::SparseMatrix<double> Ct = C_.transpose();
-  const Eigen::SparseMatrix<double> M = H + rho * Eigen::SparseMatrix<double>(Ct * C_);
-  cholesky_.factorize(M);
+  // Fixed after the first solve, so that M changes only by the weight changes.
+  const int n = static_cast<int>(M_.cols());
+  if (first) {
+    double largest = 0;
+    for (int c = 0; c < n; ++c) largest = std::max(largest, std::abs(h_values_[M_.outerIndexPtr()[c]]));
+    rho_ = 1e4 * largest;
+  }
+  const double rho = rho_;
+  double* values = M_.valuePtr();
+  for (size_t k = 0; k < h_values_.size(); ++k) values[k] = h_values_[k] + rho * ctc_values_[k];
+  stats_.assemble += since(start);
+  if (first) cholesky_.factorize(M_);
+  else refactor_or_update(columns, rank, can_update);
 
-  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(C_.rows()), x;
+  Eigen::VectorXd x;
   const double tolerance = 1e-13 * (1 + d_.cwiseAbs().maxCoeff());
   double violation = 0;
   for (int it = 0; it < 100; ++it) {
-    x = cholesky_.solve(f.col(0) + Ct * (rho * d_ - lambda));
+    x = cholesky_.solve(rhs_.col(0) + Ct_ * (rho * d_ - lambda_));
+    ++stats_.multiplier_solves;
     const Eigen::VectorXd r = C_ * x - d_;
     violation = r.cwiseAbs().maxCoeff();
     if (violation < tolerance) break;
-    lambda += rho * r;
+    lambda_ += rho * r;
   }
   if (!(violation < 1e3 * tolerance)) {
     // the edge equations contradict each other (or the pins): name the owners
@@ -146,6 +293,7 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
   }
   return expand(x.segment(0, n_free_), x.segment(n_free_, n_free_), x.tail(n_alpha_));
 }
+
 
 StitchResult Stitcher::expand(const Eigen::VectorXd& u, const Eigen::VectorXd& v,
                               Eigen::VectorXd alpha) const {

@@ -1,7 +1,11 @@
 #include "cuv/unwrap.h"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <numeric>
 #include <exception>
 #include <functional>
 #include <thread>
@@ -17,22 +21,30 @@
 namespace cuv {
 namespace {
 
-// Runs job(i) for i in [0, n) on a few threads; rethrows the error of the
-// lowest failing i so the message does not depend on thread timing.
-void parallel_for(int n, int threads_wanted, const std::function<void(int)>& job) {
+// The number of threads parallel_for uses for n jobs.
+int thread_count(int n, int threads_wanted) {
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, std::min(n, threads_wanted > 0 ? threads_wanted : hardware));
+}
+
+// Runs job(order[k]) for k in [0, n) on a few threads, taking the jobs in
+// that order (largest island first balances the threads); rethrows the error
+// of the lowest failing index so the message does not depend on thread timing.
+void parallel_for(const std::vector<int>& order, int threads_wanted,
+                  const std::function<void(int)>& job) {
+  const int n = static_cast<int>(order.size());
   std::vector<std::exception_ptr> errors(n);
   std::atomic<int> next{0};
   auto worker = [&] {
-    for (int i = next++; i < n; i = next++) {
+    for (int k = next++; k < n; k = next++) {
       try {
-        job(i);
+        job(order[k]);
       } catch (...) {
-        errors[i] = std::current_exception();
+        errors[order[k]] = std::current_exception();
       }
     }
   };
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = std::min(n, threads_wanted > 0 ? threads_wanted : hardware);
+  const int threads = thread_count(n, threads_wanted);
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
@@ -41,23 +53,63 @@ void parallel_for(int n, int threads_wanted, const std::function<void(int)>& job
     if (e) std::rethrow_exception(e);
 }
 
-// Places the islands side by side along u so they do not overlap; islands
-// held by pins stay where the pins put them.
-void lay_out_in_a_row(std::vector<IslandSolution>& solutions) {
-  double largest = 0, cursor = 0;
-  for (const auto& s : solutions) {
-    const Eigen::Vector2d extent = s.uv.colwise().maxCoeff() - s.uv.colwise().minCoeff();
-    largest = std::max(largest, extent.maxCoeff());
-    if (s.placed) cursor = std::max(cursor, s.uv.col(0).maxCoeff());
+// OpenBLAS runs its own threads under CHOLMOD's supernodal factorisation.
+// While islands are solved on several threads at once, each island's BLAS
+// runs on its own thread instead: two levels of threads on the same cores
+// only contend (OpenBLAS's idle threads spin), measured slower on 2 cores.
+// Looked up at run time: the reference BLAS has no such calls.
+class SingleThreadedBlas {
+ public:
+  explicit SingleThreadedBlas(bool active) {
+    if (!active) return;
+    get_ = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+    set_ = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+    if (!get_ || !set_) return;
+    saved_ = get_();
+    set_(1);
   }
-  const double margin = 0.02 * largest;
-  if (cursor > 0) cursor += margin;
-  for (auto& s : solutions) {
-    if (s.placed) continue;
+  ~SingleThreadedBlas() {
+    if (saved_ > 0) set_(saved_);
+  }
+  SingleThreadedBlas(const SingleThreadedBlas&) = delete;
+  SingleThreadedBlas& operator=(const SingleThreadedBlas&) = delete;
+
+ private:
+  int (*get_)() = nullptr;
+  void (*set_)(int) = nullptr;
+  int saved_ = 0;
+};
+
+// Places the islands side by side along u so they do not overlap, the
+// smallest first: an island 1e-12 across placed after one 1e12 across would
+// lose every digit to the offset. Each gap is 2% of the larger neighbour.
+// Islands held by pins stay where the pins put them; the row starts beyond.
+void lay_out_in_a_row(std::vector<IslandSolution>& solutions) {
+  std::vector<size_t> order;
+  double cursor = 0, previous = 0;
+  bool any_placed = false;
+  for (size_t i = 0; i < solutions.size(); ++i) {
+    if (solutions[i].placed) {
+      cursor = std::max(cursor, solutions[i].uv.col(0).maxCoeff());
+      previous = std::max(previous, (solutions[i].uv.colwise().maxCoeff() - solutions[i].uv.colwise().minCoeff()).maxCoeff());
+      any_placed = true;
+    } else {
+      order.push_back(i);
+    }
+  }
+  auto extent = [&](size_t i) {
+    return (solutions[i].uv.colwise().maxCoeff() - solutions[i].uv.colwise().minCoeff()).maxCoeff();
+  };
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return extent(a) < extent(b); });
+  for (size_t k = 0; k < order.size(); ++k) {
+    IslandSolution& s = solutions[order[k]];
+    const double size = extent(order[k]);
+    if (k > 0 || any_placed) cursor += 0.02 * std::max(previous, size);
     const Eigen::RowVector2d lo = s.uv.colwise().minCoeff();
     const double width = s.uv.col(0).maxCoeff() - lo.x();
     s.uv.rowwise() -= lo - Eigen::RowVector2d(cursor, 0);
-    cursor += width + margin;
+    cursor += width;
+    previous = size;
   }
 }
 
@@ -70,16 +122,29 @@ Result unwrap(const MeshInput& input, const Options& options) {
   timer.lap("validate");
   std::vector<Island> islands = cut_along_seams(input);
   const int n = static_cast<int>(islands.size());
+  std::vector<int> largest_first(n);
+  std::iota(largest_first.begin(), largest_first.end(), 0);
+  std::stable_sort(largest_first.begin(), largest_first.end(), [&](int a, int b) {
+    return islands[a].triangles.size() > islands[b].triangles.size();
+  });
   std::vector<PreparedIsland> prepared(n);
-  parallel_for(n, options.threads, [&](int i) { prepared[i] = prepare_island(islands[i]); });
+  parallel_for(largest_first, options.threads, [&](int i) { prepared[i] = prepare_island(islands[i]); });
   timer.lap("islands");
   const std::vector<IslandConstraints> lowered = lower_constraints(input, islands, prepared);
   timer.lap("constraints");
 
   std::vector<IslandSolution> solutions(n);
-  parallel_for(n, options.threads, [&](int i) {
-    solutions[i] = solve_island(islands[i], prepared[i], lowered[i], options);
-  });
+  const int threads = thread_count(n, options.threads);
+  const auto solve_start = std::chrono::steady_clock::now();
+  {
+    SingleThreadedBlas blas(threads > 1);
+    parallel_for(largest_first, options.threads, [&](int i) {
+      solutions[i] = solve_island(islands[i], prepared[i], lowered[i], options);
+    });
+  }
+  result.profile["island_threads"] = threads;
+  result.profile["islands_solve_wall"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_start).count();
   timer.skip();  // the islands' own stage timings are added below
   lay_out_in_a_row(solutions);
 
@@ -99,16 +164,25 @@ Result unwrap(const MeshInput& input, const Options& options) {
     for (int f : s.flipped) result.flipped_faces.push_back(island.triangles[f]);
     result.islands.push_back({static_cast<int>(island.triangles.size()),
                               static_cast<int>(prepared[i].topology.loops.size()), s.iterations,
-                              static_cast<int>(s.flipped.size())});
+                              static_cast<int>(s.flipped.size()), s.stage.stage,
+                              s.stage.refine_iterations, s.stage.energy_before, s.stage.energy_after});
     result.iterations = std::max(result.iterations, s.iterations);
     distortion.add(s.distortion);
     for (const auto& [stage, seconds] : s.timings) result.timings[stage] += seconds;
+    for (const auto& [key, value] : s.profile)
+      result.profile[key] = key == "step2_factor_nonzeros" ? std::max(result.profile[key], value)
+                                                           : result.profile[key] + value;
+    if (result.step2_iterations.size() < s.step2_iterations.size())
+      result.step2_iterations.resize(s.step2_iterations.size(), 0.0);
+    for (size_t k = 0; k < s.step2_iterations.size(); ++k)
+      result.step2_iterations[k] += s.step2_iterations[k];
     island_uv[i] = std::move(s.uv);
   }
   std::sort(result.flipped_faces.begin(), result.flipped_faces.end());
   result.distortion = distortion.mean();
   check_finite(result.uv, "the UV result");
-  result.constraints = measure_constraints(input, islands, island_uv);
+  if (!input.constraints.empty())  // nothing to measure (and no edge index to build)
+    result.constraints = measure_constraints(input, islands, island_uv);
   timer.lap("assemble");
   return result;
 }

@@ -266,9 +266,7 @@ def main():
     n1 = len(v1)
     case("BI-04b", "two islands, one 1e12 and one 1e-12 across", write_obj("mixed_scales_two_islands.obj", v1 + v2,
          t1 + [[a + n1, b + n1, c + n1] for a, b, c in t2]), "unwrap", islands=2, isometric=True,
-         reliability="BI-04, row 26", blender="11/16 degenerate (row 26, one mesh)",
-         known_bug="unwrap.cpp lay_out_in_a_row: the 1e-12 island is moved to u = 1.02e12, where doubles are 1e-4 "
-                   "apart, so its UVs collapse (72 flipped triangles in the final UVs; the per-island report says 0)")
+         reliability="BI-04, row 26", blender="11/16 degenerate (row 26, one mesh)")
     v, t = grid(4, size=1.0)
     for p in v:  # columns alternately 1e3 and 1e-3 wide: edge lengths 1e-3 .. 1e3 in one island
         s = round(p[0] * 4)
@@ -301,10 +299,7 @@ def main():
     t.remove([a, b, u])
     t += [[a, b, k], [k, b, u], [a, k, u]]
     case("BI-05d", "needle triangle (relative height 1e-9) inside a curved bump", write_obj("needle_curved.obj", v, t),
-         "unwrap", islands=1, reliability="BI-05, row 6", blender="FINISHED, ok",
-         known_bug="injectivity.cpp: the re-weighting adds 5 per iteration to a flipped face's weight; a sliver whose "
-                   "cotangent weights are bounded (local_frames.cpp) needs its weight multiplied by ~1/height: "
-                   "face_weight[f] = 4 * face_weight[f] + increment unflips it in 8 iterations")
+         "unwrap", islands=1, reliability="BI-05, row 6", blender="FINISHED, ok")
     v, t = grid(4)
     v.append(list(v[6]))  # vertex 25 coincides with vertex 6
     case("BI-06a", "zero-length edge (a face on two coincident vertices)",

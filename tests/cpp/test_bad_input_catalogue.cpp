@@ -247,6 +247,7 @@ CliRun run_cli(const Paths& p, const std::string& tag) {
 
 class BadInput : public testing::TestWithParam<json> {};
 class DISABLED_BadInputKnownBug : public testing::TestWithParam<json> {};
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(DISABLED_BadInputKnownBug);  // none known now
 
 void run_case(const json& c) {
   const Paths p = paths_of(c);

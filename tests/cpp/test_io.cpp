@@ -374,7 +374,7 @@ TEST(IoCaseFile, ErrorsNameTheJsonPath) {
   };
   const Case cases[] = {
       {R"({"seam": []})", R"(unknown key "seam" (expected seams, constraints, options))"},
-      {R"({"options": {"iterations": 3}})", R"(unknown key "options.iterations" (expected max_iterations, flip_weight_increment, threads))"},
+      {R"({"options": {"iterations": 3}})", R"(unknown key "options.iterations" (expected max_iterations, flip_weight_increment, threads, refine, minimize_distortion, refine_iterations))"},
       {R"({"options": {"max_iterations": "40"}})", R"("options.max_iterations" must be a non-negative integer)"},
       {R"({"options": {"max_iterations": -1}})", R"("options.max_iterations" must be a non-negative integer)"},
       {R"({"options": {"max_iterations": 4.5}})", R"("options.max_iterations" must be a non-negative integer)"},
@@ -425,7 +425,9 @@ TEST(IoReport, UsesInputFacesAndTheModuleKeys) {
                                             "vertices"}));
   EXPECT_EQ(report["flipped_faces"], nlohmann::json::array({1}));
   EXPECT_EQ(report["islands"][0],
-            (nlohmann::json{{"faces", 2}, {"boundary_loops", 1}, {"iterations", 4}, {"flipped", 1}}));
+            (nlohmann::json{{"faces", 2}, {"boundary_loops", 1}, {"iterations", 4}, {"flipped", 1},
+                            {"stage", "reweighting"}, {"refine_iterations", 0}, {"energy_before", 0.0},
+                            {"energy_after", 0.0}}));
   EXPECT_EQ(report["islands"][1]["faces"], 1);
   EXPECT_EQ(report["iterations"], 4);
   EXPECT_EQ(report["constraints"],

@@ -98,3 +98,35 @@ TEST(Refine, KeepsConstraintRowsExact) {
 
 }  // namespace
 }  // namespace cuv_test
+
+namespace cuv_test {
+namespace {
+
+TEST(Refine, UnwrapIsFlipFreeWhereReweightingStalls) {
+  const cuv::MeshInput in = sphere_with_hole(16, 32, 0.08);
+  cuv::Options reweighting_only;
+  reweighting_only.refine = false;
+  EXPECT_GT(count_flipped(cuv::unwrap(in, reweighting_only)), 0);
+  const cuv::Result r = cuv::unwrap(in);  // default: refinement after re-weighting
+  EXPECT_EQ(count_flipped(r), 0);
+  EXPECT_LT(max_corner_gap(in, r, false), 1e-12);
+  EXPECT_EQ(r.islands.at(0).stage, "refinement");
+}
+
+TEST(Refine, MinimiseDistortionKeepsConstraintsAndLowersStretch) {
+  cuv::MeshInput in = sphere_with_hole(12, 24, 0.5);
+  cuv::Constraint line;
+  line.type = cuv::ConstraintType::Line;
+  for (int r = 2; r < 10; ++r) line.vertices.push_back(r * 24 + 3);
+  in.constraints = {line};
+  const cuv::Result plain = cuv::unwrap(in);
+  cuv::Options o;
+  o.minimize_distortion = true;
+  const cuv::Result low = cuv::unwrap(in, o);
+  EXPECT_EQ(count_flipped(low), 0);
+  EXPECT_LT(line_residual(vertex_uv(in, low), line.vertices), 1e-9);
+  EXPECT_LT(low.distortion.isometric, plain.distortion.isometric);
+}
+
+}  // namespace
+}  // namespace cuv_test

@@ -17,6 +17,7 @@ struct InjectivityOutcome {
   int iterations = 0;        // re-weighting solves after the first one
   std::vector<int> flipped;  // faces still flipped at the end
   int bad_scales = 0;        // multipliers still <= 0 at the end
+  std::vector<double> seconds;  // wall time of each solve: the first, then one per iteration
 };
 
 InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,

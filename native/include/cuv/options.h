@@ -10,6 +10,14 @@ struct Options {
   double flip_weight_increment = 5.0;
   // Solve islands on this many threads (0: hardware concurrency).
   int threads = 0;
+  // Where re-weighting leaves flipped faces, the flip-free refinement
+  // (symmetric Dirichlet with a barrier, constraints hard) from a Tutte start.
+  bool refine = true;
+  // Refine every island, also flip-free ones: the lowest stretch with the
+  // constraints still exact ("minimise distortion, keep constraints").
+  bool minimize_distortion = false;
+  // Iterations of the refinement.
+  int refine_iterations = 100;
 };
 
 }  // namespace cuv

@@ -6,7 +6,11 @@
 // the constraints hold exactly), and a line search that never lets a
 // triangle reach zero area. The infinite barrier at zero area keeps it so.
 
+#include <string>
+
 #include "cuv/edge_rows.h"
+#include "cuv/homology.h"
+#include "cuv/options.h"
 #include "cuv/types.h"
 
 namespace cuv {
@@ -21,6 +25,22 @@ struct RefineResult {
 
 RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
                               const MatX2d& start, int max_iterations);
+
+// What produced an island's UVs, for the report.
+struct StageReport {
+  std::string stage = "reweighting";  // or "refinement"
+  int refine_iterations = 0;
+  double energy_before = 0, energy_after = 0;  // symmetric Dirichlet / area (4 = isometric)
+};
+
+// The stage after re-weighting: where faces are still flipped (or always,
+// with options.minimize_distortion), refine from a flip-free start — the
+// re-weighted map if it has no flip, else a Tutte map — and take the result
+// if it is flip-free with every constraint row holding. uv and flipped are
+// replaced only then.
+StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology,
+                         const std::vector<double>& theta, const IslandConstraints& constraints,
+                         const Options& options, MatX2d& uv, std::vector<int>& flipped);
 
 // Mean symmetric Dirichlet energy (area weighted); infinite if any face is flipped.
 double symmetric_dirichlet(const TriMesh& mesh, const LocalFrames& frames, const MatX2d& uv);

@@ -15,6 +15,10 @@ struct IslandReport {
   int boundary_loops = 0;  // 1 for a disk, 1 + holes otherwise
   int iterations = 0;      // re-weighting iterations used
   int flipped = 0;         // triangles still flipped at the end
+  std::string stage = "reweighting";  // what produced the UVs: "reweighting" or "refinement"
+  int refine_iterations = 0;
+  // symmetric Dirichlet energy per area (4 = isometric) before and after the refinement stage
+  double energy_before = 0, energy_after = 0;
 };
 
 struct Distortion {
@@ -38,6 +42,12 @@ struct Result {
   std::vector<ConstraintReport> constraints;
   Distortion distortion;
   std::map<std::string, double> timings;  // seconds per stage, summed over islands
+  // Finer figures inside the stages (solve_island.h lists the keys), summed
+  // over islands; not part of `timings`, whose stages add up to the total.
+  std::map<std::string, double> profile;
+  // Seconds of re-weighting iteration k (k = 0 is the first after the
+  // initial solve), summed over the islands that ran it.
+  std::vector<double> step2_iterations;
 };
 
 }  // namespace cuv

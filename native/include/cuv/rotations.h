@@ -35,10 +35,20 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
                                      const Topology& topology,
                                      const IslandConstraints* constraints = nullptr);
 
-// w per edge (0 on boundary and fixed edges), the minimum-norm solution.
+// How solve_rotations found w.
+struct RotationSolveInfo {
+  std::string method;  // "normal equations" (CHOLMOD on A A^T) or "spqr" (min2norm)
+  double analyse = 0, factorize = 0, solve = 0;  // seconds inside CHOLMOD (normal equations)
+  double spqr = 0;                               // seconds inside SPQR (fallback)
+};
+
+// w per edge (0 on boundary and fixed edges), the minimum-norm solution:
+// by the normal equations w = A^T y, (A A^T) y = b with CHOLMOD when A has
+// full row rank (the usual case), else by SuiteSparseQR's min2norm.
 // If the rows cannot all hold: InputError naming the constraints whose rows
 // miss, or SolverError naming the row if no constraint is involved.
-std::vector<double> solve_rotations(const RotationSystem& system, const std::string& where);
+std::vector<double> solve_rotations(const RotationSystem& system, const std::string& where,
+                                    RotationSolveInfo* info = nullptr);
 
 // Sign of w_e when crossing the edge of h from face(h) to face(opposite(h)).
 double crossing_sign(const TriMesh& mesh, TriMesh::HalfedgeHandle h);

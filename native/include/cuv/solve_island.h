@@ -11,6 +11,7 @@
 #include "cuv/lower_constraints.h"
 #include "cuv/metrics.h"
 #include "cuv/options.h"
+#include "cuv/refine.h"
 
 namespace cuv {
 
@@ -24,7 +25,19 @@ struct IslandSolution {
   std::vector<int> flipped;  // island face indices
   DistortionSums distortion;
   bool placed = false;       // pins fix where the island lies: do not move it
+  StageReport stage;         // re-weighting or refinement, and the energy before and after
   std::map<std::string, double> timings;
+  // Finer figures for the benchmark (seconds, or counts where named so):
+  // step1_build, step1_solve (of which step1_analyse, step1_factorize,
+  // step1_cholmod_solve, step1_spqr_seconds), step1_frames,
+  // step1_normal_equations (count), step1_spqr (count), step2_setup, step2_assemble, step2_analyse,
+  // step2_factorize, step2_solve, step2_factorizations (count),
+  // step2_multiplier_solves (count), step2_changed_faces (count),
+  // step2_updates (count: low-rank updates instead of refactorisations),
+  // step2_update (their seconds),
+  // step2_first, step2_reweighting, step2_factor_nonzeros (count).
+  std::map<std::string, double> profile;
+  std::vector<double> step2_iterations;  // seconds of each re-weighting solve
 };
 
 IslandSolution solve_island(const Island& island, const PreparedIsland& prepared,

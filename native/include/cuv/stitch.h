@@ -10,6 +10,17 @@
 // augmented Lagrangian: (H + rho C^T C) x = f + C^T (rho d - lambda), with
 // the factorisation kept, until C x = d to round-off. Without pins vertex 0
 // is fixed at the origin (translation gauge).
+//
+// Performance: the matrix pattern (the mesh's vertex adjacency, once per
+// block, merged with C^T C's) and CHOLMOD's symbolic analysis are made once
+// per Stitcher; C^T C is formed once and rho is fixed at the first solve.
+// Between solve() calls only the faces and scale unknowns whose weight
+// changed are added into the matrix values and the right-hand side in
+// place; then either a numeric refactorisation follows or, when few faces
+// changed, CHOLMOD's low-rank update of the factorisation (each face's
+// change is two rank-1 terms per block), whichever the measured costs
+// predict cheaper. The multipliers lambda carry over as the next solve's
+// starting point.
 
 #include <array>
 #include <vector>
@@ -29,6 +40,16 @@ struct StitchResult {
   Eigen::VectorXd alpha;  // per scale unknown
 };
 
+// Where step 2's time goes, accumulated over a Stitcher's solves (seconds).
+struct StitchStats {
+  double setup = 0;     // constraint rows, pattern, C^T C (constructor)
+  double assemble = 0;  // weight changes added into values and right-hand side
+  int changed_faces = 0;       // faces re-assembled after the first solve, summed
+  int multiplier_solves = 0;   // augmented-Lagrangian solves, summed over solve() calls
+  int updated_solves = 0;      // solves after a low-rank update instead of a refactorisation
+  CholeskyStats cholesky;
+};
+
 class Stitcher {
  public:
   // theta: per-face frame rotation from step 1. `constraints` may be null;
@@ -41,23 +62,48 @@ class Stitcher {
   StitchResult solve(const std::vector<double>& face_weight, const std::vector<double>& scale_weight);
 
   int scale_unknowns() const { return n_alpha_; }
+  StitchStats stats() const;
 
  private:
   void build_constraint_rows(const IslandConstraints& constraints);
-  void assemble_laplacian(const std::vector<double>& face_weight, int blocks,
-                          std::vector<Eigen::Triplet<double>>& triplets, Eigen::MatrixXd& rhs) const;
+  void build_pattern();
+  // Adds delta times face f's energy terms to the matrix values and the rhs.
+  void add_face(int f, double delta);
+  // delta times face f's matrix terms as two rank-1 columns per block
+  // (r r^T summed = the face's cotangent Laplacian); false if not PD.
+  bool face_update_columns(int f, double delta, std::vector<Eigen::Triplet<double>>& columns,
+                           int& next_column) const;
+  // Refactorise, or update the factorisation by `columns` when that is
+  // predicted cheaper (CHOLMOD's low-rank update against the last
+  // factorisation's time).
+  void refactor_or_update(const std::vector<Eigen::Triplet<double>>& columns, int rank, bool can_update);
+  // Position of entry (row, col), row >= col, in the values array.
+  int slot(int row, int col) const;
   StitchResult expand(const Eigen::VectorXd& u, const Eigen::VectorXd& v, Eigen::VectorXd alpha) const;
 
   const TriMesh& mesh_;
   const LocalFrames& frames_;
   std::vector<double> theta_;
   std::vector<int> free_index_;             // vertex -> unknown, -1 if fixed
+  std::vector<int> free_vertex_;            // unknown -> vertex
   MatX2d fixed_uv_;                         // value of each fixed vertex
   int n_free_ = 0, n_alpha_ = 0;
+  int blocks_ = 1;                          // 1: one L for u and v; 2: [u; v; alpha] coupled by C
   Eigen::SparseMatrix<double> C_;           // rows over [u_free, v_free, alpha]
+  Eigen::SparseMatrix<double> Ct_;          // C^T, kept
   Eigen::VectorXd d_;
   std::vector<int> row_owner_;
+
+  Eigen::SparseMatrix<double> M_;           // lower triangle, fixed pattern
+  std::vector<double> h_values_;            // H's share of M_'s values (blocks_ == 2)
+  std::vector<double> ctc_values_;          // C^T C's share of M_'s values (blocks_ == 2)
+  Eigen::MatrixXd rhs_;                     // n_free x 2 (blocks 1) or n x 1 (blocks 2)
+  std::vector<double> weight_;              // face weights now in the values
+  std::vector<double> scale_weight_;        // scale weights now in the values
+  Eigen::VectorXd lambda_;                  // multipliers of the last solve
+  double rho_ = 0;                          // augmented-Lagrangian weight, fixed at the first solve
   SparseCholesky cholesky_;
+  StitchStats stats_;
 };
 
 }  // namespace cuv

@@ -47,6 +47,10 @@ json islands_json(const Result& result, const Triangulation& triangulation) {
         {"boundary_loops", island.boundary_loops},
         {"iterations", island.iterations},
         {"flipped", mapped ? static_cast<int>(flipped[i].size()) : island.flipped},
+        {"stage", island.stage},
+        {"refine_iterations", island.refine_iterations},
+        {"energy_before", island.energy_before},
+        {"energy_after", island.energy_after},
     });
   }
   return out;

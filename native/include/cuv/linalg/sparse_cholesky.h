@@ -2,6 +2,12 @@
 // Sparse Cholesky by CHOLMOD (supernodal, threaded BLAS): the symbolic
 // analysis is done once for a pattern; every re-weighting iteration is a
 // numeric factorisation only. CHOLMOD headers stay in the .cpp.
+//
+// Two kinds of matrix:
+//   Symmetric: A symmetric positive definite, its lower triangle read.
+//   NormalEquations: A rectangular (rows x cols), the matrix factorised is
+//     A A^T (rows x rows); CHOLMOD forms it itself (step 1's normal
+//     equations, A full row rank).
 
 #include <memory>
 #include <string>
@@ -11,22 +17,53 @@
 
 namespace cuv {
 
+// Seconds spent in each phase, accumulated over the object's life.
+struct CholeskyStats {
+  double analyse = 0, factorize = 0, solve = 0, update = 0;
+  int factorizations = 0, solves = 0;
+  int updates = 0, update_rank = 0;  // low-rank updates, and their columns summed
+  double factor_nonzeros = 0;  // nonzeros of L after the last factorisation
+  double last_factorize = 0;   // seconds of the last numeric factorisation
+};
+
 class SparseCholesky {
  public:
-  explicit SparseCholesky(std::string what);
+  enum class Kind { Symmetric, NormalEquations };
+
+  explicit SparseCholesky(std::string what, Kind kind = Kind::Symmetric);
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
 
-  // A symmetric positive definite (lower triangle read). The first call
-  // analyses the pattern; later calls must pass the same pattern.
+  // The first call analyses the pattern; later calls must pass the same
+  // pattern (compressed, same outer/inner indices). Throws SolverError
+  // naming `what` when CHOLMOD fails (not positive definite included).
   void factorize(const Eigen::SparseMatrix<double>& A);
+  // As factorize, but returns false instead of throwing when the matrix is
+  // not (numerically) positive definite; other failures still throw.
+  bool try_factorize(const Eigen::SparseMatrix<double>& A);
+  // Reciprocal condition estimate of the factorised matrix (CHOLMOD's
+  // (min diag L / max diag L)^2): tiny means (nearly) singular.
+  double rcond() const;
+
   Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const;
+
+  // The factorisation of A + U U^T from that of A (CHOLMOD's rank-k
+  // update, on a simplicial LDL^T copy of the factor; the supernodal factor
+  // stays for the next factorize()). U: n x k in A's own row order. Much
+  // cheaper than a refactorisation when k is small; returns false (factor
+  // unchanged unless it was a copy, which is dropped) when CHOLMOD fails,
+  // and the caller should then factorize() the updated matrix.
+  bool update(const Eigen::SparseMatrix<double>& U);
+
+  const CholeskyStats& stats() const { return stats_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string what_;
+  Kind kind_;
+  mutable CholeskyStats stats_;
 };
 
 }  // namespace cuv

@@ -1,0 +1,170 @@
+// The fast paths give the answers of the slow ones: step 1 by the normal
+// equations equals SPQR's minimum-norm solution (and falls back to SPQR when
+// the rows are dependent); step 2's in-place re-weighting equals a fresh
+// assembly with the same weights.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cuv/errors.h"
+#include "cuv/frames.h"
+#include "cuv/homology.h"
+#include "cuv/islands.h"
+#include "cuv/linalg/sparse_cholesky.h"
+#include "cuv/linalg/sparse_qr.h"
+#include "cuv/lower_constraints.h"
+#include "cuv/rotations.h"
+#include "cuv/solve_island.h"
+#include "cuv/stitch.h"
+#include "mesh_fixtures.h"
+
+namespace cuv_test {
+namespace {
+
+double bump(double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); }
+
+struct Prepared {
+  std::vector<cuv::Island> islands;
+  cuv::PreparedIsland prepared;
+};
+
+Prepared prepare(const cuv::MeshInput& in) {
+  Prepared p;
+  p.islands = cuv::cut_along_seams(in);
+  p.prepared = cuv::prepare_island(p.islands.at(0));
+  return p;
+}
+
+// A system with every unknown its own edge, for solve_rotations.
+cuv::RotationSystem system_of(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b) {
+  cuv::RotationSystem sys;
+  sys.A = A;
+  sys.b = b;
+  for (int j = 0; j < A.cols(); ++j) sys.unknown_of_edge.push_back(j);
+  for (int i = 0; i < A.rows(); ++i) {
+    sys.row_names.push_back("row " + std::to_string(i));
+    sys.row_owner.push_back(-1);
+  }
+  return sys;
+}
+
+Eigen::VectorXd as_vector(const std::vector<double>& w) {
+  return Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size()));
+}
+
+TEST(Linalg, NormalEquationsGiveSpqrsMinimumNormRotations) {
+  Prepared p = prepare(grid(24, bump));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const cuv::RotationSystem sys =
+      cuv::build_rotation_system(mesh, p.prepared.frames, p.prepared.topology);
+  cuv::RotationSolveInfo info;
+  const std::vector<double> w = cuv::solve_rotations(sys, "test", &info);
+  EXPECT_EQ(info.method, "normal equations");
+  const Eigen::VectorXd spqr = cuv::min_norm_solve(sys.A, sys.b, "test");
+  Eigen::VectorXd ours = Eigen::VectorXd::Zero(sys.A.cols());
+  for (size_t e = 0; e < w.size(); ++e)
+    if (sys.unknown_of_edge[e] >= 0) ours(sys.unknown_of_edge[e]) = w[e];
+  EXPECT_GT(spqr.norm(), 1e-3);  // the bump has curvature to absorb
+  EXPECT_LT((ours - spqr).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((sys.A * ours - sys.b).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(Linalg, DependentRowsFallBackToSpqr) {
+  // Rows 0 and 2 are the same equation: A A^T is singular, the system consistent.
+  std::vector<Eigen::Triplet<double>> t = {{0, 0, 1}, {0, 1, -1}, {1, 1, 1}, {1, 2, 1},
+                                           {2, 0, 1}, {2, 1, -1}, {1, 3, 2}};
+  Eigen::SparseMatrix<double> A(3, 4);
+  A.setFromTriplets(t.begin(), t.end());
+  const Eigen::VectorXd b = Eigen::Vector3d(0.5, -1, 0.5);
+  cuv::RotationSolveInfo info;
+  const Eigen::VectorXd w = as_vector(cuv::solve_rotations(system_of(A, b), "test", &info));
+  EXPECT_EQ(info.method, "spqr");
+  EXPECT_LT((A * w - b).cwiseAbs().maxCoeff(), 1e-12);
+  // minimum norm: w lies in the row space, i.e. orthogonal to A's null space
+  const Eigen::MatrixXd dense = Eigen::MatrixXd(A);
+  const Eigen::MatrixXd null = dense.fullPivLu().kernel();
+  EXPECT_LT((null.transpose() * w).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(Linalg, ContradictoryRowsAreStillReported) {
+  std::vector<Eigen::Triplet<double>> t = {{0, 0, 1}, {0, 1, -1}, {1, 0, 1}, {1, 1, -1}};
+  Eigen::SparseMatrix<double> A(2, 3);
+  A.setFromTriplets(t.begin(), t.end());
+  const Eigen::VectorXd b = Eigen::Vector2d(0.5, 0.25);
+  EXPECT_THROW(cuv::solve_rotations(system_of(A, b), "test"), cuv::SolverError);
+}
+
+TEST(Linalg, CholeskyReportsAnIndefiniteMatrix) {
+  std::vector<Eigen::Triplet<double>> t = {{0, 0, 1}, {1, 0, 2}, {1, 1, 1}};
+  Eigen::SparseMatrix<double> A(2, 2);
+  A.setFromTriplets(t.begin(), t.end());
+  cuv::SparseCholesky chol("test");
+  EXPECT_FALSE(chol.try_factorize(A));
+  EXPECT_THROW(chol.factorize(A), cuv::SolverError);
+}
+
+// Re-weighting in place (only the changed faces re-added; a refactorisation
+// or a low-rank update of the factorisation) gives the same UVs as a new
+// Stitcher assembled from scratch with the final weights.
+void expect_in_place_equals_fresh(const cuv::MeshInput& in, bool constrained) {
+  Prepared p = prepare(in);
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const std::vector<cuv::IslandConstraints> lowered =
+      cuv::lower_constraints(in, p.islands, {p.prepared});
+  const cuv::IslandConstraints& c = lowered.at(0);
+  EXPECT_EQ(!c.groups.empty(), constrained);
+  const std::vector<double> w = cuv::solve_rotations(
+      cuv::build_rotation_system(mesh, p.prepared.frames, p.prepared.topology, &c), "test");
+  const std::vector<double> theta = cuv::propagate_frames(mesh, p.prepared.frames, w);
+
+  cuv::Stitcher reused(mesh, p.prepared.frames, theta, &c, true);
+  std::vector<double> weight(mesh.n_faces(), 1.0);
+  std::vector<double> scale(reused.scale_unknowns(), 1.0);
+  reused.solve(weight, scale);
+  weight[5] += 5;  // a few faces: a low-rank update of the factorisation
+  weight[40] += 5;
+  reused.solve(weight, scale);
+  for (size_t f = 0; f < weight.size(); f += 7) weight[f] += 5;  // many: a refactorisation
+  reused.solve(weight, scale);
+  weight[3] += 5;
+  weight[77] += 10;
+  if (!scale.empty()) scale[0] *= 10;
+  const cuv::StitchResult a = reused.solve(weight, scale);
+  const cuv::StitchStats stats = reused.stats();
+  EXPECT_GT(stats.cholesky.analyse, 0);
+  EXPECT_EQ(stats.cholesky.factorizations + stats.updated_solves, 4);
+  EXPECT_GE(stats.updated_solves, 1);
+  EXPECT_GE(stats.cholesky.factorizations, 2);
+
+  cuv::Stitcher fresh(mesh, p.prepared.frames, theta, &c, true);
+  const cuv::StitchResult b = fresh.solve(weight, scale);
+  EXPECT_LT((a.uv - b.uv).cwiseAbs().maxCoeff(), 1e-10);
+  if (a.alpha.size()) EXPECT_LT((a.alpha - b.alpha).cwiseAbs().maxCoeff(), 1e-10);
+}
+
+TEST(Linalg, InPlaceReweightingEqualsFreshAssembly) { expect_in_place_equals_fresh(grid(16, bump), false); }
+
+TEST(Linalg, InPlaceReweightingEqualsFreshAssemblyWithConstraints) {
+  cuv::MeshInput in = grid(16, bump);
+  // a line along grid row 8 and a hexagon around vertex (4, 4): (n+1) = 17 vertices a row
+  cuv::Constraint line;
+  line.type = cuv::ConstraintType::Line;
+  for (int i = 3; i <= 13; ++i) line.vertices.push_back(8 * 17 + i);
+  cuv::Constraint circle;
+  circle.type = cuv::ConstraintType::Circle;
+  circle.closed = true;
+  auto v = [](int i, int j) { return j * 17 + i; };
+  circle.vertices = {v(6, 4), v(6, 5), v(5, 5), v(4, 4), v(4, 3), v(5, 3)};
+  cuv::Constraint pin;  // fixed vertices drop out of the update vectors
+  pin.type = cuv::ConstraintType::Pin;
+  pin.vertex = v(2, 14);
+  pin.uv = Eigen::Vector2d(0.1, 0.9);
+  cuv::Constraint pin2 = pin;
+  pin2.vertex = v(14, 2);
+  pin2.uv = Eigen::Vector2d(0.9, 0.1);
+  in.constraints = {line, circle, pin, pin2};
+  expect_in_place_equals_fresh(in, true);
+}
+
+}  // namespace
+}  // namespace cuv_test
