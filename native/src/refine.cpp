@@ -197,6 +197,8 @@ RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, co
     dir.col(1) = x.segment(n, n) - x0.segment(n, n);
     const Eigen::VectorXd dalpha = x.tail(rows.scales) - alpha;
     double t = std::min(1.0, 0.9 * max_flip_free_step(faces, out.uv, dir));
+    for (int a = 0; a < rows.scales; ++a)  // no scale may reach zero (a line turned back)
+      if (dalpha(a) < 0) t = std::min(t, -0.9 * alpha(a) / dalpha(a));
     // backtrack on the energy (with the constraints still short of holding,
     // any flip-free step toward them is progress)
     const bool feasible = rows.C.rows() == 0 || (rows.C * x0 - rows.d).cwiseAbs().maxCoeff() < 1e-12;
@@ -217,7 +219,8 @@ RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, co
   }
   out.energy_end = energy;
   out.violation = rows.C.rows() ? (rows.C * stack(out.uv, alpha) - rows.d).cwiseAbs().maxCoeff() : 0.0;
-  out.success = std::isfinite(energy) && out.violation < 1e-10 && flipped_faces(mesh, out.uv).empty();
+  out.success = std::isfinite(energy) && out.violation < 1e-10 && flipped_faces(mesh, out.uv).empty() &&
+                (alpha.array() > 0).all();
   return out;
 }
 

@@ -7,7 +7,8 @@ case). Then runs the cuv CLI and Blender's Angle Based unwrap on each, and
 uvcheck.py on both outputs (Blender knows no constraints: its residuals
 show what an after-the-fact straightening would have to fix).
 
-usage: constraint_cases.py [--only NAME,...]
+usage: constraint_cases.py [--only NAME,...] [--all]
+  --all  every disk and holed mesh of at least 150 faces
 """
 import argparse
 import json
@@ -24,7 +25,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 BENCH = os.path.join(ROOT, "build", "bench")
 OUTDIR = os.path.join(BENCH, "constraint_cases")
 UVCHECK = "/work/shared/tools/uvcheck.py"
-CUV = os.path.join(ROOT, "build", "bin", "cuv")
+CUV = os.environ.get("CUV_BIN", os.path.join(ROOT, "build", "bin", "cuv"))
 BLENDER_SCRIPT = os.path.join(ROOT, "tests", "bench", "blender_unwrap.py")
 MESHES = ["nefertiti", "three_peaks", "mushroom", "lion-head", "mannequin-devil",
           "head", "holes", "mech-holes-shark", "lion", "pig"]
@@ -105,8 +106,9 @@ def make_case(name, V, F, base_case):
     a2, b2 = nearest_vertex(V, used, c + 0.6 * d1 - 0.1 * d2), nearest_vertex(V, used, c + 0.6 * d1 + 1.2 * d2)
     line1 = without_single_triangle_corners(shortest_path(adj, a1, b1), F, faces_of)
     line2 = without_single_triangle_corners(shortest_path(adj, a2, b2), F, faces_of)
-    if set(line1) & set(line2):
-        line2 = [v for v in line2 if v not in line1]  # rare; keep them apart
+    shared = [k for k, v in enumerate(line2) if v in set(line1)]
+    if shared:  # rare: keep them apart, line 2 stops before it meets line 1
+        line2 = line2[:max(shared[0], 2)] if shared[0] >= 2 else line2[shared[-1] + 1:]
     constraints = [
         {"type": "line", "vertices": line1, "axis": "u"},
         {"type": "line", "vertices": line2},
@@ -137,9 +139,12 @@ def uvcheck(mesh, case, obj):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--only", default="")
+    ap.add_argument("--all", action="store_true")
     args = ap.parse_args()
     selected = {s["name"]: s for s in json.load(open(os.path.join(BENCH, "selected.json")))}
     names = args.only.split(",") if args.only else [n for n in MESHES if n in selected]
+    if args.all:
+        names = [n for n, s in selected.items() if s["class"] in ("disk", "holed") and s["F"] >= 150]
     os.makedirs(OUTDIR, exist_ok=True)
     rows = []
     for name in names:
