@@ -132,9 +132,10 @@ void expect_in_place_equals_fresh(const cuv::MeshInput& in, bool constrained) {
   const cuv::StitchResult a = reused.solve(weight, scale);
   const cuv::StitchStats stats = reused.stats();
   EXPECT_GT(stats.cholesky.analyse, 0);
+  // Update or refactorise is chosen by measured cost, so the split between
+  // the two depends on the machine's load; every solve is one or the other.
   EXPECT_EQ(stats.cholesky.factorizations + stats.updated_solves, 4);
-  EXPECT_GE(stats.updated_solves, 1);
-  EXPECT_GE(stats.cholesky.factorizations, 2);
+  EXPECT_GE(stats.cholesky.factorizations, 1);
 
   cuv::Stitcher fresh(mesh, p.prepared.frames, theta, &c, true);
   const cuv::StitchResult b = fresh.solve(weight, scale);
