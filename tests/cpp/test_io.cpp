@@ -445,3 +445,20 @@ TEST(IoReport, UsesInputFacesAndTheModuleKeys) {
 }
 
 }  // namespace
+
+namespace cuv_test {
+namespace {
+
+// CGAL's tools write comment lines before the OFF header.
+TEST(IoRead, OffWithCommentsBeforeTheHeader) {
+  const std::string path = write_text(
+      "commented.off", "# Output of a CGAL tool\n#CBP\n\nOFF\n# counts\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  const cuv::PolygonMesh mesh = cuv::read_mesh(path);
+  ASSERT_EQ(mesh.vertices.rows(), 3);
+  ASSERT_EQ(mesh.faces.size(), 1u);
+  EXPECT_EQ(mesh.faces[0], (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(mesh.vertices(1, 0), 1.0);
+}
+
+}  // namespace
+}  // namespace cuv_test

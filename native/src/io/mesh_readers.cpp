@@ -91,8 +91,23 @@ bool parse_long(const std::string& token, long long& x) {
 
 bool read_off_ascii(const std::string& path, const std::string& text, PolygonMesh& out) {
   const std::string fail = path + ": not a readable off file: ";
-  const size_t eol = text.find('\n');
-  std::string header = text.substr(0, eol);
+  // Comment and blank lines may precede the header (CGAL's tools write them).
+  size_t start = 0;
+  int header_line = 1;
+  while (start < text.size()) {
+    const size_t first = text.find_first_not_of(" \t\r", start);
+    if (first == std::string::npos || (text[first] != '#' && text[first] != '\n')) break;
+    const size_t next = text.find('\n', start);
+    if (next == std::string::npos) break;
+    start = next + 1;
+    ++header_line;
+  }
+  const size_t eol = text.find('\n', start);
+  std::string header = text.substr(start, eol == std::string::npos ? std::string::npos : eol - start);
+  while (!header.empty() && std::isspace(static_cast<unsigned char>(header.front()))) {
+    header.erase(0, 1);
+    ++start;
+  }
   while (!header.empty() && std::isspace(static_cast<unsigned char>(header.back()))) header.pop_back();
   // [ST][C][N][4][n]OFF [BINARY], as OpenMesh accepts it.
   size_t p = 0;
@@ -111,7 +126,8 @@ bool read_off_ascii(const std::string& path, const std::string& text, PolygonMes
   (void)texcoords;
 
   // Counts may follow on the header line itself ("OFF 8 6 0").
-  Tokens tokens(text, rest.empty() ? (eol == std::string::npos ? text.size() : eol) : p + 3, 1, true);
+  Tokens tokens(text, rest.empty() ? (eol == std::string::npos ? text.size() : eol) : start + p + 3,
+                header_line, true);
   std::string token;
   long long counts[3] = {0, 0, 0};
   for (int k = 0; k < 3; ++k) {
