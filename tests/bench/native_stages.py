@@ -29,7 +29,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import synthetic  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-STAGES = ["read", "validate", "islands", "constraints", "step1", "step2", "metrics", "assemble", "write"]
+STAGES = ["read", "validate", "islands", "constraints", "step1", "step2", "refine", "metrics", "assemble",
+          "write"]
 COUNTS = {"step1_normal_equations", "step1_spqr", "step2_factorizations", "step2_multiplier_solves",
           "step2_changed_faces", "step2_factor_nonzeros",
           "step2_updates", "island_threads"}
@@ -58,7 +59,8 @@ def summarise(runs):
     out = {"runs": len(runs), "load": statistics.median(r["load"] for r in runs),
            "faces": runs[0]["faces"], "iterations": runs[0]["iterations"],
            "flipped": len(runs[0]["flipped_faces"]),
-           "satisfied": all(c["satisfied"] for c in runs[0]["constraints"])}
+           "satisfied": all(c["satisfied"] for c in runs[0]["constraints"]),
+           "stages": sorted({i.get("stage", "reweighting") for i in runs[0]["islands"]})}
     def both(values):
         return {"median": statistics.median(values), "min": min(values)}
     out["wall"] = both([r["wall"] for r in runs])

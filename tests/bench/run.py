@@ -189,11 +189,19 @@ def fmt_r(x):
     return "-" if x is None else f"{x:.2f}x"
 
 
+def refined(summary):
+    """Whether the flip-free refinement produced the result (island stages)."""
+    stages = summary.get("stages")
+    if stages is None:
+        return "?"
+    return "yes" if "refinement" in stages else "no"
+
+
 def table(rows, args):
     head = ("| mesh | faces | Blender Conformal s | Blender Angle Based s | ours s | ours / Conformal "
             "| ours constrained s | constrained / Conformal | constraints | flips C / AB / ours / ours-c "
-            "| isometric C / AB / ours / ours-c | ours: native s (op overhead s) | CLI total s | CLI step1 / step2 s "
-            "| re-weighting it. (plain / c) | CLI peak MB |")
+            "| isometric C / AB / ours / ours-c | ours: native s (op overhead s) | CLI total s "
+            "| CLI step1 / step2 / refine s | re-weighting it. (plain / c) | refined (plain / c) | CLI peak MB |")
     lines = [head, "|" + "|".join(["---"] * (head.count("|") - 1)) + "|"]
     for r in rows:
         b = r["blender"]
@@ -228,8 +236,10 @@ def table(rows, args):
             f"| {fmt_t(native)} ({fmt_t(overhead)}) "
             f"| {fmt_t(nat.get('total', {}).get('median'))} "
             f"| {fmt_t(nat.get('timings', {}).get('step1', {}).get('median'))} / "
-            f"{fmt_t(nat.get('timings', {}).get('step2', {}).get('median'))} "
+            f"{fmt_t(nat.get('timings', {}).get('step2', {}).get('median'))} / "
+            f"{fmt_t(nat.get('timings', {}).get('refine', {}).get('median'))} "
             f"| {nat.get('iterations', '-')} / {nat_c.get('iterations', '-')} "
+            f"| {refined(nat)} / {refined(nat_c)} "
             f"| {fmt_t((nat.get('peak_memory_mb') or {}).get('median'))} |")
     return "\n".join(lines) + "\n"
 
@@ -260,8 +270,13 @@ def main():
                     help="build directory whose bin/cuv and python/cuv_native*.so are measured")
     ap.add_argument("--out", default=os.path.join(BENCH, "results"))
     ap.add_argument("--reuse", action="store_true", help="keep per-mesh results already in OUT")
+    ap.add_argument("--table-only", action="store_true", help="redo table and plot from OUT/results.json")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
+    if args.table_only:
+        data = json.load(open(os.path.join(args.out, "results.json")))
+        finish(data["machine"], data["rows"], args)
+        return
     snapshot(args)
     info = machine()
     info["tree"] = tree_state()
@@ -282,6 +297,10 @@ def main():
               flush=True)
         json.dump({"machine": info, "rows": rows}, open(os.path.join(args.out, "results.json"), "w"), indent=1)
     info["load_end"] = os.getloadavg()
+    finish(info, rows, args)
+
+
+def finish(info, rows, args):
     text = table(rows, args)
     extra = igl_table(rows)
     with open(os.path.join(args.out, "table.md"), "w") as f:
