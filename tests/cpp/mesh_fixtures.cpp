@@ -45,6 +45,33 @@ cuv::MeshInput grid(int n, const std::function<double(double, double)>& height) 
   return in;
 }
 
+int grid_vertex(int n, int s, int r) { return r * (n + 1) + s; }
+
+std::vector<int> grid_row(int n, int r, int s0, int s1) {
+  std::vector<int> c;
+  for (int s = s0; s <= s1; ++s) c.push_back(grid_vertex(n, s, r));
+  return c;
+}
+
+std::vector<int> grid_column(int n, int s, int r0, int r1) {
+  std::vector<int> c;
+  for (int r = r0; r <= r1; ++r) c.push_back(grid_vertex(n, s, r));
+  return c;
+}
+
+std::vector<int> grid_hexagon(int n, int s0, int r0, int k) {
+  const int steps[6][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 0}, {-1, -1}, {0, -1}};
+  std::vector<int> c;
+  int s = s0, r = r0;
+  for (const auto& d : steps)
+    for (int i = 0; i < k; ++i) {
+      c.push_back(grid_vertex(n, s, r));
+      s += d[0];
+      r += d[1];
+    }
+  return c;
+}
+
 cuv::MeshInput irregular_planar_grid(int n, unsigned seed) {
   cuv::MeshInput in = grid(n);
   std::mt19937 rng(seed);

@@ -2,6 +2,7 @@
 // Synthetic meshes for the tests, each with a known answer.
 
 #include <functional>
+#include <vector>
 
 #include "cuv/unwrap.h"
 
@@ -9,6 +10,15 @@ namespace cuv_test {
 
 // (n+1)^2 vertices on [0,1]^2, lifted by height(x, y); 2 n^2 triangles.
 cuv::MeshInput grid(int n, const std::function<double(double, double)>& height = nullptr);
+
+// Chains on grid(n): vertex (s, r) is r (n+1) + s. The grid's diagonals run
+// from (s, r) to (s+1, r+1), so its triangles form a triangular lattice.
+int grid_vertex(int n, int s, int r);
+std::vector<int> grid_row(int n, int r, int s0, int s1);
+std::vector<int> grid_column(int n, int s, int r0, int r1);
+// A closed hexagon of side k along edges and diagonals, lower-left corner
+// (s0, r0), counter-clockwise.
+std::vector<int> grid_hexagon(int n, int s0, int r0, int k);
 
 // A planar grid with interior vertices moved randomly in the plane, then
 // rotated into a general plane of 3D: flat but irregular.

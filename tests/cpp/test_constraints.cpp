@@ -11,7 +11,7 @@ namespace cuv_test {
 namespace {
 
 constexpr int N = 16;
-int vid(int s, int r) { return r * (N + 1) + s; }
+int vid(int s, int r) { return grid_vertex(N, s, r); }
 
 // A grid with a smooth bump of compact support: flat near the border.
 cuv::MeshInput bumpy_grid() {
@@ -21,26 +21,8 @@ cuv::MeshInput bumpy_grid() {
   });
 }
 
-std::vector<int> row_chain(int r, int s0, int s1) {
-  std::vector<int> c;
-  for (int s = s0; s <= s1; ++s) c.push_back(vid(s, r));
-  return c;
-}
-
-// A hexagon along grid edges and diagonals (the grid's triangles form a
-// triangular lattice), side k, lower-left corner (s0, r0), counter-clockwise.
-std::vector<int> hexagon(int s0, int r0, int k) {
-  const int steps[6][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 0}, {-1, -1}, {0, -1}};
-  std::vector<int> c;
-  int s = s0, r = r0;
-  for (const auto& d : steps)
-    for (int i = 0; i < k; ++i) {
-      c.push_back(vid(s, r));
-      s += d[0];
-      r += d[1];
-    }
-  return c;
-}
+std::vector<int> row_chain(int r, int s0, int s1) { return grid_row(N, r, s0, s1); }
+std::vector<int> hexagon(int s0, int r0, int k) { return grid_hexagon(N, s0, r0, k); }
 
 cuv::Constraint line(std::vector<int> v, char axis = 0) {
   cuv::Constraint c;

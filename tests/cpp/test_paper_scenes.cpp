@@ -12,7 +12,7 @@ namespace cuv_test {
 namespace {
 
 constexpr int N = 16;
-int vid(int s, int r) { return r * (N + 1) + s; }
+int vid(int s, int r) { return grid_vertex(N, s, r); }
 
 // Smooth bumps of compact support (the mesh is exactly flat outside them).
 struct Bump {
@@ -43,28 +43,9 @@ cuv::MeshInput without_cells(cuv::MeshInput in, const std::function<bool(double,
   return in;
 }
 
-std::vector<int> row(int r, int s0, int s1) {
-  std::vector<int> c;
-  for (int s = s0; s <= s1; ++s) c.push_back(vid(s, r));
-  return c;
-}
-std::vector<int> column(int s, int r0, int r1) {
-  std::vector<int> c;
-  for (int r = r0; r <= r1; ++r) c.push_back(vid(s, r));
-  return c;
-}
-std::vector<int> hexagon(int s0, int r0, int k) {
-  const int steps[6][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 0}, {-1, -1}, {0, -1}};
-  std::vector<int> c;
-  int s = s0, r = r0;
-  for (const auto& d : steps)
-    for (int i = 0; i < k; ++i) {
-      c.push_back(vid(s, r));
-      s += d[0];
-      r += d[1];
-    }
-  return c;
-}
+std::vector<int> row(int r, int s0, int s1) { return grid_row(N, r, s0, s1); }
+std::vector<int> column(int s, int r0, int r1) { return grid_column(N, s, r0, r1); }
+std::vector<int> hexagon(int s0, int r0, int k) { return grid_hexagon(N, s0, r0, k); }
 
 cuv::Constraint chain(cuv::ConstraintType type, std::vector<int> v, char axis = 0, bool closed = false) {
   cuv::Constraint c;
