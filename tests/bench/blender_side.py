@@ -17,7 +17,7 @@ Each round runs every method once, in Edit Mode with all faces selected:
   cuv                      bpy.ops.uv.constrained_unwrap() on "plain"
   cuv_constrained          bpy.ops.uv.constrained_unwrap() on "constrained"
 and only the operator call is timed (perf_counter around it). One untimed
-warm-up call per method comes first (it loads cuv_native). Inside our
+warm-up call of our operator comes first (it loads cuv_native). Inside our
 operator the native call (cuv_native.unwrap) and Blender's packer are timed
 too, by wrapping them. After the last round the UVs of each method are read
 back (foreach_get) for the flipped faces and the distortion (quality()).
@@ -260,8 +260,9 @@ def main(argv):
         return t
 
     results = {m: {"runs": [], "native": [], "pack": []} for m in methods}
-    for m in methods:  # warm-up: module loads, first allocations
-        call(m)
+    for m in methods:  # warm-up of our operator: cuv_native loads on its first call
+        if m.startswith("cuv"):
+            call(m)
     for r in range(max(1, args.repeat)):
         for m in methods:
             t = call(m)
@@ -275,7 +276,9 @@ def main(argv):
                 bpy.ops.object.mode_set(mode="OBJECT")
                 results[m].update(quality(ob))
         print(f"BENCH round {r + 1}: " + ", ".join(f"{m} {results[m]['runs'][-1]:.3f}" for m in methods), flush=True)
+    import resource
     out = {"mesh": args.mesh, "faces": len(F), "blender": bpy.app.version_string, "setup_seconds": setup,
+           "blender_peak_memory_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
            "constraints": n_constraints, "methods": results}
     with open(args.out + ".part", "w") as f:
         json.dump(out, f, indent=1)

@@ -144,6 +144,7 @@ def run_blender(name, mesh, case, constrained, faces, args):
         return {"error": f"blender exit {p.returncode}: {' | '.join(tail)}"}
     r = json.load(open(path))
     r["process_seconds"] = time.perf_counter() - t0
+    r["load"] = os.getloadavg()[0]
     json.dump(r, open(path, "w"), indent=1)
     return r
 
@@ -190,11 +191,16 @@ def fmt_r(x):
 
 
 def refined(summary):
-    """Whether the flip-free refinement produced the result (island stages)."""
+    """Whether the flip-free refinement produced the result (island stages),
+    ran without producing it (its time spent, result still re-weighting's),
+    or did not run."""
     stages = summary.get("stages")
     if stages is None:
         return "?"
-    return "yes" if "refinement" in stages else "no"
+    seconds = summary.get("timings", {}).get("refine", {}).get("median", 0.0)
+    if "refinement" in stages:
+        return f"yes ({fmt_t(seconds)} s)"
+    return f"failed ({fmt_t(seconds)} s)" if summary.get("flipped") and seconds > 0.1 else "no"
 
 
 def table(rows, args):
@@ -286,6 +292,7 @@ def main():
         t0 = time.perf_counter()
         row = {"name": name, "kind": kind, "faces": faces, "load": os.getloadavg()[0]}
         row["blender"] = run_blender(name, mesh, case, constrained, faces, args)
+        row["load"] = row["blender"].get("load", row["load"])
         row["native"] = run_native(name, mesh, case, constrained, args)
         if args.igl and faces <= 100_000:
             row["igl"] = run_igl(name, mesh, case, args)
