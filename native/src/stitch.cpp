@@ -199,15 +199,16 @@ bool Stitcher::face_update_columns(int f, double delta,
 
 void Stitcher::refactor_or_update(const std::vector<Eigen::Triplet<double>>& columns, int rank,
                                   bool can_update) {
-  const CholeskyStats& cs = cholesky_.stats();
-  bool update = can_update && cs.factorizations > 0 && rank > 0;
-  if (update) {
-    if (cs.update_rank > 0) {  // measured: seconds per update column
-      update = cs.update / cs.update_rank * rank < 0.8 * cs.last_factorize;
-    } else {  // not tried yet: try when the rank is small against the size
-      update = rank <= M_.cols() / 20;
-    }
-  }
+  // A rank-k update costs about k sparse column passes over L; a
+  // refactorisation, CHOLMOD's supernodal BLAS over all of it. Measured on
+  // real meshes (15k-75k faces), the update wins up to about k = 2% of the
+  // unknowns with one block, 1% with the coupled [u; v; alpha] system (whose
+  // solves after an update also run on the slower simplicial factor, about
+  // 3 per re-weighting iteration). A fixed rule, not a measured time, so
+  // that the same input takes the same path on any machine and at any load.
+  const double fraction = blocks_ == 1 ? 0.02 : 0.01;
+  const bool update = can_update && cholesky_.stats().factorizations > 0 && rank > 0 &&
+                      rank <= fraction * static_cast<double>(M_.cols());
   if (update) {
     Eigen::SparseMatrix<double> U(M_.cols(), rank);
     U.setFromTriplets(columns.begin(), columns.end());

@@ -121,21 +121,18 @@ void expect_in_place_equals_fresh(const cuv::MeshInput& in, bool constrained) {
   std::vector<double> weight(mesh.n_faces(), 1.0);
   std::vector<double> scale(reused.scale_unknowns(), 1.0);
   reused.solve(weight, scale);
-  weight[5] += 5;  // a few faces: a low-rank update of the factorisation
-  weight[40] += 5;
+  weight[5] += 5;  // one face: a low-rank update of the factorisation
   reused.solve(weight, scale);
   for (size_t f = 0; f < weight.size(); f += 7) weight[f] += 5;  // many: a refactorisation
   reused.solve(weight, scale);
-  weight[3] += 5;
-  weight[77] += 10;
+  weight[77] += 10;  // an update again, after the refactorisation
   if (!scale.empty()) scale[0] *= 10;
   const cuv::StitchResult a = reused.solve(weight, scale);
   const cuv::StitchStats stats = reused.stats();
   EXPECT_GT(stats.cholesky.analyse, 0);
-  // Update or refactorise is chosen by measured cost, so the split between
-  // the two depends on the machine's load; every solve is one or the other.
-  EXPECT_EQ(stats.cholesky.factorizations + stats.updated_solves, 4);
-  EXPECT_GE(stats.cholesky.factorizations, 1);
+  // The choice is a fixed rule on the update's rank: deterministic.
+  EXPECT_EQ(stats.cholesky.factorizations, 2);
+  EXPECT_EQ(stats.updated_solves, 2);
 
   cuv::Stitcher fresh(mesh, p.prepared.frames, theta, &c, true);
   const cuv::StitchResult b = fresh.solve(weight, scale);

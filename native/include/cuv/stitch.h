@@ -18,9 +18,8 @@
 // changed are added into the matrix values and the right-hand side in
 // place; then either a numeric refactorisation follows or, when few faces
 // changed, CHOLMOD's low-rank update of the factorisation (each face's
-// change is two rank-1 terms per block), whichever the measured costs
-// predict cheaper. The multipliers lambda carry over as the next solve's
-// starting point.
+// change is two rank-1 terms per block), by a fixed rule on the rank.
+// The multipliers lambda carry over as the next solve's starting point.
 
 #include <array>
 #include <vector>
@@ -73,9 +72,9 @@ class Stitcher {
   // (r r^T summed = the face's cotangent Laplacian); false if not PD.
   bool face_update_columns(int f, double delta, std::vector<Eigen::Triplet<double>>& columns,
                            int& next_column) const;
-  // Refactorise, or update the factorisation by `columns` when that is
-  // predicted cheaper (CHOLMOD's low-rank update against the last
-  // factorisation's time).
+  // Refactorise, or update the factorisation by `columns` when their
+  // number is small against the system's size (CHOLMOD's low-rank update;
+  // a fixed rule, so the path taken does not depend on the machine).
   void refactor_or_update(const std::vector<Eigen::Triplet<double>>& columns, int rank, bool can_update);
   // Position of entry (row, col), row >= col, in the values array.
   int slot(int row, int col) const;
