@@ -133,8 +133,9 @@ double region_residual(const MeshInput& in, const std::vector<Island>& islands,
 std::vector<ConstraintReport> measure_constraints(const MeshInput& in,
                                                   const std::vector<Island>& islands,
                                                   const std::vector<MatX2d>& uv) {
-  const EdgeIndex index = index_island_edges(islands);
   std::vector<ConstraintReport> out;
+  if (in.constraints.empty()) return out;
+  const EdgeIndex index = index_island_edges(islands);
   for (size_t ci = 0; ci < in.constraints.size(); ++ci) {
     const Constraint& c = in.constraints[ci];
     double r = 0;

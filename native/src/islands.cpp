@@ -1,23 +1,12 @@
 #include "cuv/islands.h"
 
+#include <algorithm>
 #include <string>
-#include <unordered_map>
-#include <unordered_set>
 
-#include "cuv/edge_key.h"
 #include "cuv/errors.h"
 #include "cuv/union_find.h"
 
 namespace cuv {
-namespace {
-
-int corner_of(const MatX3i& F, int f, int v) {
-  for (int k = 0; k < 3; ++k)
-    if (F(f, k) == v) return 3 * f + k;
-  return -1;
-}
-
-}  // namespace
 
 std::string describe_island(const Island& island) {
   return "island " + std::to_string(island.index) + " (" +
@@ -26,44 +15,54 @@ std::string describe_island(const Island& island) {
 }
 
 std::vector<Island> cut_along_seams(const MeshInput& input) {
+  return cut_along_seams(input, EdgeTable(input.triangles));
+}
+
+std::vector<Island> cut_along_seams(const MeshInput& input, const EdgeTable& edges) {
   const MatX3i& F = input.triangles;
   const int m = static_cast<int>(F.rows());
-
-  std::unordered_set<EdgeKey, EdgeKeyHash> seams;
-  for (Eigen::Index s = 0; s < input.seams.rows(); ++s)
-    seams.insert(EdgeKey(input.seams(s, 0), input.seams(s, 1)));
-
-  std::unordered_map<EdgeKey, std::vector<int>, EdgeKeyHash> edge_faces;
-  edge_faces.reserve(2 * m);
-  for (int f = 0; f < m; ++f)
-    for (int k = 0; k < 3; ++k) edge_faces[EdgeKey(F(f, k), F(f, (k + 1) % 3))].push_back(f);
+  const std::vector<uint64_t> seams = seam_keys(input.seams);
 
   // Glue faces and their corners across every non-seam interior edge.
   UnionFind faces(m), corners(3 * m);
-  for (const auto& [edge, list] : edge_faces) {
-    if (list.size() != 2 || seams.count(edge)) continue;
-    const int f = list[0], g = list[1];
-    faces.unite(f, g);
-    corners.unite(corner_of(F, f, edge.a), corner_of(F, g, edge.a));
-    corners.unite(corner_of(F, f, edge.b), corner_of(F, g, edge.b));
+  for (const auto& [begin, end] : edges.groups()) {
+    if (end - begin != 2) continue;
+    const EdgeUse& x = edges.uses()[begin];
+    const EdgeUse& y = edges.uses()[begin + 1];
+    if (std::binary_search(seams.begin(), seams.end(), x.key)) continue;
+    faces.unite(x.face, y.face);
+    // corner k of a face starts the edge k -> k+1: the same vertex starts
+    // the other face's use when the two walk it in opposite directions
+    const int xa = 3 * x.face + x.corner, xb = 3 * x.face + (x.corner + 1) % 3;
+    const int ya = 3 * y.face + y.corner, yb = 3 * y.face + (y.corner + 1) % 3;
+    if (x.forward != y.forward) {
+      corners.unite(xa, yb);
+      corners.unite(xb, ya);
+    } else {
+      corners.unite(xa, ya);
+      corners.unite(xb, yb);
+    }
   }
 
   std::vector<Island> islands;
-  std::unordered_map<int, int> island_of_root;
-  std::unordered_map<int, int> vertex_of_root;  // corner root -> island vertex
+  std::vector<int> island_of_root(static_cast<size_t>(m), -1);       // face root -> island
+  std::vector<int> vertex_of_root(static_cast<size_t>(3 * m), -1);   // corner root -> island vertex
   for (int f = 0; f < m; ++f) {
-    auto [it, fresh] = island_of_root.emplace(faces.find(f), static_cast<int>(islands.size()));
-    if (fresh) {
+    int& island_index = island_of_root[faces.find(f)];
+    if (island_index < 0) {
+      island_index = static_cast<int>(islands.size());
       islands.emplace_back();
-      islands.back().index = it->second;
+      islands.back().index = island_index;
     }
-    Island& island = islands[it->second];
+    Island& island = islands[island_index];
     std::array<int, 3> cv{};
     for (int k = 0; k < 3; ++k) {
-      auto [vit, new_vertex] =
-          vertex_of_root.emplace(corners.find(3 * f + k), static_cast<int>(island.source_vertex.size()));
-      if (new_vertex) island.source_vertex.push_back(F(f, k));
-      cv[k] = vit->second;
+      int& vertex = vertex_of_root[corners.find(3 * f + k)];
+      if (vertex < 0) {
+        vertex = static_cast<int>(island.source_vertex.size());
+        island.source_vertex.push_back(F(f, k));
+      }
+      cv[k] = vertex;
     }
     island.triangles.push_back(f);
     island.corner_vertex.push_back(cv);

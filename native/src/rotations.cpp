@@ -15,10 +15,10 @@ namespace {
 
 using Halfedge = TriMesh::HalfedgeHandle;
 
-// Corner index of from_vertex(h) in face(h).
-// One row under construction: coefficients per unknown and a right-hand side.
+// One row under construction: (unknown, coefficient) terms, an unknown may
+// repeat (setFromTriplets sums them), and a right-hand side.
 struct Row {
-  std::map<int, double> coeff;
+  std::vector<std::pair<int, double>> coeff;
   double rhs = 0;
 };
 
@@ -26,8 +26,17 @@ void add_crossings(const TriMesh& mesh, const std::vector<int>& unknown,
                    const std::vector<Halfedge>& crossed, Row& row) {
   for (Halfedge x : crossed) {
     const int col = unknown[mesh.edge_handle(x).idx()];
-    if (col >= 0) row.coeff[col] += crossing_sign(mesh, x);
+    if (col >= 0) row.coeff.emplace_back(col, crossing_sign(mesh, x));
   }
+}
+
+// Whether the row's terms cancel out (a path crossing an edge both ways).
+bool all_cancel(const Row& row) {
+  std::map<int, double> sum;
+  for (const auto& [col, c] : row.coeff) sum[col] += c;
+  for (const auto& [col, c] : sum)
+    if (c != 0) return false;
+  return true;
 }
 
 // A constraint row with no free rotation left must already hold.
@@ -132,7 +141,7 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
       add_crossings(mesh, sys.unknown_of_edge, c.crossed, row);
       row.rhs = c.target - c.fixed_angle;
       if (c.modulus > 0) row.rhs = std::remainder(row.rhs, c.modulus);  // the nearest turn
-      if (row.coeff.empty()) {
+      if (all_cancel(row)) {
         check_fixed_row(c, row.rhs);
         continue;
       }
@@ -143,14 +152,17 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
   }
 
   std::vector<Eigen::Triplet<double>> triplets;
+  size_t terms = 0;
+  for (const Row& row : rows) terms += row.coeff.size();
+  triplets.reserve(terms);
   sys.b.resize(static_cast<Eigen::Index>(rows.size()));
   for (size_t r = 0; r < rows.size(); ++r) {
-    for (const auto& [col, c] : rows[r].coeff)
-      if (c != 0) triplets.emplace_back(static_cast<int>(r), col, c);
+    for (const auto& [col, c] : rows[r].coeff) triplets.emplace_back(static_cast<int>(r), col, c);
     sys.b(static_cast<Eigen::Index>(r)) = rows[r].rhs;
   }
   sys.A.resize(static_cast<Eigen::Index>(rows.size()), n_unknowns);
   sys.A.setFromTriplets(triplets.begin(), triplets.end());
+  sys.A.prune(0.0);  // terms that cancelled (a path crossing an edge both ways)
   return sys;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "cuv/edge_rows.h"
 #include "cuv/errors.h"
 
 namespace cuv {
@@ -43,36 +44,30 @@ Stitcher::Stitcher(const TriMesh& mesh, const LocalFrames& frames, std::vector<d
   stats_.setup = since(start);
 }
 
+// The island's edge rows (edge_rows.h) on the free unknowns: the fixed
+// vertices' columns move to the right-hand side.
 void Stitcher::build_constraint_rows(const IslandConstraints& constraints) {
+  const EdgeRows rows = build_edge_rows(mesh_, frames_, theta_, constraints, false);
+  const int n = static_cast<int>(mesh_.n_vertices()), a0 = 2 * n_free_;
+  n_alpha_ = rows.scales;
+  row_owner_ = rows.owner;
+  d_ = rows.d;
   std::vector<Eigen::Triplet<double>> triplets;
-  std::vector<double> d;
-  const int u0 = 0, v0 = n_free_, a0 = 2 * n_free_;
-  for (const EdgeGroup& g : constraints.groups) {
-    for (size_t k = 0; k < g.halfedges.size(); ++k) {
-      const auto h = g.halfedges[k];
-      const int alpha = a0 + n_alpha_ + (g.alpha_per_edge ? static_cast<int>(k) : 0);
-      const double length = g.factor[k] * mesh_.calc_edge_length(h);
-      const double dir = uv_direction(mesh_, frames_, theta_, h);
-      const Eigen::Vector2d t(length * std::cos(dir), length * std::sin(dir));
-      const int i = mesh_.from_vertex_handle(h).idx(), j = mesh_.to_vertex_handle(h).idx();
-      for (int axis = 0; axis < 2; ++axis) {  // u_j - u_i - alpha t = 0
-        const int row = static_cast<int>(d.size());
-        const int base = axis == 0 ? u0 : v0;
-        double rhs = 0;
-        if (free_index_[j] >= 0) triplets.emplace_back(row, base + free_index_[j], 1.0);
-        else rhs -= fixed_uv_(j, axis);
-        if (free_index_[i] >= 0) triplets.emplace_back(row, base + free_index_[i], -1.0);
-        else rhs += fixed_uv_(i, axis);
-        triplets.emplace_back(row, alpha, -t(axis));
-        d.push_back(rhs);
-        row_owner_.push_back(g.owner);
+  triplets.reserve(static_cast<size_t>(rows.C.nonZeros()));
+  for (int c = 0; c < rows.C.outerSize(); ++c) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(rows.C, c); it; ++it) {
+      const int row = static_cast<int>(it.row());
+      if (c >= 2 * n) {
+        triplets.emplace_back(row, a0 + c - 2 * n, it.value());
+        continue;
       }
+      const int vertex = c % n, axis = c / n;
+      if (free_index_[vertex] >= 0) triplets.emplace_back(row, axis * n_free_ + free_index_[vertex], it.value());
+      else d_(row) -= it.value() * fixed_uv_(vertex, axis);
     }
-    n_alpha_ += g.alpha_per_edge ? static_cast<int>(g.halfedges.size()) : 1;
   }
-  C_.resize(static_cast<Eigen::Index>(d.size()), a0 + n_alpha_);
+  C_.resize(rows.C.rows(), a0 + n_alpha_);
   C_.setFromTriplets(triplets.begin(), triplets.end());
-  d_ = Eigen::Map<Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size()));
 }
 
 // The lower triangle's pattern: per block, each free vertex's column holds

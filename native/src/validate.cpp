@@ -138,67 +138,18 @@ void check_areas(const MatX3d& V, const MatX3i& F) {
   }
 }
 
-// One use of an undirected edge by corner k of face f (the edge k -> k+1).
-struct EdgeUse {
-  uint64_t key;  // smaller vertex << 32 | larger vertex
-  int face;
-  int corner;
-  bool forward;  // walks the edge from its smaller to its larger vertex
-};
-
-uint64_t edge_key(int a, int b) {
-  const auto lo = static_cast<uint32_t>(std::min(a, b)), hi = static_cast<uint32_t>(std::max(a, b));
-  return (static_cast<uint64_t>(lo) << 32) | hi;
-}
-
 std::string edge_name(uint64_t key) {
   return "edge (" + str(static_cast<long long>(key >> 32)) + ", " +
          str(static_cast<long long>(key & 0xffffffffu)) + ")";
 }
 
-class EdgeTable {
- public:
-  explicit EdgeTable(const MatX3i& F) {
-    uses_.reserve(static_cast<size_t>(3 * F.rows()));
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) {
-        const int a = F(f, k), b = F(f, (k + 1) % 3);
-        uses_.push_back({edge_key(a, b), static_cast<int>(f), k, a < b});
-      }
-    std::sort(uses_.begin(), uses_.end(), [](const EdgeUse& x, const EdgeUse& y) {
-      return x.key != y.key ? x.key < y.key : x.face < y.face;
-    });
-    for (size_t i = 0; i < uses_.size();) {
-      size_t j = i;
-      while (j < uses_.size() && uses_[j].key == uses_[i].key) ++j;
-      groups_.push_back({i, j});
-      i = j;
-    }
-  }
-
-  // [begin, end) ranges into uses(), one per undirected edge, by key.
-  const std::vector<std::pair<size_t, size_t>>& groups() const { return groups_; }
-  const std::vector<EdgeUse>& uses() const { return uses_; }
-  bool contains(uint64_t key) const {
-    auto it = std::lower_bound(groups_.begin(), groups_.end(), key,
-                               [&](const std::pair<size_t, size_t>& g, uint64_t k) { return uses_[g.first].key < k; });
-    return it != groups_.end() && uses_[it->first].key == key;
-  }
-
- private:
-  std::vector<EdgeUse> uses_;
-  std::vector<std::pair<size_t, size_t>> groups_;
-};
-
-void check_seams(const EdgeTable& edges, const MatX2i& seams, int n, std::vector<uint64_t>& seam_keys) {
+void check_seams(const EdgeTable& edges, const MatX2i& seams, int n) {
   for (Eigen::Index s = 0; s < seams.rows(); ++s) {
     const int a = seams(s, 0), b = seams(s, 1);
     const std::string name = "seam " + str(s) + " (" + str(a) + ", " + str(b) + ")";
     if (a < 0 || b < 0 || a >= n || b >= n) throw InputError(name + " uses a vertex out of range");
     if (a == b || !edges.contains(edge_key(a, b))) throw InputError(name + " is not an edge of the mesh");
-    seam_keys.push_back(edge_key(a, b));
   }
-  std::sort(seam_keys.begin(), seam_keys.end());
 }
 
 // Two faces on the same three vertices (same or reversed order).
@@ -303,7 +254,7 @@ void check_orientation(const MatX3i& F, const EdgeTable& edges, const std::vecto
 
 }  // namespace
 
-void validate_input(const MeshInput& input) {
+EdgeTable validate_input(const MeshInput& input) {
   const MatX3i& F = input.triangles;
   const int n = static_cast<int>(input.vertices.rows());
   if (F.rows() == 0) throw InputError("the mesh has no faces");
@@ -311,12 +262,12 @@ void validate_input(const MeshInput& input) {
   check_repeats(F);
   check_vertices(input.vertices, F);
   check_areas(input.vertices, F);
-  const EdgeTable edges(F);
-  std::vector<uint64_t> seam_keys;
-  check_seams(edges, input.seams, n, seam_keys);
+  EdgeTable edges(F);
+  check_seams(edges, input.seams, n);
   check_duplicates(F);
   check_manifold(edges);
-  check_orientation(F, edges, seam_keys);
+  check_orientation(F, edges, seam_keys(input.seams));
+  return edges;
 }
 
 }  // namespace cuv

@@ -6,6 +6,7 @@
 #include <array>
 #include <vector>
 
+#include "cuv/edge_table.h"
 #include "cuv/mesh.h"
 #include "cuv/unwrap.h"
 
@@ -19,8 +20,9 @@ struct Island {
   TriMesh mesh;                               // face k has handle k, vertex i has handle i
 };
 
-// Assumes validate_input() passed.
-std::vector<Island> cut_along_seams(const MeshInput& input);
+// Assumes validate_input() passed; `edges` is the table it returned.
+std::vector<Island> cut_along_seams(const MeshInput& input, const EdgeTable& edges);
+std::vector<Island> cut_along_seams(const MeshInput& input);  // builds the table itself
 
 // "island 3 (12 faces, e.g. face 40)": how errors name an island.
 std::string describe_island(const Island& island);

@@ -1,0 +1,43 @@
+#pragma once
+// Every undirected edge of a triangle list with the face corners that use
+// it, found by one sort. Built once per unwrap and shared by validation and
+// the seam cutting (a hash map of 3M edges took 1.4 s at 1M faces).
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "cuv/types.h"
+
+namespace cuv {
+
+// One use of an undirected edge by corner k of face f (the edge k -> k+1).
+struct EdgeUse {
+  uint64_t key;  // smaller vertex << 32 | larger vertex
+  int face;
+  int corner;
+  bool forward;  // walks the edge from its smaller to its larger vertex
+};
+
+uint64_t edge_key(int a, int b);
+
+class EdgeTable {
+ public:
+  // Indices must be valid (non-negative).
+  explicit EdgeTable(const MatX3i& F);
+
+  // [begin, end) ranges into uses(), one per undirected edge, by key;
+  // inside a range the uses are by face.
+  const std::vector<std::pair<size_t, size_t>>& groups() const { return groups_; }
+  const std::vector<EdgeUse>& uses() const { return uses_; }
+  bool contains(uint64_t key) const;
+
+ private:
+  std::vector<EdgeUse> uses_;
+  std::vector<std::pair<size_t, size_t>> groups_;
+};
+
+// Sorted keys of the seams (which must be edges of the table's mesh).
+std::vector<uint64_t> seam_keys(const MatX2i& seams);
+
+}  // namespace cuv

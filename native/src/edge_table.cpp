@@ -1,0 +1,45 @@
+#include "cuv/edge_table.h"
+
+#include <algorithm>
+
+namespace cuv {
+
+uint64_t edge_key(int a, int b) {
+  const auto lo = static_cast<uint32_t>(std::min(a, b)), hi = static_cast<uint32_t>(std::max(a, b));
+  return (static_cast<uint64_t>(lo) << 32) | hi;
+}
+
+EdgeTable::EdgeTable(const MatX3i& F) {
+  uses_.reserve(static_cast<size_t>(3 * F.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      uses_.push_back({edge_key(a, b), static_cast<int>(f), k, a < b});
+    }
+  std::sort(uses_.begin(), uses_.end(), [](const EdgeUse& x, const EdgeUse& y) {
+    return x.key != y.key ? x.key < y.key : x.face < y.face;
+  });
+  groups_.reserve(uses_.size() / 2 + 1);
+  for (size_t i = 0; i < uses_.size();) {
+    size_t j = i;
+    while (j < uses_.size() && uses_[j].key == uses_[i].key) ++j;
+    groups_.push_back({i, j});
+    i = j;
+  }
+}
+
+bool EdgeTable::contains(uint64_t key) const {
+  auto it = std::lower_bound(groups_.begin(), groups_.end(), key,
+                             [&](const std::pair<size_t, size_t>& g, uint64_t k) { return uses_[g.first].key < k; });
+  return it != groups_.end() && uses_[it->first].key == key;
+}
+
+std::vector<uint64_t> seam_keys(const MatX2i& seams) {
+  std::vector<uint64_t> keys;
+  keys.reserve(static_cast<size_t>(seams.rows()));
+  for (Eigen::Index s = 0; s < seams.rows(); ++s) keys.push_back(edge_key(seams(s, 0), seams(s, 1)));
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
+
+}  // namespace cuv
