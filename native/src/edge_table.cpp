@@ -28,10 +28,10 @@ EdgeTable::EdgeTable(const MatX3i& F) {
   }
 }
 
-bool EdgeTable::contains(uint64_t key) const {
+long EdgeTable::find(uint64_t key) const {
   auto it = std::lower_bound(groups_.begin(), groups_.end(), key,
                              [&](const std::pair<size_t, size_t>& g, uint64_t k) { return uses_[g.first].key < k; });
-  return it != groups_.end() && uses_[it->first].key == key;
+  return it != groups_.end() && uses_[it->first].key == key ? static_cast<long>(it - groups_.begin()) : -1;
 }
 
 std::vector<uint64_t> seam_keys(const MatX2i& seams) {

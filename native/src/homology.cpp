@@ -35,8 +35,14 @@ Topology analyse_topology(const Island& island) {
   topo.genus = (2 - b - topo.euler_characteristic) / 2;
 
   if (b == 0) {
-    throw InputError(describe_island(island) +
-                     " has no boundary: mark seams to cut the closed surface open");
+    std::string idle;
+    if (!island.idle_seams.empty()) {
+      const auto& [s, a, b] = island.idle_seams.front();
+      idle = " (seam " + std::to_string(s) + " (" + std::to_string(a) + ", " + std::to_string(b) + ") opens nothing: a single seam edge with no seam or border at "
+             "either end; a cut needs a path of at least two edges)";
+    }
+    throw InputError(describe_island(island) + " has no boundary" + idle +
+                     ": mark seams to cut the closed surface open");
   }
   if (topo.genus > 0) {
     throw InputError(describe_island(island) + " has " + std::to_string(topo.genus) +

@@ -68,6 +68,20 @@ std::vector<Island> cut_along_seams(const MeshInput& input, const EdgeTable& edg
     island.corner_vertex.push_back(cv);
   }
 
+  // A seam edge whose two ends both stay glued (no other seam or border at
+  // either end) opens nothing: the error for a closed island names it.
+  for (Eigen::Index s = 0; s < input.seams.rows(); ++s) {
+    const long g = edges.find(edge_key(input.seams(s, 0), input.seams(s, 1)));
+    if (g < 0 || edges.groups()[g].second - edges.groups()[g].first != 2) continue;
+    const EdgeUse& x = edges.uses()[edges.groups()[g].first];
+    const EdgeUse& y = edges.uses()[edges.groups()[g].first + 1];
+    const int xa = 3 * x.face + x.corner, xb = 3 * x.face + (x.corner + 1) % 3;
+    const int ya = 3 * y.face + y.corner, yb = 3 * y.face + (y.corner + 1) % 3;
+    if (corners.find(xa) == corners.find(yb) && corners.find(xb) == corners.find(ya))
+      islands[island_of_root[faces.find(x.face)]].idle_seams.push_back(
+          {static_cast<int>(s), input.seams(s, 0), input.seams(s, 1)});
+  }
+
   for (Island& island : islands) {
     TriMesh& mesh = island.mesh;
     mesh.reserve(island.source_vertex.size(), 3 * island.triangles.size(), island.triangles.size());

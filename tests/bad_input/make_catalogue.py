@@ -384,8 +384,11 @@ def main():
     case("BI-15a", "closed sphere, no seams", sphere, "error",
          "island 0 (168 faces, e.g. face 0) has no boundary: mark seams to cut the closed surface open",
          reliability="BI-15, rows 14-16", blender="warning, stale / per-face / NaN UVs, FINISHED")
+    a, b = meridian[3]
     case("BI-15b", "closed sphere with one seam edge that cuts nothing", sphere, "error",
-         "island 0 (168 faces, e.g. face 0) has no boundary: mark seams to cut the closed surface open",
+         f"island 0 (168 faces, e.g. face 0) has no boundary (seam 0 ({a}, {b}) opens nothing: a single seam "
+         "edge with no seam or border at either end; a cut needs a path of at least two edges): mark seams to "
+         "cut the closed surface open",
          case_file=write_case("sphere_one_seam_edge.json", {"seams": [meridian[3]]}),
          reliability="BI-15", blender="thousands of collapsed faces (issue 6)")
     case("BI-15c", "closed sphere cut pole to pole by a meridian seam", sphere, "unwrap",

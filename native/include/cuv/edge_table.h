@@ -30,7 +30,9 @@ class EdgeTable {
   // inside a range the uses are by face.
   const std::vector<std::pair<size_t, size_t>>& groups() const { return groups_; }
   const std::vector<EdgeUse>& uses() const { return uses_; }
-  bool contains(uint64_t key) const;
+  bool contains(uint64_t key) const { return find(key) >= 0; }
+  // Index into groups() of the edge with this key, or -1.
+  long find(uint64_t key) const;
 
  private:
   std::vector<EdgeUse> uses_;

@@ -18,6 +18,7 @@ struct Island {
   std::vector<int> source_vertex;             // island vertex -> input vertex
   std::vector<std::array<int, 3>> corner_vertex;  // island vertex of each corner of face k
   TriMesh mesh;                               // face k has handle k, vertex i has handle i
+  std::vector<std::array<int, 3>> idle_seams;  // {seam, a, b}: input seams inside it that open nothing
 };
 
 // Assumes validate_input() passed; `edges` is the table it returned.
