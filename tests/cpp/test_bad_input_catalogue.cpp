@@ -28,6 +28,7 @@
 #include "cuv/io/mesh_file.h"
 #include "cuv/triangulate.h"
 #include "cuv/unwrap.h"
+#include "test_support.h"
 
 namespace {
 
@@ -185,18 +186,9 @@ Corners corners_of(const cuv::PolygonMesh& mesh, const cuv::Result& r) {
 
 // ---- the CLI ----------------------------------------------------------------------
 
-std::string tmp_path(const std::string& name) {
-  const fs::path dir = fs::path(CUV_TEST_TMPDIR) / "catalogue";
-  fs::create_directories(dir);
-  return (dir / name).string();
-}
+std::string tmp_path(const std::string& name) { return cuv_test::scratch_path("catalogue", name); }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using cuv_test::read_text;
 
 struct CliRun {
   int status = -1;

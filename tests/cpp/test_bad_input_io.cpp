@@ -4,38 +4,25 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <algorithm>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "cuv/errors.h"
 #include "cuv/io/mesh_file.h"
+#include "test_support.h"
 
 namespace {
 
-namespace fs = std::filesystem;
-
 std::string write_bytes(const std::string& name, const std::string& bytes) {
-  const fs::path dir = fs::path(CUV_TEST_TMPDIR) / "bad_io";
-  fs::create_directories(dir);
-  const std::string path = (dir / name).string();
-  std::ofstream(path, std::ios::binary) << bytes;
+  const std::string path = cuv_test::scratch_path("bad_io", name);
+  cuv_test::write_text_file(path, bytes);
   return path;
 }
 
-template <typename F>
-std::string input_error(F&& f) {
-  try {
-    f();
-  } catch (const cuv::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using cuv_test::input_error;
 
 // 1e12 + 1/3: float32 cannot tell it from 1e12, a double keeps it to 1e-4.
 const double kBig = 1e12 + 1.0 / 3.0;

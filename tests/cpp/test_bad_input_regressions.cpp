@@ -10,18 +10,12 @@
 #include "cuv/errors.h"
 #include "cuv/unwrap.h"
 #include "mesh_fixtures.h"
+#include "test_support.h"
 
 namespace cuv_test {
 namespace {
 
-std::string error_of(const cuv::MeshInput& in) {
-  try {
-    cuv::unwrap(in);
-  } catch (const cuv::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const cuv::MeshInput& in) { return unwrap_error(in); }
 
 // fuzz_unwrap: a region constraint with no faces (possible through the C++
 // API; the JSON reader already refuses it). lower_constraints.cpp,

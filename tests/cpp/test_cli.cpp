@@ -6,8 +6,6 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,43 +15,17 @@
 #include <string>
 #include <vector>
 
+#include "test_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using cuv_test::CommandRun;
+using cuv_test::read_text;
 
-std::string tmp_path(const std::string& name) {
-  // one directory per test: ctest runs tests in parallel processes
-  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(CUV_TEST_TMPDIR) / "cli" /
-                       (std::string(test->test_suite_name()) + "." + test->name());
-  fs::create_directories(dir);
-  return (dir / name).string();
-}
+std::string tmp_path(const std::string& name) { return cuv_test::scratch_path("cli", name); }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
-
-// Runs `cuv ARGS` with stdout and stderr captured.
-CliRun run_cli(const std::string& args) {
-  const std::string out = tmp_path("stdout.txt"), err = tmp_path("stderr.txt");
-  const std::string command =
-      std::string("'") + CUV_CLI_PATH + "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int raw = std::system(command.c_str());
-  CliRun run;
-  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  run.out = read_text(out);
-  run.err = read_text(err);
-  return run;
-}
+CommandRun run_cli(const std::string& args) { return cuv_test::run_cuv(args, "cli"); }
 
 std::string fmt(double x) {
   char buf[32];
@@ -135,7 +107,7 @@ Obj parse_obj(const std::string& path) {
   return obj;
 }
 
-void expect_one_error_line(const CliRun& run) {
+void expect_one_error_line(const CommandRun& run) {
   EXPECT_EQ(run.err.rfind("cuv: error: ", 0), 0u) << run.err;
   ASSERT_FALSE(run.err.empty());
   EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << "more than one line: " << run.err;
@@ -146,7 +118,7 @@ TEST(CliUnwrap, PlanarQuadGridIsFlattenedIsometricallyWithFacesInOrder) {
   const std::string in = write_obj("grid.obj", grid), out = tmp_path("grid_out.obj");
   const std::string report = tmp_path("grid_report.json");
   fs::remove(out);
-  const CliRun run = run_cli("unwrap '" + in + "' -o '" + out + "' --report '" + report + "'");
+  const CommandRun run = run_cli("unwrap '" + in + "' -o '" + out + "' --report '" + report + "'");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_EQ(run.err, "");
 
@@ -212,7 +184,7 @@ TEST(CliUnwrap, RemainingFlipsAreAWarningNotAnError) {
   const std::string in = write_obj("sphere.obj", sphere), out = tmp_path("sphere_out.obj");
   const std::string json = tmp_path("no_reweighting.json"), report = tmp_path("sphere_report.json");
   std::ofstream(json) << R"({"options": {"max_iterations": 0}})";
-  const CliRun run =
+  const CommandRun run =
       run_cli("unwrap '" + in + "' --constraints '" + json + "' -o '" + out + "' --report '" + report + "'");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_TRUE(fs::exists(out));
@@ -233,7 +205,7 @@ TEST(CliUnwrap, RemainingFlipsAreAWarningNotAnError) {
 }
 
 TEST(CliUnwrap, HelpExitsZero) {
-  const CliRun run = run_cli("--help");
+  const CommandRun run = run_cli("--help");
   EXPECT_EQ(run.status, 0);
   EXPECT_NE(run.out.find("usage: cuv unwrap"), std::string::npos);
 }
@@ -242,7 +214,7 @@ TEST(CliUnwrap, HelpExitsZero) {
 void expect_bad_input(const std::string& args_before_output, const std::string& needle) {
   const std::string out = tmp_path("bad_out.obj");
   fs::remove(out);
-  const CliRun run = run_cli(args_before_output + " -o '" + out + "'");
+  const CommandRun run = run_cli(args_before_output + " -o '" + out + "'");
   EXPECT_EQ(run.status, 2) << run.err;
   expect_one_error_line(run);
   EXPECT_NE(run.err.find(needle), std::string::npos) << run.err;
@@ -289,7 +261,7 @@ TEST(CliErrors, UsageErrors) {
   const std::string in = write_obj("small3.obj", planar_quad_grid(2, 2));
   expect_bad_input("unwrap '" + in + "' --frobnicate", "unknown option --frobnicate");
   expect_bad_input("flatten '" + in + "'", "unknown command \"flatten\"");
-  const CliRun run = run_cli("unwrap '" + in + "'");  // no -o
+  const CommandRun run = run_cli("unwrap '" + in + "'");  // no -o
   EXPECT_EQ(run.status, 2);
   expect_one_error_line(run);
 }

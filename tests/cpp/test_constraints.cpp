@@ -6,6 +6,7 @@
 #include "cuv/errors.h"
 #include "geometry_checks.h"
 #include "mesh_fixtures.h"
+#include "test_support.h"
 
 namespace cuv_test {
 namespace {
@@ -56,14 +57,7 @@ cuv::Constraint pin(int v, double u, double w) {
   return c;
 }
 
-std::string error_of(const cuv::MeshInput& in) {
-  try {
-    cuv::unwrap(in);
-  } catch (const cuv::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const cuv::MeshInput& in) { return unwrap_error(in); }
 
 TEST(Constraints, LineAcrossTheBumpIsStraight) {
   cuv::MeshInput in = bumpy_grid();

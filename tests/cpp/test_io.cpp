@@ -18,35 +18,21 @@
 #include <string>
 #include <vector>
 
+#include "test_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string tmp_path(const std::string& name) {
-  // one directory per test: ctest runs tests in parallel processes
-  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(CUV_TEST_TMPDIR) / "io" /
-                       (std::string(test->test_suite_name()) + "." + test->name());
-  fs::create_directories(dir);
-  return (dir / name).string();
-}
+std::string tmp_path(const std::string& name) { return cuv_test::scratch_path("io", name); }
 
 std::string write_text(const std::string& name, const std::string& text) {
   const std::string path = tmp_path(name);
-  std::ofstream(path, std::ios::binary) << text;
+  cuv_test::write_text_file(path, text);
   return path;
 }
 
-// The message of the InputError thrown by `f`, or "" if none was thrown.
-template <typename F>
-std::string input_error(F&& f) {
-  try {
-    f();
-  } catch (const cuv::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using cuv_test::input_error;
 
 // Four faces on 7 vertices in an order OpenMesh's builder would not keep:
 // a quad, a triangle, a third face on edge (1, 4) and a duplicate of face 1.

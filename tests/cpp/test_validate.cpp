@@ -6,17 +6,13 @@
 #include "cuv/errors.h"
 #include "cuv/validate.h"
 #include "mesh_fixtures.h"
+#include "test_support.h"
 
 namespace cuv_test {
 namespace {
 
 std::string error_of(const cuv::MeshInput& in) {
-  try {
-    cuv::validate_input(in);
-  } catch (const cuv::InputError& e) {
-    return e.what();
-  }
-  return "";
+  return input_error([&] { cuv::validate_input(in); });
 }
 
 TEST(Validate, GoodMeshPasses) { EXPECT_EQ(error_of(grid(3)), ""); }

@@ -1,0 +1,49 @@
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace cuv_test {
+
+namespace fs = std::filesystem;
+
+std::string scratch_path(const std::string& group, const std::string& name) {
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  fs::path dir = fs::path(CUV_TEST_TMPDIR) / group;
+  if (test) dir /= std::string(test->test_suite_name()) + "." + test->name();
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+CommandRun run_cuv(const std::string& args, const std::string& group) {
+  const std::string out = scratch_path(group, "stdout.txt"), err = scratch_path(group, "stderr.txt");
+  const std::string command = std::string("'") + CUV_CLI_PATH + "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const int raw = std::system(command.c_str());
+  CommandRun run;
+  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  run.out = read_text(out);
+  run.err = read_text(err);
+  return run;
+}
+
+std::string unwrap_error(const cuv::MeshInput& in) {
+  return input_error([&] { cuv::unwrap(in); });
+}
+
+}  // namespace cuv_test

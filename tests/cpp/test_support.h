@@ -1,0 +1,44 @@
+#pragma once
+// What several test files need besides meshes: a scratch folder per test,
+// text files in and out, the `cuv` executable run with its output captured,
+// and the message of an InputError.
+
+#include <string>
+#include <utility>
+
+#include "cuv/errors.h"
+#include "cuv/unwrap.h"
+
+namespace cuv_test {
+
+// CUV_TEST_TMPDIR/group/Suite.Test/name; the folder is created. One folder
+// per test, because ctest runs the tests in parallel processes.
+std::string scratch_path(const std::string& group, const std::string& name);
+
+std::string read_text(const std::string& path);
+void write_text_file(const std::string& path, const std::string& text);
+
+struct CommandRun {
+  int status = -1;  // exit status, -1 if the process did not exit normally
+  std::string out, err;
+};
+
+// Runs `cuv ARGS` (ARGS quoted by the caller) with stdout and stderr
+// captured in files of the current test's scratch folder.
+CommandRun run_cuv(const std::string& args, const std::string& group);
+
+// The message of the InputError `f` throws, or "" if it throws none.
+template <typename F>
+std::string input_error(F&& f) {
+  try {
+    std::forward<F>(f)();
+  } catch (const cuv::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The InputError of unwrapping `in` with default options, or "".
+std::string unwrap_error(const cuv::MeshInput& in);
+
+}  // namespace cuv_test
