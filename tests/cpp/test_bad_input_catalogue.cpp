@@ -211,26 +211,13 @@ CliRun run_cli(const Paths& p, const std::string& tag) {
   run.err = read_text(err);
   run.wrote_output = fs::exists(out);
   if (run.status != 0 || !run.wrote_output) return run;
-  std::vector<Eigen::Vector2d> vt;
-  std::istringstream in(read_text(out));
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream s(line);
-    std::string key;
-    s >> key;
-    if (key == "vt") {
-      Eigen::Vector2d t;
-      s >> t.x() >> t.y();
-      vt.push_back(t);
-    } else if (key == "f") {
-      run.corners.faces.emplace_back();
-      run.corners.uv.emplace_back();
-      std::string corner;
-      while (s >> corner) {
-        const auto slash = corner.find('/');
-        run.corners.faces.back().push_back(std::stoi(corner.substr(0, slash)) - 1);
-        run.corners.uv.back().push_back(vt.at(std::stoul(corner.substr(slash + 1)) - 1));
-      }
+  const cuv_test::ObjFile obj = cuv_test::read_obj(out);
+  for (const auto& face : obj.faces) {
+    run.corners.faces.emplace_back();
+    run.corners.uv.emplace_back();
+    for (const auto& [v, vt] : face) {
+      run.corners.faces.back().push_back(v);
+      run.corners.uv.back().push_back(obj.vt.at(static_cast<size_t>(vt)));
     }
   }
   run.report = json::parse(read_text(report));

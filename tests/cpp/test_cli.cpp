@@ -70,40 +70,13 @@ std::string write_obj(const std::string& name, const Grid& grid) {
   return path;
 }
 
-// The parts of an OBJ the CLI writes: positions, vt rows, faces as (v, vt).
-struct Obj {
-  std::vector<Eigen::Vector3d> v;
-  std::vector<Eigen::Vector2d> vt;
-  std::vector<std::vector<std::pair<int, int>>> faces;
-};
+using Obj = cuv_test::ObjFile;
 
+// The OBJ the CLI wrote; every corner must have its vt.
 Obj parse_obj(const std::string& path) {
-  Obj obj;
-  std::istringstream in(read_text(path));
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream s(line);
-    std::string key;
-    s >> key;
-    if (key == "v") {
-      Eigen::Vector3d p;
-      s >> p.x() >> p.y() >> p.z();
-      obj.v.push_back(p);
-    } else if (key == "vt") {
-      Eigen::Vector2d t;
-      s >> t.x() >> t.y();
-      obj.vt.push_back(t);
-    } else if (key == "f") {
-      std::vector<std::pair<int, int>> face;
-      std::string corner;
-      while (s >> corner) {
-        const auto slash = corner.find('/');
-        EXPECT_NE(slash, std::string::npos) << line;
-        face.emplace_back(std::stoi(corner.substr(0, slash)) - 1, std::stoi(corner.substr(slash + 1)) - 1);
-      }
-      obj.faces.push_back(face);
-    }
-  }
+  Obj obj = cuv_test::read_obj(path);
+  for (const auto& face : obj.faces)
+    for (const auto& corner : face) EXPECT_GE(corner.second, 0) << "a corner without vt in " << path;
   return obj;
 }
 

@@ -241,37 +241,6 @@ TEST(IoTriangulate, DegeneratePolygonStillGetsAFan) {
 // ---------------------------------------------------------------------------
 
 // The `vt` rows and the `f` lines' (v, vt) pairs of an OBJ, 0-based.
-struct ObjCorners {
-  std::vector<Eigen::Vector2d> vt;
-  std::vector<std::vector<std::pair<int, int>>> faces;
-};
-
-ObjCorners read_obj_corners(const std::string& path) {
-  ObjCorners out;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream s(line);
-    std::string key;
-    s >> key;
-    if (key == "vt") {
-      double u, v;
-      s >> u >> v;
-      out.vt.emplace_back(u, v);
-    } else if (key == "f") {
-      std::vector<std::pair<int, int>> face;
-      std::string corner;
-      while (s >> corner) {
-        const auto slash = corner.find('/');
-        face.emplace_back(std::stoi(corner.substr(0, slash)) - 1,
-                          std::stoi(corner.substr(slash + 1)) - 1);
-      }
-      out.faces.push_back(face);
-    }
-  }
-  return out;
-}
-
 TEST(IoObjWriter, ReReadGivesTheSameFacesAndCornerUvs) {
   const cuv::PolygonMesh mesh = cuv::read_mesh(write_text("source.obj", obj_text()));
   const int corners = cuv::corner_count(mesh);
@@ -283,7 +252,7 @@ TEST(IoObjWriter, ReReadGivesTheSameFacesAndCornerUvs) {
   const cuv::PolygonMesh again = cuv::read_mesh(out);
   EXPECT_EQ(again.faces, mesh.faces);
   EXPECT_EQ(again.vertices, mesh.vertices);  // %.17g round-trips doubles exactly
-  const ObjCorners written = read_obj_corners(out);
+  const cuv_test::ObjFile written = cuv_test::read_obj(out);
   ASSERT_EQ(static_cast<int>(written.vt.size()), corners);
   int c = 0;
   for (size_t f = 0; f < mesh.faces.size(); ++f) {

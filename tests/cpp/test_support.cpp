@@ -42,6 +42,36 @@ CommandRun run_cuv(const std::string& args, const std::string& group) {
   return run;
 }
 
+ObjFile read_obj(const std::string& path) {
+  ObjFile obj;
+  std::istringstream in(read_text(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream s(line);
+    std::string key;
+    s >> key;
+    if (key == "v") {
+      Eigen::Vector3d p;
+      s >> p.x() >> p.y() >> p.z();
+      obj.v.push_back(p);
+    } else if (key == "vt") {
+      Eigen::Vector2d t;
+      s >> t.x() >> t.y();
+      obj.vt.push_back(t);
+    } else if (key == "f") {
+      std::vector<std::pair<int, int>> face;
+      std::string corner;
+      while (s >> corner) {
+        const auto slash = corner.find('/');
+        const int vt = slash == std::string::npos ? -1 : std::stoi(corner.substr(slash + 1)) - 1;
+        face.emplace_back(std::stoi(corner.substr(0, slash)) - 1, vt);
+      }
+      obj.faces.push_back(face);
+    }
+  }
+  return obj;
+}
+
 std::string unwrap_error(const cuv::MeshInput& in) {
   return input_error([&] { cuv::unwrap(in); });
 }

@@ -5,6 +5,9 @@
 
 #include <string>
 #include <utility>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "cuv/errors.h"
 #include "cuv/unwrap.h"
@@ -37,6 +40,15 @@ std::string input_error(F&& f) {
   }
   return "";
 }
+
+// An OBJ as the CLI writes it: positions, texture coordinates and faces
+// of (vertex, vt) pairs, 0-based. A corner without a vt gets -1.
+struct ObjFile {
+  std::vector<Eigen::Vector3d> v;
+  std::vector<Eigen::Vector2d> vt;
+  std::vector<std::vector<std::pair<int, int>>> faces;
+};
+ObjFile read_obj(const std::string& path);
 
 // The InputError of unwrapping `in` with default options, or "".
 std::string unwrap_error(const cuv::MeshInput& in);
