@@ -3,6 +3,8 @@
 blender -b --factory-startup --python-exit-code 1 -P tests/bench/blender_side.py -- \
     --mesh MESH.off --case CASE.json [--constrained CONSTRAINED.json] --out RESULT.json \
     [--repeat 3] [--methods CONFORMAL,ANGLE_BASED,cuv,cuv_constrained] [--addon-root addon]
+python3 tests/bench/blender_side.py -- ...   (the same under the pip `bpy` module, 4.3+:
+    MINIMUM_STRETCH and the *_min methods then make sense)
 
 Builds the mesh from the OFF file (vertex and face order kept, through
 foreach_set: no per-element Python loop), marks the case's seams, and makes
@@ -16,6 +18,8 @@ Each round runs every method once, in Edit Mode with all faces selected:
   CONFORMAL, ANGLE_BASED   bpy.ops.uv.unwrap(method=..., margin=0.001) on "plain"
   cuv                      bpy.ops.uv.constrained_unwrap() on "plain"
   cuv_constrained          bpy.ops.uv.constrained_unwrap() on "constrained"
+  MINIMUM_STRETCH          Blender 4.3+ only (dropped from the list before)
+  cuv_min, cuv_constrained_min   ours with minimize_distortion=True (refine every island)
 and only the operator call is timed (perf_counter around it). One untimed
 warm-up call of our operator comes first (it loads cuv_native). Inside our
 operator the native call (cuv_native.unwrap) and Blender's packer are timed
@@ -31,9 +35,11 @@ import os
 import sys
 import time
 
-import addon_utils
-import bpy
+import bpy  # first: under the pip bpy module it puts addon_utils on the path
+import addon_utils  # noqa: E402
 import numpy as np
+
+BLENDER_METHODS = ("CONFORMAL", "ANGLE_BASED", "MINIMUM_STRETCH")
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -213,8 +219,10 @@ def main(argv):
                     help="the folder holding constrained_uv/ (run.py passes its snapshot)")
     args = ap.parse_args(argv)
     methods = args.methods.split(",")
-    if not args.constrained and "cuv_constrained" in methods:
-        methods.remove("cuv_constrained")
+    if not args.constrained:
+        methods = [m for m in methods if not m.startswith("cuv_constrained")]
+    if bpy.app.version < (4, 3, 0) and "MINIMUM_STRETCH" in methods:
+        methods.remove("MINIMUM_STRETCH")  # new in Blender 4.3
 
     t0 = time.perf_counter()
     V, F = read_off(args.mesh)
@@ -225,7 +233,7 @@ def main(argv):
     mark_edges(plain.data, case.get("seams", []), "use_seam")
     objects = {"plain": plain}
     n_constraints = 0
-    if "cuv_constrained" in methods:
+    if any(m.startswith("cuv_constrained") for m in methods):
         cons = json.load(open(args.constrained))["constraints"]
         n_constraints = len(cons)
         constrained = build_object("constrained", V, F)
@@ -245,13 +253,15 @@ def main(argv):
     timer = NativeTimer()
 
     def call(method):
-        ob = objects["constrained" if method == "cuv_constrained" else "plain"]
+        ob = objects["constrained" if method.startswith("cuv_constrained") else "plain"]
         if bpy.context.object is not ob or ob.mode != "EDIT":
             enter_edit(ob)
         timer.reset()
         t = time.perf_counter()
-        if method in ("CONFORMAL", "ANGLE_BASED"):
+        if method in BLENDER_METHODS:
             r = bpy.ops.uv.unwrap(method=method, margin=0.001)
+        elif method.endswith("_min"):  # "minimise distortion, keep constraints"
+            r = bpy.ops.uv.constrained_unwrap(minimize_distortion=True)
         else:
             r = bpy.ops.uv.constrained_unwrap()
         t = time.perf_counter() - t
@@ -272,7 +282,7 @@ def main(argv):
                 results[m]["pack"].append(timer.packing)
                 results[m]["native_timings"] = timer.native_timings
             if r == args.repeat - 1:
-                ob = objects["constrained" if m == "cuv_constrained" else "plain"]
+                ob = objects["constrained" if m.startswith("cuv_constrained") else "plain"]
                 bpy.ops.object.mode_set(mode="OBJECT")
                 results[m].update(quality(ob))
         print(f"BENCH round {r + 1}: " + ", ".join(f"{m} {results[m]['runs'][-1]:.3f}" for m in methods), flush=True)
