@@ -1,17 +1,44 @@
 #include "bind_unwrap.h"
 
+#include <memory>
+
 #include "convert.h"
+#include "cuv/cancel.h"
 
 namespace cuv_py {
 
 void bind_unwrap(py::module_& m) {
+  py::class_<cuv::SolveControl, std::shared_ptr<cuv::SolveControl>>(
+      m, "CancelToken",
+      "Cancels an unwrap running on another thread: pass it as unwrap(..., cancel=token)\n"
+      "and call token.set() from any thread; unwrap then raises Cancelled. Also reports\n"
+      "progress (islands done, islands total). Like threading.Event: set, clear, is_set.")
+      .def(py::init<>())
+      .def("set", [](cuv::SolveControl& c) { c.cancel = true; }, "Ask the solve to stop.")
+      .def("clear", [](cuv::SolveControl& c) { c.cancel = false; }, "Forget a set().")
+      .def("is_set", [](const cuv::SolveControl& c) { return c.cancel.load(); })
+      .def_property_readonly("cancelled", [](const cuv::SolveControl& c) { return c.cancel.load(); })
+      .def_property_readonly(
+          "progress",
+          [](const cuv::SolveControl& c) {
+            return py::make_tuple(c.islands_done.load(), c.islands_total.load());
+          },
+          "(islands solved, islands in all) of the running or last solve.");
+
   m.def(
       "unwrap",
       [](const py::object& vertices, const py::object& triangles, const py::object& seams,
-         const py::list& constraints, const py::dict& options) {
+         const py::list& constraints, const py::dict& options, const py::object& cancel) {
         cuv::MeshInput input = mesh_input_from_arrays(vertices, triangles, seams);
         input.constraints = constraints_from_list(constraints);
-        const cuv::Options opts = options_from_dict(options);
+        cuv::Options opts = options_from_dict(options);
+        std::shared_ptr<cuv::SolveControl> control;  // kept alive through the solve
+        if (!cancel.is_none()) {
+          if (!py::isinstance<cuv::SolveControl>(cancel))
+            throw cuv::InputError("cancel must be a cuv_native.CancelToken or None");
+          control = cancel.cast<std::shared_ptr<cuv::SolveControl>>();
+          opts.control = control.get();
+        }
         cuv::Result result;
         {
           py::gil_scoped_release release;  // the solve touches no Python object
@@ -21,10 +48,14 @@ void bind_unwrap(py::module_& m) {
       },
       py::arg("vertices"), py::arg("triangles"), py::arg("seams"),
       py::arg("constraints") = py::list(), py::arg("options") = py::dict(),
+      py::arg("cancel") = py::none(),
       "Unwraps a triangle mesh by the two-step constrained method.\n\n"
       "vertices (n,3) float64, triangles (m,3) int32 (counter-clockwise), seams (k,2) int32\n"
       "vertex pairs. Returns a dict with 'uv' (m,3,2) per corner and the report fields.\n"
-      "Raises InputError (ValueError) for bad input, SolverError (RuntimeError).");
+      "options may hold memory_limit_mb (0: none). cancel: a CancelToken, or None.\n"
+      "Raises InputError (ValueError) for bad input, SolverError (RuntimeError),\n"
+      "MemoryLimitError (a SolverError and a MemoryError) over memory_limit_mb, and\n"
+      "Cancelled when the token was set.");
 }
 
 }  // namespace cuv_py

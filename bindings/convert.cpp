@@ -1,9 +1,12 @@
 #include "convert.h"
 
+#include <climits>
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "cuv/errors.h"
+#include "cuv/io/constraint_file.h"
 #include "cuv/io/constraints_json.h"
 
 namespace cuv_py {
@@ -34,73 +37,104 @@ Matrix to_matrix(const py::array_t<T, py::array::c_style | py::array::forcecast>
   return M;
 }
 
-// Python value -> JSON, so constraints go through the same parser (and give
-// the same messages) as the CLI's constraint file.
-nlohmann::json to_json(const py::handle& obj) {
+// A (rows, cols) table of vertex indices. Only integer arrays are taken as
+// they are; a float array is taken when every value is a whole number, and
+// booleans, fractions, non-finite numbers and values beyond int32 are refused
+// naming the row ("face 3 has index 7.5, not an integer"), where a cast
+// would have truncated or wrapped them silently. Negative and too-large
+// indices within int32 reach the library, whose message names them.
+template <typename Matrix>
+Matrix index_table(const py::object& obj, int cols, const char* name, const char* row_name) {
+  py::array arr = py::array::ensure(obj);
+  if (!arr) throw cuv::InputError(std::string(name) + " must be a numeric array");
+  if (arr.size() == 0) return Matrix(0, cols);
+  if (arr.ndim() != 2 || arr.shape(1) != cols) {
+    throw cuv::InputError(std::string(name) + " must have shape (n, " + std::to_string(cols) +
+                          ")");
+  }
+  const char kind = arr.dtype().kind();
+  auto where = [&](py::ssize_t r, const std::string& value) {
+    return std::string(row_name) + " " + std::to_string(r) + " has index " + value;
+  };
+  Matrix M(arr.shape(0), cols);
+  if (kind == 'b') {
+    const bool first = py::array_t<bool, py::array::c_style | py::array::forcecast>::ensure(arr).data()[0];
+    throw cuv::InputError(where(0, first ? "True" : "False") + ", not an integer (" + name +
+                          " holds booleans, not vertex indices)");
+  }
+  if (kind == 'i' || kind == 'u') {
+    auto wide = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(arr);
+    if (!wide) throw cuv::InputError(std::string(name) + " must be a numeric array");
+    const long long* v = wide.data();
+    for (py::ssize_t k = 0; k < wide.size(); ++k) {
+      if (v[k] < INT_MIN || v[k] > INT_MAX)
+        throw cuv::InputError(where(k / cols, std::to_string(v[k])) + ", out of range for a vertex index");
+      M.data()[k] = static_cast<int>(v[k]);
+    }
+    return M;
+  }
+  if (kind == 'f') {
+    auto real = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(arr);
+    if (!real) throw cuv::InputError(std::string(name) + " must be a numeric array");
+    const double* v = real.data();
+    for (py::ssize_t k = 0; k < real.size(); ++k) {
+      const std::string text = py::repr(py::float_(v[k])).cast<std::string>();
+      if (!std::isfinite(v[k]) || v[k] != std::floor(v[k]))
+        throw cuv::InputError(where(k / cols, text) + ", not an integer");
+      if (v[k] < INT_MIN || v[k] > INT_MAX)
+        throw cuv::InputError(where(k / cols, text) + ", out of range for a vertex index");
+      M.data()[k] = static_cast<int>(v[k]);
+    }
+    return M;
+  }
+  throw cuv::InputError(std::string(name) + " must be an array of integer vertex indices, not dtype " +
+                        py::str(arr.dtype()).cast<std::string>());
+}
+
+// Python value -> JSON, so constraints and options go through the same
+// parser (and give the same messages) as the CLI's constraint file. `what`
+// names the argument in the one error of its own.
+nlohmann::json to_json(const py::handle& obj, const char* what) {
   if (obj.is_none()) return nullptr;
   if (py::isinstance<py::bool_>(obj)) return obj.cast<bool>();
   if (py::isinstance<py::str>(obj)) return obj.cast<std::string>();
   if (py::isinstance<py::dict>(obj)) {
     nlohmann::json out = nlohmann::json::object();
-    for (auto item : obj.cast<py::dict>()) out[py::str(item.first).cast<std::string>()] = to_json(item.second);
+    for (auto item : obj.cast<py::dict>()) out[py::str(item.first).cast<std::string>()] = to_json(item.second, what);
     return out;
   }
   const bool array = py::isinstance<py::array>(obj) && obj.cast<py::array>().ndim() > 0;
   if (array || py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) {
     nlohmann::json out = nlohmann::json::array();
-    for (auto item : obj) out.push_back(to_json(item));
+    for (auto item : obj) out.push_back(to_json(item, what));
     return out;
   }
   if (py::isinstance<py::float_>(obj)) return obj.cast<double>();
   if (py::hasattr(obj, "__index__")) return obj.cast<long long>();  // int, numpy integers
   if (py::hasattr(obj, "__float__")) return obj.cast<double>();
-  throw cuv::InputError("constraints: cannot read a value of type " +
+  throw cuv::InputError(std::string(what) + ": cannot read a value of type " +
                         py::str(obj.get_type().attr("__name__")).cast<std::string>());
 }
 
 }  // namespace
 
 std::vector<cuv::Constraint> constraints_from_list(const py::handle& constraints) {
-  return cuv::constraints_from_json(to_json(constraints));
+  return cuv::constraints_from_json(to_json(constraints, "constraints"));
 }
 
 cuv::MeshInput mesh_input_from_arrays(const py::object& vertices, const py::object& triangles,
                                       const py::object& seams) {
   cuv::MeshInput in;
   in.vertices = to_matrix<cuv::MatX3d>(as_table<double>(vertices, 3, "vertices"));
-  in.triangles = to_matrix<cuv::MatX3i>(as_table<int>(triangles, 3, "triangles"));
-  in.seams = to_matrix<cuv::MatX2i>(as_table<int>(seams, 2, "seams"));
+  in.triangles = index_table<cuv::MatX3i>(triangles, 3, "triangles", "face");
+  in.seams = index_table<cuv::MatX2i>(seams, 2, "seams", "seam");
   return in;
 }
 
+// Through the CLI's parser of the case file's "options": the same keys,
+// checks and messages ("unwrap(): "options.max_iterations" must be ...").
 cuv::Options options_from_dict(const py::dict& options) {
-  cuv::Options o;
-  for (auto item : options) {
-    const std::string key = py::str(item.first);
-    try {
-      if (key == "max_iterations") {
-        o.max_iterations = item.second.cast<int>();
-        if (o.max_iterations < 0) throw py::cast_error();
-      } else if (key == "flip_weight_increment") {
-        o.flip_weight_increment = item.second.cast<double>();
-        if (!(o.flip_weight_increment > 0)) throw py::cast_error();
-      } else if (key == "refine" || key == "minimize_distortion") {
-        if (!py::isinstance<py::bool_>(item.second)) throw py::cast_error();
-        (key == "refine" ? o.refine : o.minimize_distortion) = item.second.cast<bool>();
-      } else if (key == "refine_iterations") {
-        o.refine_iterations = item.second.cast<int>();
-        if (o.refine_iterations < 0) throw py::cast_error();
-      } else if (key == "threads") {
-        o.threads = item.second.cast<int>();
-        if (o.threads < 0) throw py::cast_error();
-      } else {
-        throw cuv::InputError("options: unknown key \"" + key + "\"");
-      }
-    } catch (const py::cast_error&) {
-      throw cuv::InputError("options: \"" + key + "\" has a wrong type or value");
-    }
-  }
-  return o;
+  return cuv::parse_case_file(nlohmann::json{{"options", to_json(options, "options")}}, "unwrap()").options;
 }
 
 py::dict result_to_dict(const cuv::Result& r) {

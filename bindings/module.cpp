@@ -9,5 +9,11 @@ PYBIND11_MODULE(cuv_native, m) {
   m.attr("__version__") = "0.1.0";
   pybind11::register_exception<cuv::InputError>(m, "InputError", PyExc_ValueError);
   pybind11::register_exception<cuv::SolverError>(m, "SolverError", PyExc_RuntimeError);
+  // Registered after SolverError, so tried first: a MemoryLimitError is both
+  // a SolverError and a MemoryError in Python.
+  pybind11::register_exception<cuv::MemoryLimitError>(
+      m, "MemoryLimitError",
+      pybind11::make_tuple(m.attr("SolverError"), pybind11::handle(PyExc_MemoryError)));
+  pybind11::register_exception<cuv::Cancelled>(m, "Cancelled", PyExc_Exception);
   cuv_py::bind_unwrap(m);
 }

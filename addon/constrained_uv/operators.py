@@ -114,6 +114,22 @@ class UV_OT_constrained_unwrap(bpy.types.Operator):
         min=0,
         soft_max=100,
     )
+    minimize_distortion: BoolProperty(
+        name="Minimize Distortion",
+        description="Refine every island for the lowest stretch (symmetric Dirichlet, no flips), "
+        "constraints kept exact; slower. Off: only islands that would keep flipped faces are refined",
+        default=False,
+    )
+    memory_limit_gb: FloatProperty(
+        name="Memory Limit",
+        description="The solver refuses, with a message and before allocating, an unwrap that "
+        "would need more memory than this, in GB (0: no limit; default: 75% of the RAM)",
+        default=solve.default_memory_limit_gb(),
+        min=0.0,
+        soft_max=256.0,
+        step=10,
+        precision=1,
+    )
 
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
@@ -146,6 +162,8 @@ class UV_OT_constrained_unwrap(bpy.types.Operator):
         row.active = self.pack_islands
         row.prop(self, "margin")
         layout.prop(self, "max_iterations")
+        layout.prop(self, "minimize_distortion")
+        layout.prop(self, "memory_limit_gb")
 
     def settings(self) -> solve.Settings:
         return solve.Settings(
@@ -159,12 +177,89 @@ class UV_OT_constrained_unwrap(bpy.types.Operator):
             use_angles=self.use_angles,
             align_to_axes=self.align_to_axes,
             use_pins=self.use_pins,
+            memory_limit_gb=self.memory_limit_gb,
+            minimize_distortion=self.minimize_distortion,
         )
 
     def execute(self, context: bpy.types.Context) -> set[str]:
+        """Synchronous: scripts, the redo panel, background mode."""
         outcome = solve.unwrap_edit_mode(context, UV_OT_constrained_unwrap.settings(self))
+        return UV_OT_constrained_unwrap.report_outcome(self, outcome)
+
+    # --- interactive: the solve on a worker thread, Esc cancels ----------------------
+
+    def invoke(self, context: bpy.types.Context, event) -> set[str]:
+        if bpy.app.background or context.window is None:
+            return self.execute(context)
+        job = solve.EditModeJob(context, UV_OT_constrained_unwrap.settings(self))
+        if job.failed:
+            return UV_OT_constrained_unwrap.report_outcome(self, job.finish(context))
+        job.start()
+        self._job = job
+        wm = context.window_manager
+        self._timer = wm.event_timer_add(0.1, window=context.window)
+        wm.modal_handler_add(self)
+        UV_OT_constrained_unwrap.show_progress(self, context)
+        return {"RUNNING_MODAL"}
+
+    def modal(self, context: bpy.types.Context, event) -> set[str]:
+        """Esc or right-click cancels; every other event waits (the mesh must not
+        change under the solve), the timer polls the worker."""
+        job = self._job
+        if event.type in {"ESC", "RIGHTMOUSE"} and event.value == "PRESS":
+            UV_OT_constrained_unwrap.stop(self, context, cancel=True)
+            return UV_OT_constrained_unwrap.report_outcome(self, job.finish(context))
+        if event.type == "TIMER":
+            if not job.running:
+                UV_OT_constrained_unwrap.stop(self, context, cancel=False)
+                return UV_OT_constrained_unwrap.report_outcome(self, job.finish(context))
+            UV_OT_constrained_unwrap.show_progress(self, context)
+        return {"RUNNING_MODAL"}
+
+    def cancel(self, context: bpy.types.Context) -> None:
+        """Blender ends the modal operator (window closed, file loaded): stop the solve."""
+        if getattr(self, "_job", None) is not None:
+            UV_OT_constrained_unwrap.stop(self, context, cancel=True)
+
+    def stop(self, context: bpy.types.Context, cancel: bool) -> None:
+        if cancel:
+            self._job.cancel()  # sets the native flag and joins the worker
+        timer = getattr(self, "_timer", None)
+        if timer is not None:
+            context.window_manager.event_timer_remove(timer)
+            self._timer = None
+        UV_OT_constrained_unwrap.set_status(self, context, None)
+
+    def show_progress(self, context: bpy.types.Context) -> None:
+        objects_done, objects, islands_done, islands = self._job.progress()
+        text = "Constrained Unwrap: solving"
+        if objects > 1:
+            text += f" object {min(objects_done + 1, objects)} of {objects}"
+        if islands:
+            text += f", {islands_done} of {islands} islands"
+        text += " (Esc to cancel)"
+        UV_OT_constrained_unwrap.set_status(self, context, text)
+
+    def set_status(self, context: bpy.types.Context, text) -> None:
+        """The status bar and the area's header (None clears them)."""
+        for owner, method in (
+            (context.workspace, "status_text_set"),
+            (context.area, "header_text_set"),
+        ):
+            if owner is None:
+                continue
+            try:
+                getattr(owner, method)(text)
+            except (RuntimeError, TypeError, AttributeError):  # no window (background)
+                pass
+
+    def report_outcome(self, outcome: solve.Outcome) -> set[str]:
+        """The operator's reports and return value for an outcome."""
         for note in outcome.notes:
             self.report({"WARNING"}, note)
+        if outcome.cancelled:
+            self.report({"INFO"}, "Cancelled: the mesh and its UVs are unchanged")
+            return {"CANCELLED"}
         if not outcome.ok:
             self.report({"ERROR"}, outcome.error)
             return {"CANCELLED"}

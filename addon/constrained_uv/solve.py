@@ -17,6 +17,7 @@ are; such islands are neither moved by the layout nor packed.
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass, field
 
@@ -25,6 +26,27 @@ import numpy as np
 
 from . import cut as cutting
 from . import layout, mesh_data, messages, native, tags
+
+
+def physical_memory_bytes() -> int:
+    """The machine's RAM (0 when unknown): /proc/meminfo, else sysconf."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as handle:
+            for line in handle:
+                if line.startswith("MemTotal:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE")) * int(os.sysconf("SC_PHYS_PAGES"))
+    except (AttributeError, OSError, ValueError):
+        return 0
+
+
+def default_memory_limit_gb() -> float:
+    """75% of the RAM, in GB (one decimal), so a solve fails with a message
+    before the machine swaps; 0 (no limit) when the RAM is unknown."""
+    return round(0.75 * physical_memory_bytes() / 1e9, 1)
 
 
 @dataclass
@@ -42,6 +64,9 @@ class Settings:
     use_angles: bool = True  # angle constraints stored with the mesh
     align_to_axes: bool = False  # lines without an axis become horizontal / vertical
     use_pins: bool = True  # pinned UVs stay put
+    # The solver refuses (before allocating) what would need more (0: no limit).
+    memory_limit_gb: float = field(default_factory=lambda: default_memory_limit_gb())
+    minimize_distortion: bool = False  # refine every island, not only those left with flips
 
     def tag_options(self) -> tags.TagOptions:
         return tags.TagOptions(
@@ -92,6 +117,7 @@ class Outcome:
 
     objects: list[ObjectOutcome] = field(default_factory=list)
     error: str | None = None  # set when nothing was written
+    cancelled: bool = False  # the user cancelled the solve (error is "Cancelled")
     # What the error names, per mesh: (faces, edges, vertices) Blender indices.
     error_selection: dict = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)  # warnings that did not stop the unwrap
@@ -136,7 +162,11 @@ class Outcome:
 
 def solver_options(settings: Settings) -> dict:
     """The ``options`` dict passed to ``cuv_native.unwrap``."""
-    return {"max_iterations": int(settings.max_iterations)}
+    options = {"max_iterations": int(settings.max_iterations),
+               "minimize_distortion": bool(settings.minimize_distortion)}
+    if settings.memory_limit_gb > 0:
+        options["memory_limit_mb"] = float(settings.memory_limit_gb) * 1000.0
+    return options
 
 
 def _failure(ob, text: str, selection: messages.Selection | None) -> Outcome:
@@ -160,8 +190,23 @@ class _Solved:
     seconds: float
 
 
-def _solve_object(cuv, ob, settings: Settings, notes: list[str]):
-    """Solve one object; returns ``_Solved``, None (nothing to do) or an error Outcome."""
+@dataclass
+class _Prepared:
+    """One object's solver input, read from Blender (no bpy needed to solve it)."""
+
+    ob: object
+    snapshot: mesh_data.MeshSnapshot
+    cut: cutting.Cut
+    cset: tags.ConstraintSet
+    positions: np.ndarray
+    triangles: np.ndarray
+    seams: np.ndarray
+    options: dict
+    translator: messages.Translator
+
+
+def _prepare_object(ob, settings: Settings, notes: list[str]):
+    """Read one object; returns ``_Prepared``, None (nothing to do) or an error Outcome."""
     snapshot = mesh_data.read_mesh(ob, settings.only_selected, settings.uv_map)
     if len(snapshot.tri_vertices) == 0:
         return None
@@ -178,12 +223,28 @@ def _solve_object(cuv, ob, settings: Settings, notes: list[str]):
             selection.add_origin(error.origin)
         return _failure(ob, str(error), selection)
     notes.extend(f"{ob.name}: {note}" for note in cset.notes)
+    return _Prepared(
+        ob=ob,
+        snapshot=snapshot,
+        cut=cut,
+        cset=cset,
+        positions=np.ascontiguousarray(snapshot.positions[cut.copy_vertex]),
+        triangles=np.ascontiguousarray(cut.triangles),
+        seams=np.zeros((0, 2), dtype=np.int32),
+        options=solver_options(settings),
+        translator=messages.Translator(snapshot, cut, cset.origins),
+    )
 
-    positions = np.ascontiguousarray(snapshot.positions[cut.copy_vertex])
-    triangles = np.ascontiguousarray(cut.triangles)
-    seams = np.zeros((0, 2), dtype=np.int32)
-    options = solver_options(settings)
-    translator = messages.Translator(snapshot, cut, cset.origins)
+
+def _solve_prepared(cuv, p: _Prepared, cancel=None):
+    """Run the solver on one prepared object (any thread: no bpy here).
+
+    :arg cancel: a ``cuv_native.CancelToken`` or None.
+    :return: ``_Solved``, or an error Outcome (``cancelled`` set when cancelled).
+    """
+    extra = {} if cancel is None else {"cancel": cancel}
+    cset, cut, translator = p.cset, p.cut, p.translator
+    cancelled = getattr(cuv, "Cancelled", None)
     start = time.perf_counter()
     try:
         constraints = cset.constraints
@@ -195,47 +256,109 @@ def _solve_object(cuv, ob, settings: Settings, notes: list[str]):
             ]
             kept = [i for i in range(len(cset.constraints)) if i not in {a for a, _ in cset.angles}]
             translator.origins = [cset.origins[i] for i in kept]
-            result = cuv.unwrap(positions, triangles, seams, first, options)
-            copy_uv = np.zeros((len(positions), 2))
+            result = cuv.unwrap(p.positions, p.triangles, p.seams, first, p.options, **extra)
+            copy_uv = np.zeros((len(p.positions), 2))
             copy_uv[cut.copy_of_corner] = np.asarray(result["uv"]).reshape(-1, 2)
-            constraints = tags.second_pass(cset, cut, copy_uv, positions)
+            constraints = tags.second_pass(cset, cut, copy_uv, p.positions)
             translator.origins = cset.origins
-        result = cuv.unwrap(positions, triangles, seams, constraints, options)
+        result = cuv.unwrap(p.positions, p.triangles, p.seams, constraints, p.options, **extra)
     except (cuv.InputError, cuv.SolverError) as error:
         text, selection = translator.translate(str(error))
-        return _failure(ob, text, selection)
+        return _failure(p.ob, text, selection)
+    except Exception as error:
+        if cancelled is not None and isinstance(error, cancelled):
+            return Outcome(error="Cancelled", cancelled=True)
+        raise
     cset.constraints = constraints
-    return _Solved(ob, snapshot, cut, cset, result, time.perf_counter() - start)
+    return _Solved(p.ob, p.snapshot, cut, cset, result, time.perf_counter() - start)
 
 
-def unwrap_meshes(objects, settings: Settings, progress=None) -> Outcome:
+class Plan:
+    """An unwrap in three phases, so the solve can run on another thread:
+
+    1. ``Plan(objects, settings)`` reads the meshes (main thread, Object Mode);
+    2. ``solve(cancel)`` runs the native solver (any thread; touches no bpy);
+    3. ``write()`` lays out and writes the UVs (main thread, Object Mode).
+
+    ``outcome`` is set as soon as the plan has failed (or was cancelled);
+    ``write()`` returns it then, and writes nothing.
+    """
+
+    def __init__(self, objects, settings: Settings):
+        self.settings = settings
+        self.notes: list[str] = []
+        self.prepared: list[_Prepared] = []
+        self.solved: list[_Solved] = []
+        self.outcome: Outcome | None = None
+        self.done = 0  # objects solved
+        self.loop_counts = [len(ob.data.loops) for ob in objects]
+        self.objects = list(objects)
+        try:
+            self.cuv = native.load()
+        except native.NativeUnavailable as error:
+            self.outcome = Outcome(error=str(error))
+            return
+        for ob in self.objects:
+            item = _prepare_object(ob, settings, self.notes)
+            if isinstance(item, Outcome):
+                self.outcome = item
+                return
+            if item is not None:
+                self.prepared.append(item)
+        if not self.prepared:
+            self.outcome = Outcome(error="No faces selected")
+
+    def solve(self, cancel=None, progress=None) -> None:
+        """Solve every prepared object; stops at the first failure or cancel."""
+        for p in self.prepared:
+            if self.outcome is not None:
+                break
+            if cancel is not None and cancel.is_set():
+                self.outcome = Outcome(error="Cancelled", cancelled=True)
+                break
+            item = _solve_prepared(self.cuv, p, cancel)
+            if isinstance(item, Outcome):
+                self.outcome = item
+                break
+            self.solved.append(item)
+            self.done += 1
+            if progress is not None:
+                progress(self.done, len(self.prepared))
+
+    def write(self) -> Outcome:
+        """Lay out and write every solved object's UVs, or none of them."""
+        if self.outcome is None:
+            changed = [
+                ob.name
+                for ob, count in zip(self.objects, self.loop_counts)
+                if len(ob.data.loops) != count
+            ]
+            if changed:
+                self.outcome = Outcome(
+                    error=f"{', '.join(changed)}: the mesh changed during the solve; nothing written"
+                )
+        if self.outcome is not None:
+            self.outcome.notes = self.notes + self.outcome.notes
+            return self.outcome
+        return _write(self.solved, self.settings, self.notes)
+
+
+def unwrap_meshes(objects, settings: Settings, progress=None, cancel=None) -> Outcome:
     """Unwrap the selected faces of each object's mesh (Object Mode).
 
     :arg objects: mesh objects, each mesh listed once.
     :arg progress: called with (done, total) after each object, or None.
+    :arg cancel: a ``cuv_native.CancelToken`` (set from another thread to
+       stop the solve; the outcome is then ``cancelled``), or None.
     :return: an Outcome; UVs were written (into each mesh's target layer,
        created if missing) exactly when ``outcome.ok``.
     """
-    try:
-        cuv = native.load()
-    except native.NativeUnavailable as error:
-        return Outcome(error=str(error))
+    plan = Plan(objects, settings)
+    plan.solve(cancel, progress)
+    return plan.write()
 
-    notes: list[str] = []
-    solved: list[_Solved] = []
-    for done, ob in enumerate(objects):
-        item = _solve_object(cuv, ob, settings, notes)
-        if isinstance(item, Outcome):
-            item.notes = notes
-            return item
-        if item is not None:
-            solved.append(item)
-        if progress is not None:
-            progress(done + 1, len(objects))
 
-    if not solved:
-        return Outcome(error="No faces selected", notes=notes)
-
+def _write(solved: list[_Solved], settings: Settings, notes: list[str]) -> Outcome:
     uvs, islands, counts, keeps = [], [], [], []
     for s in solved:
         uv = np.array(s.result["uv"], dtype=np.float64)
@@ -313,10 +436,85 @@ def unwrap_edit_mode(context: bpy.types.Context, settings: Settings) -> Outcome:
     wm = context.window_manager
     wm.progress_begin(0, max(len(objects), 1))
     try:
-        with mesh_data.object_mode(context):
-            outcome = unwrap_meshes(objects, settings, lambda done, _: wm.progress_update(done))
+        with mesh_data.object_mode(context):  # one switch for reading and writing
+            plan = Plan(objects, settings)
+            plan.solve(progress=lambda done, _: wm.progress_update(done))
+            outcome = plan.write()
     finally:
         wm.progress_end()
+    return _after_write(context, outcome, settings, start)
+
+
+class EditModeJob:
+    """``unwrap_edit_mode`` in three steps, for the modal operator:
+
+    - ``EditModeJob(context, settings)`` reads the meshes in Edit Mode;
+    - ``start()`` solves on a worker thread (``solve()`` on this one), which
+      ``cancel()`` stops (it sets the native cancel flag and joins the thread);
+    - ``finish(context)``, on the main thread once ``running`` is False,
+      writes the UVs (nothing after a failure or a cancel) and selects.
+    """
+
+    def __init__(self, context: bpy.types.Context, settings: Settings):
+        self.start_time = time.perf_counter()
+        self.settings = settings
+        self.objects = [ob for ob in context.objects_in_mode_unique_data if ob.type == "MESH"]
+        self.thread = None
+        self.token = None
+        with mesh_data.object_mode(context):
+            self.plan = Plan(self.objects, settings)
+        if self.plan.outcome is None:
+            self.token = (
+                self.plan.cuv.CancelToken() if hasattr(self.plan.cuv, "CancelToken") else None
+            )
+
+    @property
+    def failed(self) -> bool:
+        """Nothing to solve: the plan failed while reading the meshes."""
+        return self.plan.outcome is not None
+
+    @property
+    def running(self) -> bool:
+        return self.thread is not None and self.thread.is_alive()
+
+    def progress(self) -> tuple[int, int, int, int]:
+        """(objects done, objects, islands done, islands) of the running solve."""
+        islands = self.token.progress if self.token is not None else (0, 0)
+        return self.plan.done, len(self.plan.prepared), islands[0], islands[1]
+
+    def solve(self) -> None:
+        try:
+            self.plan.solve(self.token)
+        except Exception as error:  # never leave a worker's error unseen
+            self.plan.outcome = Outcome(error=f"the solver failed: {error}")
+
+    def start(self) -> None:
+        import threading
+
+        self.thread = threading.Thread(target=self.solve, name="constrained_uv solve", daemon=True)
+        self.thread.start()
+
+    def cancel(self) -> None:
+        """Stop the solve (returns once the worker has stopped); nothing is written."""
+        if self.token is not None:
+            self.token.set()
+        if self.thread is not None:
+            self.thread.join()
+        self.plan.outcome = Outcome(error="Cancelled", cancelled=True)
+
+    def finish(self, context: bpy.types.Context) -> Outcome:
+        if self.thread is not None:
+            self.thread.join()
+        if self.plan.outcome is None:
+            with mesh_data.object_mode(context):
+                outcome = self.plan.write()
+        else:
+            outcome = self.plan.write()  # the failure; writes nothing
+        return _after_write(context, outcome, self.settings, self.start_time)
+
+
+def _after_write(context, outcome: Outcome, settings: Settings, start: float) -> Outcome:
+    """Pack and select after a write; select what the error names after a failure."""
     if outcome.ok:
         if settings.pack_islands:
             _pack(context, outcome, settings)

@@ -1,15 +1,62 @@
 #include "cuv/injectivity.h"
 
+#include <algorithm>
 #include <chrono>
 
+#include "cuv/cancel.h"
 #include "cuv/metrics.h"
 
 namespace cuv {
+
+const char* reweighting_name(Options::Reweighting schedule) {
+  switch (schedule) {
+    case Options::Reweighting::additive: return "additive";
+    case Options::Reweighting::multiplicative: return "multiplicative";
+    case Options::Reweighting::neighbourhood: return "neighbourhood";
+  }
+  return "?";
+}
+
+bool parse_reweighting(const std::string& name, Options::Reweighting& schedule) {
+  for (auto s : {Options::Reweighting::additive, Options::Reweighting::multiplicative,
+                 Options::Reweighting::neighbourhood}) {
+    if (name == reweighting_name(s)) {
+      schedule = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+namespace {
+
+// Faces whose weight an iteration raises: the flipped ones and, with the
+// neighbourhood schedule, their edge neighbours; each once.
+std::vector<int> faces_to_raise(const TriMesh& mesh, const std::vector<int>& flipped,
+                                Options::Reweighting schedule, std::vector<char>& mark) {
+  std::vector<int> faces;
+  auto add = [&](int f) {
+    if (!mark[f]) {
+      mark[f] = 1;
+      faces.push_back(f);
+    }
+  };
+  for (int f : flipped) add(f);
+  if (schedule == Options::Reweighting::neighbourhood) {
+    for (int f : flipped)
+      for (auto g : mesh.ff_range(mesh.face_handle(f))) add(g.idx());
+  }
+  for (int f : faces) mark[f] = 0;
+  return faces;
+}
+
+}  // namespace
 
 InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
                                         const Options& options) {
   std::vector<double> face_weight(mesh.n_faces(), 1.0);
   std::vector<double> scale_weight(stitcher.scale_unknowns(), 1.0);
+  std::vector<char> mark(mesh.n_faces(), 0);
   InjectivityOutcome out;
   std::vector<int> bad;
   auto solve = [&] {
@@ -24,9 +71,15 @@ InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
     out.seconds.push_back(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   };
+  const bool additive = options.reweighting == Options::Reweighting::additive;
   solve();
   while ((!out.flipped.empty() || !bad.empty()) && out.iterations < options.max_iterations) {
-    for (int f : out.flipped) face_weight[f] += options.flip_weight_increment;
+    throw_if_cancelled(options);
+    for (int f : faces_to_raise(mesh, out.flipped, options.reweighting, mark)) {
+      const double raised = additive ? face_weight[f] + options.flip_weight_increment
+                                     : face_weight[f] * kReweightingFactor;
+      face_weight[f] = std::min(raised, kMaxFaceWeight);
+    }
     for (int a : bad) scale_weight[a] *= 10;
     solve();
     ++out.iterations;

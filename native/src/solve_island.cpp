@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 
+#include "cuv/cancel.h"
 #include "cuv/errors.h"
 #include "cuv/frames.h"
 #include "cuv/homology.h"
@@ -76,11 +77,14 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   const TriMesh& mesh = island.mesh;
   const LocalFrames& frames = prepared.frames;
   const std::string where = describe_island(island);
+  const IslandContext context{&options, where, current_island() ? current_island()->base_bytes : 0.0};
+  const IslandScope scope(context);  // cancel polls and the memory limit inside the stages
 
   std::map<std::string, double>& profile = out.profile;
   StageTimer detail(profile);
   const RotationSystem system = build_rotation_system(mesh, frames, prepared.topology, &constraints);
   detail.lap("step1_build");
+  throw_if_cancelled(options);
   RotationSolveInfo how;
   const std::vector<double> w = solve_rotations(system, where, &how);
   detail.lap("step1_solve");
@@ -99,6 +103,7 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   if (!constraints.axes.empty()) align_to_axis(mesh, frames, constraints.axes.front(), theta);
   detail.lap("step1_frames");
   timer.lap("step1");
+  throw_if_cancelled(options);
 
   auto add_stats = [&](const StitchStats& s) {
     profile["step2_setup"] += s.setup;
@@ -132,9 +137,11 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
     out.step2_iterations.push_back(stitched.seconds[k]);
   }
   timer.lap("step2");
+  throw_if_cancelled(options);
   out.stage = refine_stage(mesh, frames, prepared.topology, theta, constraints, options, stitched.uv,
                            stitched.flipped);
   timer.lap("refine");
+  throw_if_cancelled(options);
 
   out.distortion = distortion_sums(mesh, frames, stitched.uv);
   out.uv = stitched.uv * prepared.scale;

@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <numeric>
 #include <exception>
 #include <functional>
+#include <numeric>
+#include <optional>
 #include <thread>
 
+#include "cuv/cancel.h"
 #include "cuv/constraint_residuals.h"
 #include "cuv/islands.h"
 #include "cuv/linalg/checks.h"
@@ -113,14 +115,44 @@ void lay_out_in_a_row(std::vector<IslandSolution>& solutions) {
   }
 }
 
+// A lower bound on what the solve holds besides the factorisations, per
+// triangle: the input, the islands' OpenMesh copies with their frames and
+// properties, the step 1 and step 2 matrices and the result (measured with
+// the CLI on bumpy grids of 180k and 720k triangles: peak RSS minus the step
+// 2 factor, about 0.7 kB per triangle).
+constexpr double kSetupBytesPerTriangle = 500;
+
+// parallel_for, but a cancelled solve throws Cancelled whatever else failed.
+void parallel_for_cancellable(const std::vector<int>& order, const Options& options,
+                              const std::function<void(int)>& job) {
+  try {
+    parallel_for(order, options.threads, [&](int i) {
+      throw_if_cancelled(options);
+      job(i);
+    });
+  } catch (...) {
+    throw_if_cancelled(options);
+    throw;
+  }
+}
+
 }  // namespace
 
 Result unwrap(const MeshInput& input, const Options& options) {
   Result result;
   StageTimer timer(result.timings);
-  validate_input(input);
+  throw_if_cancelled(options);
+  std::optional<EdgeTable> edges = validate_input(input);  // the seam cutting reuses it
+  const double setup_bytes = kSetupBytesPerTriangle * double(input.triangles.rows());
+  {
+    const int faces = static_cast<int>(input.triangles.rows());
+    check_memory_limit(options, setup_bytes,
+                       "the mesh (" + std::to_string(faces) + " faces)", "its set-up",
+                       "unwrap fewer faces at once");
+  }
   timer.lap("validate");
-  std::vector<Island> islands = cut_along_seams(input);
+  std::vector<Island> islands = cut_along_seams(input, *edges);
+  edges.reset();  // about 100 bytes per face
   const int n = static_cast<int>(islands.size());
   std::vector<int> largest_first(n);
   std::iota(largest_first.begin(), largest_first.end(), 0);
@@ -128,19 +160,30 @@ Result unwrap(const MeshInput& input, const Options& options) {
     return islands[a].triangles.size() > islands[b].triangles.size();
   });
   std::vector<PreparedIsland> prepared(n);
-  parallel_for(largest_first, options.threads, [&](int i) { prepared[i] = prepare_island(islands[i]); });
+  if (options.control) {
+    options.control->islands_total = n;
+    options.control->islands_done = 0;
+  }
+  parallel_for_cancellable(largest_first, options,
+                           [&](int i) { prepared[i] = prepare_island(islands[i]); });
   timer.lap("islands");
   const std::vector<IslandConstraints> lowered = lower_constraints(input, islands, prepared);
   timer.lap("constraints");
+  throw_if_cancelled(options);
 
   std::vector<IslandSolution> solutions(n);
   const int threads = thread_count(n, options.threads);
   const auto solve_start = std::chrono::steady_clock::now();
   {
     SingleThreadedBlas blas(threads > 1);
-    parallel_for(largest_first, options.threads, [&](int i) {
+    parallel_for_cancellable(largest_first, options, [&](int i) {
+      // Each factorisation's memory check counts the set-up's on top.
+      const IslandContext context{&options, describe_island(islands[i]), setup_bytes};
+      const IslandScope scope(context);
       solutions[i] = solve_island(islands[i], prepared[i], lowered[i], options);
+      if (options.control) ++options.control->islands_done;
     });
+    throw_if_cancelled(options);
   }
   result.profile["island_threads"] = threads;
   result.profile["islands_solve_wall"] =

@@ -7,9 +7,10 @@ judge the UVs as stored in the UV layer.
 
 from __future__ import annotations
 
+
 import os
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import bmesh
 import bpy
@@ -82,19 +83,8 @@ class RecordingOperator:
         from constrained_uv import solve
 
         defaults = solve.Settings()
-        for name in (
-            "max_iterations",
-            "pack_islands",
-            "margin",
-            "uv_map",
-            "sharp_edges",
-            "face_groups",
-            "use_marked",
-            "use_angles",
-            "align_to_axes",
-            "use_pins",
-        ):
-            setattr(self, name, getattr(defaults, name))
+        for field in fields(defaults):  # the operator's properties, at their defaults
+            setattr(self, field.name, getattr(defaults, field.name))
         self.__dict__.update(options)
         self.reports = []
 
@@ -276,6 +266,38 @@ def triangle_uvs(arrays: MeshArrays, uv: np.ndarray, polygons=None) -> np.ndarra
     if polygons is not None:
         loops = loops[np.isin(arrays.triangle_polygon, polygons)]
     return uv[loops]
+
+
+def singular_values(arrays: MeshArrays, uv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(T, 2) singular values of the 3D -> UV map of each loop triangle, with
+    the UV area scaled to the 3D area, and (T,) the triangles' 3D areas."""
+    loops = arrays.triangle_loops
+    p = arrays.positions[arrays.loop_vertex[loops]]  # (T, 3, 3)
+    x1, x2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    normal = np.cross(x1, x2)
+    area3 = 0.5 * np.linalg.norm(normal, axis=1)
+    ex = x1 / np.linalg.norm(x1, axis=1)[:, None]
+    ey = np.cross(normal / (2 * area3)[:, None], ex)
+    X = np.stack([np.stack([np.linalg.norm(x1, axis=1), np.zeros(len(p))], 1),
+                  np.stack([(x2 * ex).sum(1), (x2 * ey).sum(1)], 1)], 2)
+    t = uv[loops]
+    U = np.stack([t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]], 2)
+    s = np.linalg.svd(U @ np.linalg.inv(X), compute_uv=False)
+    scale = np.sqrt(area3.sum() / np.abs(np.linalg.det(U) / 2).sum())
+    return s * scale, area3
+
+
+def isometric_distortion(arrays: MeshArrays, uv: np.ndarray) -> float:
+    """Area-weighted mean of (s1 - 1)^2 + (s2 - 1)^2 (0 for an isometry)."""
+    s, area = singular_values(arrays, uv)
+    return float((area * ((s[:, 0] - 1) ** 2 + (s[:, 1] - 1) ** 2)).sum() / area.sum())
+
+
+def symmetric_dirichlet(arrays: MeshArrays, uv: np.ndarray) -> float:
+    """Area-weighted mean of s1^2 + s2^2 + s1^-2 + s2^-2 (4 for an isometry):
+    the energy the refinement lowers."""
+    s, area = singular_values(arrays, uv)
+    return float((area * (s**2 + s**-2).sum(axis=1)).sum() / area.sum())
 
 
 # --- constraints, measured on the stored UVs -------------------------------------

@@ -10,6 +10,7 @@ from helpers import (
     RecordingOperator,
     append_object,
     edit_faces,
+    isometric_distortion,
     length_ratios,
     loop_uvs,
     mesh_arrays,
@@ -20,6 +21,7 @@ from helpers import (
     triangle_uvs,
     uv_layer_bytes,
     uv_overlap_fraction,
+    symmetric_dirichlet,
     uv_signed_areas,
 )
 
@@ -113,6 +115,20 @@ def test_sphere_cut_pole_to_pole_has_no_flips():
     edit_faces(ob)
     assert unwrap() == {"FINISHED"}
     assert_valid_layout(ob.data)
+
+
+def test_minimize_distortion_stretches_less_without_flips():
+    ob = open_fixture("sphere_seams.blend")
+    edit_faces(ob)
+    assert unwrap() == {"FINISHED"}
+    arrays, uv = assert_valid_layout(ob.data)
+    plain = symmetric_dirichlet(arrays, uv), isometric_distortion(arrays, uv)
+    edit_faces(ob)
+    assert unwrap(minimize_distortion=True) == {"FINISHED"}
+    arrays, uv = assert_valid_layout(ob.data)
+    refined = symmetric_dirichlet(arrays, uv), isometric_distortion(arrays, uv)
+    assert refined[0] < plain[0] - 0.1 * (plain[0] - 4), (refined, plain)
+    assert refined[1] < plain[1], (refined, plain)
 
 
 def test_ngons_every_corner_written():

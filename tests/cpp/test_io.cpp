@@ -329,7 +329,7 @@ TEST(IoCaseFile, ErrorsNameTheJsonPath) {
   };
   const Case cases[] = {
       {R"({"seam": []})", R"(unknown key "seam" (expected seams, constraints, options))"},
-      {R"({"options": {"iterations": 3}})", R"(unknown key "options.iterations" (expected max_iterations, flip_weight_increment, threads, refine, minimize_distortion, refine_iterations))"},
+      {R"({"options": {"iterations": 3}})", R"(unknown key "options.iterations" (expected max_iterations, reweighting, flip_weight_increment, threads, refine, minimize_distortion, refine_iterations, memory_limit_mb))"},
       {R"({"options": {"max_iterations": "40"}})", R"("options.max_iterations" must be a non-negative integer)"},
       {R"({"options": {"max_iterations": -1}})", R"("options.max_iterations" must be a non-negative integer)"},
       {R"({"options": {"max_iterations": 4.5}})", R"("options.max_iterations" must be a non-negative integer)"},

@@ -182,10 +182,14 @@ def test_constraint_values_of_unknown_python_types():
 
 def test_option_dicts():
     v, t, s = square()
-    assert input_error(v, t, s, [], {"max_iter": 3}) == "options: unknown key \"max_iter\""
-    assert input_error(v, t, s, [], {"max_iterations": -1}) == "options: \"max_iterations\" has a wrong type or value"
+    # the CLI's parser of the case file's "options", with its messages
+    assert input_error(v, t, s, [], {"max_iter": 3}).startswith('unwrap(): unknown key "options.max_iter" (expected')
+    assert input_error(v, t, s, [], {"max_iterations": -1}) == \
+        'unwrap(): "options.max_iterations" must be a non-negative integer'
     assert input_error(v, t, s, [], {"flip_weight_increment": math.nan}) == \
-        "options: \"flip_weight_increment\" has a wrong type or value"
+        'unwrap(): "options.flip_weight_increment" must be a positive number'
+    assert input_error(v, t, s, [], {"reweighting": "cubic"}) == \
+        'unwrap(): "options.reweighting" must be "additive", "multiplicative" or "neighbourhood"'
 
 
 def test_a_failed_call_leaves_the_arrays_alone():

@@ -21,3 +21,21 @@ class SolverError : public std::runtime_error {
 };
 
 }  // namespace cuv
+
+namespace cuv {
+
+// The caller cancelled the solve (cuv/cancel.h): nothing is returned.
+class Cancelled : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The solve would need more memory than Options::memory_limit_mb allows;
+// raised from an estimate before the allocation. The message names the
+// island, the estimate and the limit.
+class MemoryLimitError : public SolverError {
+ public:
+  using SolverError::SolverError;
+};
+
+}  // namespace cuv

@@ -1,10 +1,31 @@
 #pragma once
-// The paper's re-weighting (§4.2): every face with signed UV area <= 0 gets
-// its weight raised by the increment, every non-positive scale multiplier
-// gets its weight multiplied by 10, and step 2 is solved again on the same
-// pattern (numeric refactorisation only), until nothing is flipped or the
-// iteration limit is reached. Constraint rows stay hard throughout.
+// Re-weighting against flipped triangles (paper §4.2): after each step-2
+// solve, every face with signed UV area <= 0 gets a higher weight, every
+// non-positive scale multiplier gets its weight multiplied by 10, and step 2
+// is solved again on the same pattern (the Stitcher's in-place update:
+// numeric refactorisation or a low-rank update), until nothing is flipped or
+// the iteration limit is reached. Constraint rows stay hard throughout.
+//
+// How the weights grow (Options::reweighting):
+//   multiplicative (default)  w *= 2 on each flipped face;
+//   additive (the paper's)    w += flip_weight_increment (5) on each flipped face;
+//   neighbourhood             w *= 2 on each flipped face and on its edge neighbours;
+// every weight capped at kMaxFaceWeight.
+// Why multiplicative: measured on the real meshes (tests/bench/reweighting.py,
+// refinement off; 12 disk/holed meshes and 17 constrained cases that flip
+// after step 2) it left the fewest flips, took the fewest iterations and the
+// least step-2 time: 17 of 29 cases flip-free against 14 with +5 and 13 with
+// neighbourhood growth, 640 iterations in all against 768 and 750 (e.g.
+// lion-head 96 flips: +5 stalls at 12 after 40 iterations, x2 reaches 0 in
+// 6; lion 15 -> 6, mech-holes-shark 25 -> 10; constrained lion-head and
+// mushroom reach 0 only with x2). +5 grows too slowly on stubborn flips;
+// neighbourhood growth is a little faster on unconstrained meshes (lion 5,
+// lion-head 4) but stiffens whole regions against the hard constraint rows
+// and is the worst of the three on the constrained cases (head, blob,
+// three_peaks). On meshes where about a third of the faces flip (blade,
+// ChineseDragon-10kv) no schedule gets near 0; that is the refinement's job.
 
+#include <string>
 #include <vector>
 
 #include "cuv/options.h"
@@ -19,6 +40,24 @@ struct InjectivityOutcome {
   int bad_scales = 0;        // multipliers still <= 0 at the end
   std::vector<double> seconds;  // wall time of each solve: the first, then one per iteration
 };
+
+// Growth per iteration of the multiplicative and neighbourhood schedules.
+constexpr double kReweightingFactor = 2.0;
+// No face weight grows past this, whatever the schedule: the stitch's
+// augmented-Lagrangian weight rho is fixed at the first solve (1e4 x H's
+// largest diagonal entry), and unbounded x2 growth (2^40 after 40
+// iterations) left it too small against H for the constraint rows to
+// converge ("constraints ... cannot all hold in the plane" on the
+// constrained blob, head, ChineseDragon-10kv), and a cap of 4096 made the
+// multiplier iterations slow (constrained blade: 58 s of step 2 against
+// 1.8 s); 1000 keeps rho/H >= 10 and is above what the paper's +5 reaches
+// in 40 iterations (201).
+constexpr double kMaxFaceWeight = 1000.0;
+
+// The option's name in the case file ("additive", ...) and back; false for
+// an unknown name.
+const char* reweighting_name(Options::Reweighting schedule);
+bool parse_reweighting(const std::string& name, Options::Reweighting& schedule);
 
 InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
                                         const Options& options);

@@ -1,6 +1,7 @@
 #include "cuv/io/constraint_file.h"
 
 #include "cuv/errors.h"
+#include "cuv/injectivity.h"
 
 #include <cerrno>
 #include <climits>
@@ -66,6 +67,16 @@ Options parse_options(const json& options, const std::string& origin) {
         fail(origin, quoted(key) + " must be a positive number");
       }
       out.flip_weight_increment = value.get<double>();
+    } else if (item.key() == "reweighting") {
+      if (!value.is_string() || !parse_reweighting(value.get<std::string>(), out.reweighting)) {
+        fail(origin, quoted(key) +
+                         " must be \"additive\", \"multiplicative\" or \"neighbourhood\"");
+      }
+    } else if (item.key() == "memory_limit_mb") {
+      if (!value.is_number() || !(value.get<double>() >= 0) || !std::isfinite(value.get<double>())) {
+        fail(origin, quoted(key) + " must be a non-negative number (0: no limit)");
+      }
+      out.memory_limit_mb = value.get<double>();
     } else if (item.key() == "refine_iterations") {
       out.refine_iterations = non_negative_int(value, origin, key);
     } else if (item.key() == "refine" || item.key() == "minimize_distortion") {
@@ -73,8 +84,8 @@ Options parse_options(const json& options, const std::string& origin) {
       (item.key() == "refine" ? out.refine : out.minimize_distortion) = value.get<bool>();
     } else {
       fail(origin, "unknown key " + quoted(key) +
-                       " (expected max_iterations, flip_weight_increment, threads, refine, "
-                       "minimize_distortion, refine_iterations)");
+                       " (expected max_iterations, reweighting, flip_weight_increment, threads, refine, "
+                       "minimize_distortion, refine_iterations, memory_limit_mb)");
     }
   }
   return out;

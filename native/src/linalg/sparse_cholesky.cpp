@@ -5,6 +5,7 @@
 
 #include <cholmod.h>
 
+#include "cuv/cancel.h"
 #include "cuv/linalg/checks.h"
 
 namespace cuv {
@@ -12,6 +13,20 @@ namespace {
 
 double since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Bytes the numeric factorisation will allocate, known from the symbolic
+// analysis: the factor's values and indices, and the supernodal update
+// workspace.
+double factor_bytes(const cholmod_factor* L, const cholmod_common* cc) {
+  if (L->is_super)
+    return 8.0 * double(L->xsize) + sizeof(int) * double(L->ssize) + 8.0 * double(L->maxcsize);
+  return (8.0 + sizeof(int)) * cc->lnz;
+}
+
+// "step 2", "step 1 of island 3 (...)" -> "its step 2 factorisation"
+std::string factorisation_name(const std::string& what) {
+  return "its " + what.substr(0, what.find(" of ")) + " factorisation";
 }
 
 // CHOLMOD's view of a compressed Eigen matrix (no copy).
@@ -92,7 +107,10 @@ bool SparseCholesky::try_factorize(const Eigen::SparseMatrix<double>& A) {
     if (!impl_->L || cc->status < CHOLMOD_OK)
       throw SolverError(what_ + ": CHOLMOD's symbolic analysis failed (status " +
                         std::to_string(cc->status) + ")");
+    stats_.estimated_bytes = factor_bytes(impl_->L, cc);
+    check_memory(stats_.estimated_bytes, factorisation_name(what_));
   }
+  poll_cancel();
   cholmod_free_factor(&impl_->updated, cc);  // a refactorisation supersedes the updates
   const auto start = std::chrono::steady_clock::now();
   const int ok = cholmod_factorize(&s, impl_->L, cc);
@@ -117,6 +135,7 @@ bool SparseCholesky::update(const Eigen::SparseMatrix<double>& U) {
   if (!impl_->L || static_cast<size_t>(U.rows()) != impl_->L->n)
     throw SolverError(what_ + ": update without a matching factorisation");
   if (U.cols() == 0) return true;
+  poll_cancel();  // re-weighting iterations that update instead of refactorising
   check_finite(U, what_ + " update");
   const auto start = std::chrono::steady_clock::now();
   const int n = static_cast<int>(impl_->L->n);

@@ -24,6 +24,7 @@ struct CholeskyStats {
   int updates = 0, update_rank = 0;  // low-rank updates, and their columns summed
   double factor_nonzeros = 0;  // nonzeros of L after the last factorisation
   double last_factorize = 0;   // seconds of the last numeric factorisation
+  double estimated_bytes = 0;  // the factor's memory, estimated by the symbolic analysis
 };
 
 class SparseCholesky {
@@ -38,6 +39,9 @@ class SparseCholesky {
   // The first call analyses the pattern; later calls must pass the same
   // pattern (compressed, same outer/inner indices). Throws SolverError
   // naming `what` when CHOLMOD fails (not positive definite included).
+  // Inside an island's solve (cuv/cancel.h) it throws MemoryLimitError when
+  // the analysis says the factor would exceed Options::memory_limit_mb, and
+  // Cancelled before a numeric factorisation when the solve was cancelled.
   void factorize(const Eigen::SparseMatrix<double>& A);
   // As factorize, but returns false instead of throwing when the matrix is
   // not (numerically) positive definite; other failures still throw.
