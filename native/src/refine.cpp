@@ -5,49 +5,17 @@
 
 #include <Eigen/LU>
 #include <Eigen/QR>
-#include <Eigen/SVD>
 
+#include "cuv/cancel.h"
 #include "cuv/linalg/sparse_cholesky.h"
 #include "cuv/metrics.h"
 #include "cuv/tutte.h"
+#include "cuv/untangle.h"
 
 namespace cuv {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Gradient operator of face f in its local frame: grad u = G [u0 u1 u2]^T.
-Eigen::Matrix<double, 2, 3> gradient_operator(const LocalFrames& frames, int f) {
-  const auto& c = frames.corner[f];
-  Eigen::Matrix2d P;
-  P << c[1] - c[0], c[2] - c[0];
-  Eigen::Matrix<double, 2, 3> D;
-  D << -1, 1, 0, -1, 0, 1;
-  return P.transpose().inverse() * D;
-}
-
-struct FaceData {
-  std::array<int, 3> v;
-  Eigen::Matrix<double, 2, 3> G;
-  double area;
-};
-
-std::vector<FaceData> face_data(const TriMesh& mesh, const LocalFrames& frames) {
-  std::vector<FaceData> out(mesh.n_faces());
-  for (auto f : mesh.faces()) {
-    FaceData& d = out[f.idx()];
-    for (int k = 0; k < 3; ++k) d.v[k] = mesh.from_vertex_handle(face_halfedge(mesh, f, k)).idx();
-    d.G = gradient_operator(frames, f.idx());
-    d.area = frames.area[f.idx()];
-  }
-  return out;
-}
-
-Eigen::Matrix2d jacobian(const FaceData& d, const MatX2d& uv) {
-  Eigen::Matrix<double, 3, 2> X;
-  for (int k = 0; k < 3; ++k) X.row(k) = uv.row(d.v[k]);
-  return (d.G * X).transpose();  // rows: u, v; columns: x, y
-}
 
 double face_energy(const Eigen::Matrix2d& J) {
   const double det = J.determinant();
@@ -55,19 +23,38 @@ double face_energy(const Eigen::Matrix2d& J) {
   return J.squaredNorm() * (1 + 1 / (det * det));  // |J|^2 + |J^-1|^2 in 2D
 }
 
-double total_energy(const std::vector<FaceData>& faces, const MatX2d& uv) {
+double total_energy(const std::vector<FaceGeometry>& faces, const MatX2d& uv) {
   double e = 0, a = 0;
-  for (const FaceData& d : faces) {
-    e += d.area * face_energy(jacobian(d, uv));
+  for (const FaceGeometry& d : faces) {
+    e += d.area * face_energy(face_jacobian(d, uv));
     a += d.area;
   }
   return e / a;
 }
 
+// Closed-form signed SVD of a 2x2 matrix: J = Rot(phi) diag(s1, s2) Rot(theta),
+// s1 >= |s2|, s2 < 0 exactly when det J < 0. The closest rotation is Rot(phi + theta).
+struct Svd2 {
+  double s1, s2, phi, rotation;
+};
+Svd2 svd2(const Eigen::Matrix2d& J) {
+  const double E = 0.5 * (J(0, 0) + J(1, 1)), F = 0.5 * (J(0, 0) - J(1, 1));
+  const double G = 0.5 * (J(1, 0) + J(0, 1)), H = 0.5 * (J(1, 0) - J(0, 1));
+  const double Q = std::hypot(E, H), R = std::hypot(F, G);
+  const double a1 = std::atan2(G, F), a2 = std::atan2(H, E);
+  return {Q + R, Q - R, 0.5 * (a2 + a1), a2};
+}
+
+Eigen::Matrix2d rotation(double a) {
+  Eigen::Matrix2d R;
+  R << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+  return R;
+}
+
 // Largest step along dir before some face's signed area reaches zero.
-double max_flip_free_step(const std::vector<FaceData>& faces, const MatX2d& uv, const MatX2d& dir) {
+double max_flip_free_step(const std::vector<FaceGeometry>& faces, const MatX2d& uv, const MatX2d& dir) {
   double best = kInf;
-  for (const FaceData& d : faces) {
+  for (const FaceGeometry& d : faces) {
     const Eigen::Vector2d a = uv.row(d.v[1]) - uv.row(d.v[0]), b = uv.row(d.v[2]) - uv.row(d.v[0]);
     const Eigen::Vector2d da = dir.row(d.v[1]) - dir.row(d.v[0]), db = dir.row(d.v[2]) - dir.row(d.v[0]);
     auto cross = [](const Eigen::Vector2d& p, const Eigen::Vector2d& q) { return p.x() * q.y() - p.y() * q.x(); };
@@ -117,21 +104,31 @@ MatX2d fit_to_rows(const EdgeRows& rows, const MatX2d& uv) {
 }  // namespace
 
 double symmetric_dirichlet(const TriMesh& mesh, const LocalFrames& frames, const MatX2d& uv) {
-  return total_energy(face_data(mesh, frames), uv);
+  return total_energy(face_geometry(mesh, frames), uv);
 }
 
 RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
-                              const MatX2d& start, int max_iterations) {
-  const std::vector<FaceData> faces = face_data(mesh, frames);
+                              const MatX2d& start, int max_iterations, double tolerance) {
+  const std::vector<FaceGeometry> faces = face_geometry(mesh, frames);
   const int n = static_cast<int>(mesh.n_vertices()), size = 2 * n + rows.scales;
   RefineResult out;
-  out.uv = fit_to_rows(rows, start);
-  Eigen::VectorXd alpha = Eigen::VectorXd::Ones(rows.scales);
+  RowProjector projector(rows);
+  // a start that satisfies the rows keeps its scales; any other is first
+  // brought as close to them as a similarity can (scales at 1)
+  Eigen::VectorXd x0 = projector.with_alpha(start);
+  out.uv = start;
+  if (!(projector.violation(x0) < 1e-10 && (x0.tail(rows.scales).array() > 0).all())) {
+    out.uv = fit_to_rows(rows, start);
+    x0.head(n) = out.uv.col(0);
+    x0.segment(n, n) = out.uv.col(1);
+    x0.tail(rows.scales).setOnes();
+  }
+  Eigen::VectorXd alpha = x0.tail(rows.scales);
   out.energy_start = total_energy(faces, out.uv);
   if (!std::isfinite(out.energy_start)) return out;  // the start must be flip-free
 
+  FaceSystem system(faces, n, rows);
   SparseCholesky cholesky("refinement");
-  const Eigen::SparseMatrix<double> CtC = rows.C.transpose() * rows.C;
   auto stack = [&](const MatX2d& uv, const Eigen::VectorXd& a) {
     Eigen::VectorXd x(size);
     x << uv.col(0), uv.col(1), a;
@@ -139,51 +136,38 @@ RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, co
   };
   double energy = out.energy_start;
   for (int it = 0; it < max_iterations; ++it) {
+    poll_cancel();  // between iterations: the solve may be cancelled
     // SLIM proxy: sum_t A_t |W_t (J_t - R_t)|^2, W from the singular values
-    std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(36 * faces.size() + size);
+    system.zero();
     Eigen::VectorXd b = Eigen::VectorXd::Zero(size);
-    for (const FaceData& d : faces) {
-      const Eigen::Matrix2d J = jacobian(d, out.uv);
-      Eigen::JacobiSVD<Eigen::Matrix2d> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
-      Eigen::Matrix2d U = svd.matrixU(), V = svd.matrixV();
-      Eigen::Vector2d s = svd.singularValues();
-      if (U.determinant() * V.determinant() < 0) {  // keep R a rotation
-        U.col(1) *= -1;
-        s(1) *= -1;
-      }
-      const Eigen::Matrix2d R = U * V.transpose();
+    for (size_t f = 0; f < faces.size(); ++f) {
+      const FaceGeometry& d = faces[f];
+      const Svd2 svd = svd2(face_jacobian(d, out.uv));
+      const Eigen::Matrix2d U = rotation(svd.phi), R = rotation(svd.rotation);
       Eigen::Vector2d w2;
-      for (int i = 0; i < 2; ++i) {
-        const double si = std::abs(s(i));
-        w2(i) = std::abs(si - 1) < 1e-8 ? 4.0 : (si - std::pow(si, -3)) / (si - 1);
-      }
+      const double s[2] = {std::abs(svd.s1), std::abs(svd.s2)};
+      for (int i = 0; i < 2; ++i)
+        w2(i) = std::abs(s[i] - 1) < 1e-8 ? 4.0 : (s[i] - std::pow(s[i], -3)) / (s[i] - 1);
       const Eigen::Matrix2d M = U * w2.asDiagonal() * U.transpose();
       const Eigen::Matrix3d GtG = d.G.transpose() * d.G;
       const Eigen::Matrix<double, 2, 3> MRG = M * R * d.G;
-      for (int p = 0; p < 2; ++p) {
-        for (int i = 0; i < 3; ++i) {
-          b(p * n + d.v[i]) += d.area * MRG(p, i);
-          for (int q = 0; q < 2; ++q)
-            for (int j = 0; j < 3; ++j) {
-              const int r = p * n + d.v[i], c = q * n + d.v[j];
-              if (r >= c) triplets.emplace_back(r, c, d.area * M(p, q) * GtG(i, j));
-            }
-        }
-      }
+      Eigen::Matrix<double, 6, 6> Hf;
+      for (int p = 0; p < 2; ++p)
+        for (int q = 0; q < 2; ++q) Hf.block<3, 3>(3 * p, 3 * q) = d.area * M(p, q) * GtG;
+      system.add_face(static_cast<int>(f), Hf);
+      for (int p = 0; p < 2; ++p)
+        for (int i = 0; i < 3; ++i) b(p * n + d.v[i]) += d.area * MRG(p, i);
     }
-    Eigen::SparseMatrix<double> H(size, size);
-    H.setFromTriplets(triplets.begin(), triplets.end());
     // a little proximal weight fixes the free rotation and translation, and
     // a weak pull of the scales towards 1 keeps them determined
-    const double proximal = 1e-9 * H.diagonal().maxCoeff();
-    const Eigen::VectorXd x0 = stack(out.uv, alpha);
-    Eigen::VectorXd diagonal = Eigen::VectorXd::Constant(size, proximal);
+    const double proximal = 1e-9 * system.max_diagonal();
+    x0 = stack(out.uv, alpha);
+    system.add_diagonal(proximal);
     b.head(2 * n) += proximal * x0.head(2 * n);
     b.tail(rows.scales).array() += proximal;
-    H += Eigen::SparseMatrix<double>(diagonal.asDiagonal());
-    const double rho = 1e4 * H.diagonal().maxCoeff();
-    cholesky.factorize(H + rho * CtC);
+    const double rho = 1e4 * system.max_diagonal();
+    if (rows.C.rows()) system.add_CtC(rho);
+    cholesky.factorize(system.matrix());
     // augmented Lagrangian: the proxy minimiser with C x = d to round-off
     Eigen::VectorXd lambda = Eigen::VectorXd::Zero(rows.C.rows()), x = x0;
     for (int k = 0; k < 50; ++k) {
@@ -192,16 +176,18 @@ RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, co
       if (r.size() == 0 || r.cwiseAbs().maxCoeff() < 1e-14) break;
       lambda += rho * r;
     }
+    const bool feasible = rows.C.rows() == 0 || projector.violation(x0) < 1e-12;
+    Eigen::VectorXd step = x - x0;
+    if (feasible && projector.ok()) step = projector.project(step, rows.d - rows.C * x0);  // exact
     MatX2d dir(n, 2);
-    dir.col(0) = x.segment(0, n) - x0.segment(0, n);
-    dir.col(1) = x.segment(n, n) - x0.segment(n, n);
-    const Eigen::VectorXd dalpha = x.tail(rows.scales) - alpha;
+    dir.col(0) = step.segment(0, n);
+    dir.col(1) = step.segment(n, n);
+    const Eigen::VectorXd dalpha = step.tail(rows.scales);
     double t = std::min(1.0, 0.9 * max_flip_free_step(faces, out.uv, dir));
     for (int a = 0; a < rows.scales; ++a)  // no scale may reach zero (a line turned back)
       if (dalpha(a) < 0) t = std::min(t, -0.9 * alpha(a) / dalpha(a));
     // backtrack on the energy (with the constraints still short of holding,
     // any flip-free step toward them is progress)
-    const bool feasible = rows.C.rows() == 0 || (rows.C * x0 - rows.d).cwiseAbs().maxCoeff() < 1e-12;
     MatX2d trial;
     double trial_energy = kInf;
     for (int k = 0; k < 30; ++k, t *= 0.5) {
@@ -209,16 +195,16 @@ RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, co
       trial_energy = total_energy(faces, trial);
       if (std::isfinite(trial_energy) && (!feasible || trial_energy <= energy)) break;
     }
-    if (!std::isfinite(trial_energy)) break;
+    if (!std::isfinite(trial_energy) || (feasible && trial_energy > energy)) break;
     out.uv = trial;
     alpha += t * dalpha;
     out.iterations = it + 1;
     const double previous = energy;
     energy = trial_energy;
-    if (feasible && previous - energy < 1e-6 * previous) break;
+    if (feasible && previous - energy < tolerance * previous) break;
   }
   out.energy_end = energy;
-  out.violation = rows.C.rows() ? (rows.C * stack(out.uv, alpha) - rows.d).cwiseAbs().maxCoeff() : 0.0;
+  out.violation = projector.violation(stack(out.uv, alpha));
   out.success = std::isfinite(energy) && out.violation < 1e-10 && flipped_faces(mesh, out.uv).empty() &&
                 (alpha.array() > 0).all();
   return out;
@@ -228,34 +214,77 @@ RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, co
 
 namespace cuv {
 
+namespace {
+
+MatX2d scaled_tutte(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology) {
+  MatX2d start = tutte_embedding(mesh, topology);
+  double area2 = 0, area3 = 0;  // at the mesh's own scale, where the energy is lowest
+  for (auto f : mesh.faces()) {
+    area2 += signed_uv_area(mesh, start, f);
+    area3 += frames.area[f.idx()];
+  }
+  return start * std::sqrt(area3 / area2);
+}
+
+}  // namespace
+
 StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology,
                          const std::vector<double>& theta, const IslandConstraints& constraints,
                          const Options& options, MatX2d& uv, std::vector<int>& flipped) {
   StageReport report;
   report.energy_before = symmetric_dirichlet(mesh, frames, uv);
+  report.energy_after = report.energy_before;
   const bool wanted = flipped.empty() ? options.minimize_distortion : options.refine;
   if (!wanted || options.refine_iterations <= 0) return report;
-  MatX2d start = uv;
-  if (!flipped.empty()) {
-    start = tutte_embedding(mesh, topology);
-    double area2 = 0, area3 = 0;  // at the mesh's own scale, where the energy is lowest
-    for (auto f : mesh.faces()) {
-      area2 += signed_uv_area(mesh, start, f);
-      area3 += frames.area[f.idx()];
-    }
-    start *= std::sqrt(area3 / area2);
-  }
   const EdgeRows rows = build_edge_rows(mesh, frames, theta, constraints, true);
-  const RefineResult r = refine_flip_free(mesh, frames, rows, start, options.refine_iterations);
-  report.refine_iterations = r.iterations;
-  if (r.success && (!flipped.empty() || r.energy_end < report.energy_before)) {
-    uv = r.uv;
-    flipped.clear();
-    report.stage = "refinement";
-    report.energy_after = r.energy_end;
-  } else {
-    report.energy_after = report.energy_before;
+  if (flipped.empty()) {
+    const RefineResult r = refine_flip_free(mesh, frames, rows, uv, options.refine_iterations,
+                                               options.refine_tolerance);
+    report.refine_iterations = r.iterations;
+    if (r.success && r.energy_end < report.energy_before) {
+      uv = r.uv;
+      report.stage = "refinement";
+      report.energy_after = r.energy_end;
+    }
+    return report;
   }
+  // Flipped faces left: untangle with the rows hard, from the re-weighted map
+  // (it satisfies them) and else from a Tutte map projected onto them; then
+  // refine. Without rows the Tutte start alone is flip-free: refine from it.
+  const bool constrained = rows.C.rows() > 0;
+  int untangle_iterations = 0;
+  auto take = [&](const MatX2d& map, int iterations, const char* stage, double energy) {
+    uv = map;
+    flipped.clear();
+    report.stage = stage;
+    report.refine_iterations = untangle_iterations + iterations;
+    report.energy_after = energy;
+  };
+  auto untangle_and_refine = [&](const MatX2d& start) {
+    if (options.untangle_iterations <= 0) return false;
+    const UntangleResult u = untangle(mesh, frames, rows, start, options.untangle_iterations);
+    untangle_iterations += u.iterations;
+    if (!u.success) return false;
+    const RefineResult r = refine_flip_free(mesh, frames, rows, u.uv, options.refine_iterations,
+                                               options.refine_tolerance);
+    if (r.success && r.energy_end <= r.energy_start)
+      take(r.uv, r.iterations, "untangle+refinement", r.energy_end);
+    else
+      take(u.uv, 0, "untangle", symmetric_dirichlet(mesh, frames, u.uv));
+    return true;
+  };
+  if (constrained) {
+    // (the refinement from the infeasible Tutte map takes steps towards the
+    // rows too short to reach them: untangle from its projection instead)
+    if (untangle_and_refine(uv) || untangle_and_refine(fit_to_rows(rows, scaled_tutte(mesh, frames, topology)))) return report;
+    report.refine_iterations = untangle_iterations;
+    return report;
+  }
+  const MatX2d tutte = scaled_tutte(mesh, frames, topology);
+  const RefineResult r = refine_flip_free(mesh, frames, rows, tutte, options.refine_iterations,
+                                          options.refine_tolerance);
+  report.refine_iterations = r.iterations;
+  if (r.success) take(r.uv, r.iterations, "refinement", r.energy_end);
   return report;
 }
 

@@ -15,6 +15,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 
 import numpy as np
 
@@ -140,6 +141,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--only", default="")
     ap.add_argument("--all", action="store_true")
+    ap.add_argument("--cuv-only", action="store_true",
+                    help="reuse the written cases and Blender's earlier output (no Blender run); time the CLI")
     args = ap.parse_args()
     selected = {s["name"]: s for s in json.load(open(os.path.join(BENCH, "selected.json")))}
     names = args.only.split(",") if args.only else [n for n in MESHES if n in selected]
@@ -155,22 +158,35 @@ def main():
             mesh = clean
         V, F = read_off(mesh)
         V = np.asarray(V, float)
-        case = make_case(name, V, F, json.load(open(os.path.join(ROOT, s["case"]))))
         case_path = os.path.join(OUTDIR, name + ".json")
-        json.dump(case, open(case_path, "w"))
+        if args.cuv_only and os.path.exists(case_path):
+            case = json.load(open(case_path))
+        else:
+            case = make_case(name, V, F, json.load(open(os.path.join(ROOT, s["case"]))))
+            json.dump(case, open(case_path, "w"))
         row = {"mesh": name, "faces": len(F), "constraints": [c["type"] for c in case["constraints"]]}
         cuv_obj, abf_obj = os.path.join(OUTDIR, name + ".cuv.obj"), os.path.join(OUTDIR, name + ".abf.obj")
         report = os.path.join(OUTDIR, name + ".cuv.report.json")
+        t0 = time.time()
         code, out = run([CUV, "unwrap", mesh, "--constraints", case_path, "-o", cuv_obj, "--report", report])
+        row["cuv_seconds"] = time.time() - t0
         row["cuv"] = uvcheck(mesh, case_path, cuv_obj) if code == 0 else {"error": out[-1] if out else code}
         if code == 0:
-            row["cuv_iterations"] = json.load(open(report))["iterations"]
+            rep = json.load(open(report))
+            row["cuv_iterations"] = rep["iterations"]
+            row["cuv_stages"] = [(i.get("stage"), i.get("refine_iterations")) for i in rep.get("islands", [])
+                                 if i.get("stage") != "reweighting"]
+        if args.cuv_only:
+            row["abf"] = uvcheck(mesh, case_path, abf_obj) if os.path.exists(abf_obj) else None
+            rows.append(row)
+            print_row(row)
+            continue
         code, out = run(["blender", "-b", "--factory-startup", "--python-exit-code", "1", "-P", BLENDER_SCRIPT,
                          "--", mesh, case_path, abf_obj, "--method", "ANGLE_BASED", "--repeat", "1"])
         row["abf"] = uvcheck(mesh, case_path, abf_obj) if code == 0 else {"error": out[-1] if out else code}
         rows.append(row)
         print_row(row)
-    with open(os.path.join(BENCH, "constraint_cases.md"), "w") as f:
+    with open(os.path.join(BENCH, "constraint_cases_cuv.md" if args.cuv_only else "constraint_cases.md"), "w") as f:
         f.write(table(rows))
     print(table(rows))
 
@@ -184,7 +200,7 @@ def summary(r):
 
 def print_row(row):
     print(row["mesh"], row["faces"], row["constraints"], "cuv:", summary(row["cuv"]), "abf:", summary(row["abf"]),
-          flush=True)
+          "%.2fs" % row.get("cuv_seconds", 0), row.get("cuv_stages", ""), flush=True)
 
 
 def table(rows):

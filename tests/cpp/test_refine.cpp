@@ -9,6 +9,7 @@
 #include "cuv/rotations.h"
 #include "cuv/solve_island.h"
 #include "cuv/tutte.h"
+#include "cuv/untangle.h"
 #include "geometry_checks.h"
 #include "mesh_fixtures.h"
 
@@ -126,6 +127,84 @@ TEST(Refine, MinimiseDistortionKeepsConstraintsAndLowersStretch) {
   EXPECT_EQ(count_flipped(low), 0);
   EXPECT_LT(line_residual(vertex_uv(in, low), line.vertices), 1e-9);
   EXPECT_LT(low.distortion.isometric, plain.distortion.isometric);
+}
+
+}  // namespace
+}  // namespace cuv_test
+
+namespace cuv_test {
+namespace {
+
+// A nearly closed sphere with its hole held to a circle and two meridians
+// held straight: re-weighting alone leaves flips, and the Tutte start is far
+// from the rows; untangling with the rows hard must end flip-free with every
+// row exact.
+cuv::MeshInput constrained_nearly_closed_sphere(cuv::Constraint* circle, cuv::Constraint* line1,
+                                                cuv::Constraint* line2) {
+  cuv::MeshInput in = sphere_with_hole(16, 32, 0.08);
+  circle->type = cuv::ConstraintType::Circle;
+  circle->closed = true;
+  for (int s = 0; s < 32; ++s) circle->vertices.push_back(s);
+  line1->type = line2->type = cuv::ConstraintType::Line;
+  for (int r = 3; r < 13; ++r) {
+    line1->vertices.push_back(r * 32 + 5);
+    line2->vertices.push_back(r * 32 + 21);
+  }
+  in.constraints = {*circle, *line1, *line2};
+  return in;
+}
+
+TEST(Refine, UntangleKeepsRowsExactWhereReweightingStalls) {
+  cuv::Constraint circle, line1, line2;
+  const cuv::MeshInput in = constrained_nearly_closed_sphere(&circle, &line1, &line2);
+  Prepared p = step1(in);
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const auto& frames = p.prepared[0].frames;
+  cuv::Stitcher stitcher(mesh, frames, p.theta, &p.lowered[0], true);
+  const cuv::InjectivityOutcome reweighted = cuv::stitch_without_flips(stitcher, mesh, cuv::Options{});
+  ASSERT_GT(flipped(mesh, reweighted.uv), 0);
+
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, frames, p.theta, p.lowered[0], true);
+  ASSERT_GT(rows.C.rows(), 0);
+  const cuv::UntangleResult u = cuv::untangle(mesh, frames, rows, reweighted.uv, 200);
+  EXPECT_TRUE(u.success);
+  EXPECT_EQ(flipped(mesh, u.uv), 0);
+  EXPECT_TRUE((u.alpha.array() > 0).all());
+  // the rows, and the chains measured from the UVs
+  Eigen::VectorXd x(rows.C.cols());
+  x << u.uv.col(0), u.uv.col(1), u.alpha;
+  EXPECT_LT((rows.C * x - rows.d).cwiseAbs().maxCoeff(), 1e-10);
+  Eigen::MatrixXd uv(in.vertices.rows(), 2);
+  const auto& island = p.islands[0];
+  for (size_t v = 0; v < island.source_vertex.size(); ++v) uv.row(island.source_vertex[v]) = u.uv.row(v);
+  EXPECT_LT(circle_residual(uv, circle.vertices), 1e-9);
+  EXPECT_LT(line_residual(uv, line1.vertices), 1e-9);
+  EXPECT_LT(line_residual(uv, line2.vertices), 1e-9);
+
+  // the refinement from there keeps all of it and lowers the energy
+  const cuv::RefineResult r = cuv::refine_flip_free(mesh, frames, rows, u.uv, 50);
+  EXPECT_TRUE(r.success);
+  EXPECT_EQ(flipped(mesh, r.uv), 0);
+  EXPECT_LT(r.energy_end, r.energy_start);
+  for (size_t v = 0; v < island.source_vertex.size(); ++v) uv.row(island.source_vertex[v]) = r.uv.row(v);
+  EXPECT_LT(circle_residual(uv, circle.vertices), 1e-9);
+  EXPECT_LT(line_residual(uv, line1.vertices), 1e-9);
+}
+
+TEST(Refine, UnwrapWithConstraintsIsFlipFreeWhereReweightingStalls) {
+  cuv::Constraint circle, line1, line2;
+  const cuv::MeshInput in = constrained_nearly_closed_sphere(&circle, &line1, &line2);
+  cuv::Options reweighting_only;
+  reweighting_only.refine = false;
+  EXPECT_GT(count_flipped(cuv::unwrap(in, reweighting_only)), 0);
+  const cuv::Result r = cuv::unwrap(in);
+  EXPECT_EQ(count_flipped(r), 0);
+  const Eigen::MatrixXd uv = vertex_uv(in, r);
+  EXPECT_LT(circle_residual(uv, circle.vertices), 1e-9);
+  EXPECT_LT(line_residual(uv, line1.vertices), 1e-9);
+  EXPECT_LT(line_residual(uv, line2.vertices), 1e-9);
+  EXPECT_EQ(r.islands.at(0).stage.rfind("untangle", 0), 0u);
+  EXPECT_GT(r.islands.at(0).refine_iterations, 0);
 }
 
 }  // namespace

@@ -23,21 +23,30 @@ struct RefineResult {
   double violation = 0;       // max |C x - d|
 };
 
+// A start that satisfies the rows (its scales recovered from its UVs) stays
+// feasible in every step; any other is first fitted to them by a similarity
+// and the steps move it towards them. Stops when an iteration lowers the
+// energy by less than `tolerance` (relative) once feasible.
 RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
-                              const MatX2d& start, int max_iterations);
+                              const MatX2d& start, int max_iterations, double tolerance = 1e-6);
 
 // What produced an island's UVs, for the report.
 struct StageReport {
-  std::string stage = "reweighting";  // or "refinement"
-  int refine_iterations = 0;
+  // "reweighting", "refinement" (SLIM from the flip-free re-weighted map or
+  // from a Tutte map), "untangle+refinement" (untangling with the rows hard,
+  // then SLIM) or "untangle" (untangled; the refinement did not improve it)
+  std::string stage = "reweighting";
+  int refine_iterations = 0;  // Newton steps of the untangling plus SLIM iterations, every attempt
   double energy_before = 0, energy_after = 0;  // symmetric Dirichlet / area (4 = isometric)
 };
 
 // The stage after re-weighting: where faces are still flipped (or always,
-// with options.minimize_distortion), refine from a flip-free start — the
-// re-weighted map if it has no flip, else a Tutte map — and take the result
-// if it is flip-free with every constraint row holding. uv and flipped are
-// replaced only then.
+// with options.minimize_distortion), refine from a flip-free start and take
+// the result if it is flip-free with every constraint row holding. The start:
+// the re-weighted map if it has no flip; else, with constraint rows, the
+// re-weighted map untangled with the rows hard (untangle.h), failing that a
+// Tutte map projected onto the rows and untangled; without rows, a Tutte map.
+// uv and flipped are replaced only on success.
 StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology,
                          const std::vector<double>& theta, const IslandConstraints& constraints,
                          const Options& options, MatX2d& uv, std::vector<int>& flipped);

@@ -1,0 +1,40 @@
+#pragma once
+// Untangling with the constraints hard (issue 7): from a map that satisfies
+// the step-2 rows C x = d but has inverted triangles (the re-weighted map),
+// or from any map (projected onto C x = d first), minimise the smooth
+// untangling energy of Garanzha et al. 2021 ("Foldover-free maps in 50
+// lines of code"): per face, area weighted,
+//   f_eps(J) = ((1 - th) |J|_F^2 + th (1 + det^2)) / chi(det, eps),
+//   chi(D, eps) = (D + sqrt(eps^2 + D^2)) / 2,  th = 1/2 (the paper's 1/128
+// is for a fixed boundary; with a free one the map shrinks),
+// finite for inverted faces, with eps lowered by the paper's rule until no
+// face is inverted (or the count of inverted faces stops improving). The
+// scales get a barrier w (alpha + 1/alpha) so no constrained edge turns
+// back. Each step is a projected Newton step (per-face Hessian made positive
+// semi-definite) restricted to C dx = 0 (augmented Lagrangian
+// on CHOLMOD, then an exact projection with C C^T), so the rows stay exact;
+// the scale multipliers alpha stay positive (the step is capped).
+
+#include <Eigen/Core>
+
+#include "cuv/edge_rows.h"
+#include "cuv/face_system.h"
+#include "cuv/local_frames.h"
+#include "cuv/row_projector.h"
+#include "cuv/types.h"
+
+namespace cuv {
+
+struct UntangleResult {
+  MatX2d uv;
+  Eigen::VectorXd alpha;
+  bool success = false;  // no face with area <= 0, every row holds, every alpha > 0
+  int iterations = 0;
+  int flipped_start = 0;  // inverted faces at the (projected) start
+  double violation = 0;   // max |C x - d|
+};
+
+UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
+                        const MatX2d& start, int max_iterations);
+
+}  // namespace cuv

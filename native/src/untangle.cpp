@@ -1,0 +1,223 @@
+#include "cuv/untangle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+#include "cuv/cancel.h"
+#include "cuv/linalg/sparse_cholesky.h"
+#include "cuv/metrics.h"
+
+namespace cuv {
+
+namespace {
+
+// The area term's share. The paper's 1/128 is for a fixed boundary; with a
+// free one the map shrinks while eps is large (measured: mushroom took 56
+// Newton steps and lion-head 29 at 1/128, 7 and 18 at 1/2).
+constexpr double kTheta = 0.5;
+
+inline double chi(double D, double eps) {
+  const double s = std::sqrt(eps * eps + D * D);
+  return D >= 0 ? 0.5 * (D + s) : 0.5 * eps * eps / (s - D);
+}
+
+// Garanzha et al.'s face energy of J = [a b; c d] and, if asked, its
+// gradient and PSD-projected Hessian in (a, b, c, d).
+double face_untangle(const Eigen::Matrix2d& J, double eps, Eigen::Vector4d* grad, Eigen::Matrix4d* hess) {
+  const double a = J(0, 0), b = J(0, 1), c = J(1, 0), d = J(1, 1);
+  const double D = a * d - b * c;
+  const double s = std::sqrt(eps * eps + D * D);
+  const double x = D >= 0 ? 0.5 * (D + s) : 0.5 * eps * eps / (s - D);
+  const double F = (1 - kTheta) * (a * a + b * b + c * c + d * d) + kTheta * (1 + D * D);
+  const double E = F / x;
+  if (!grad) return E;
+  const Eigen::Vector4d J4(a, b, c, d), gD(d, -c, -b, a);
+  const Eigen::Vector4d gF = 2 * (1 - kTheta) * J4 + 2 * kTheta * D * gD;
+  const double x1 = x / s, x2 = 0.5 * eps * eps / (s * s * s);
+  const Eigen::Vector4d gx = x1 * gD;
+  *grad = gF / x - F * gx / (x * x);
+  Eigen::Matrix4d HD = Eigen::Matrix4d::Zero();
+  HD(0, 3) = HD(3, 0) = 1;
+  HD(1, 2) = HD(2, 1) = -1;
+  const Eigen::Matrix4d HF =
+      2 * (1 - kTheta) * Eigen::Matrix4d::Identity() + 2 * kTheta * (gD * gD.transpose() + D * HD);
+  const Eigen::Matrix4d Hx = x2 * gD * gD.transpose() + x1 * HD;
+  Eigen::Matrix4d H = HF / x - (gF * gx.transpose() + gx * gF.transpose()) / (x * x) +
+                      2 * F * gx * gx.transpose() / (x * x * x) - F * Hx / (x * x);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(H);
+  const Eigen::Vector4d l = es.eigenvalues().cwiseMax(0.0);
+  *hess = es.eigenvectors() * l.asDiagonal() * es.eigenvectors().transpose();
+  return E;
+}
+
+struct State {
+  const std::vector<FaceGeometry>& faces;
+  int n;
+  double total_area;
+  Eigen::VectorXd alpha_weight;  // barrier w (a + 1/a) per scale: a line may not turn back
+  double energy(const Eigen::VectorXd& x, double eps) const {
+    double e = 0;
+    for (const FaceGeometry& d : faces) {
+      Eigen::Matrix2d J = jacobian(d, x);
+      e += d.area * face_untangle(J, eps, nullptr, nullptr);
+    }
+    e /= total_area;
+    for (Eigen::Index a = 0; a < alpha_weight.size(); ++a) {
+      const double v = x(2 * n + a);
+      if (!(v > 0)) return std::numeric_limits<double>::infinity();
+      e += alpha_weight(a) * (v + 1 / v);
+    }
+    return e;
+  }
+  Eigen::Matrix2d jacobian(const FaceGeometry& d, const Eigen::VectorXd& x) const {
+    Eigen::Matrix<double, 3, 2> X;
+    for (int k = 0; k < 3; ++k) X.row(k) << x(d.v[k]), x(n + d.v[k]);
+    return (d.G * X).transpose();
+  }
+  double min_det(const Eigen::VectorXd& x) const {
+    double m = std::numeric_limits<double>::infinity();
+    for (const FaceGeometry& d : faces) m = std::min(m, jacobian(d, x).determinant());
+    return m;
+  }
+};
+
+MatX2d to_uv(const Eigen::VectorXd& x, int n) {
+  MatX2d uv(n, 2);
+  uv.col(0) = x.head(n);
+  uv.col(1) = x.segment(n, n);
+  return uv;
+}
+
+}  // namespace
+
+UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
+                        const MatX2d& start, int max_iterations) {
+  const std::vector<FaceGeometry> faces = face_geometry(mesh, frames);
+  const int n = static_cast<int>(mesh.n_vertices()), s = rows.scales;
+  UntangleResult out;
+  RowProjector projector(rows);
+  Eigen::VectorXd x = projector.feasible(start);
+  if (s && !(x.tail(s).array() > 0).all()) {
+    // some constrained edge would point backwards: keep every scale near 1
+    // (the start brought to the rows by a similarity) and move the UVs
+    RowProjector keep_scales(rows, 1e6);
+    x.head(2 * n) << start.col(0), start.col(1);
+    x.tail(s).setOnes();
+    if (keep_scales.ok()) x = keep_scales.project(x, rows.d);
+  }
+  State state{faces, n, 0.0, Eigen::VectorXd::Zero(s)};
+  for (const FaceGeometry& d : faces) state.total_area += d.area;
+  if (s) {  // each scale weighs as much as one face per row it carries
+    const Eigen::SparseMatrix<double> Ca = rows.C.rightCols(s);
+    for (int a = 0; a < s; ++a) state.alpha_weight(a) = 0.5 * Ca.col(a).nonZeros() / faces.size();
+  }
+
+  auto done = [&](const Eigen::VectorXd& xx) {
+    if ((xx.tail(s).array() <= 0).any()) return false;
+    return flipped_faces(mesh, to_uv(xx, n)).empty();
+  };
+  out.flipped_start = static_cast<int>(flipped_faces(mesh, to_uv(x, n)).size());
+  if (!(x.tail(s).array() > 0).all() || !projector.ok()) {
+    out.uv = to_uv(x, n);
+    out.alpha = x.tail(s);
+    out.violation = projector.violation(x);
+    return out;
+  }
+
+  FaceSystem system(faces, n, rows);
+  SparseCholesky cholesky("untangling");
+  double mindet = state.min_det(x);
+  double eps = std::sqrt(1e-20 + 0.04 * std::pow(std::min(mindet, 0.0), 2));
+  const Eigen::VectorXd zero_target = Eigen::VectorXd::Zero(rows.C.rows());
+  // stalled: the count of inverted faces has not beaten its best for this long
+  constexpr int kPatience = 40;
+  size_t best_flipped = static_cast<size_t>(out.flipped_start);
+  int since_best = 0;
+  for (int it = 0; it < max_iterations && !done(x) && since_best < kPatience; ++it) {
+    poll_cancel();  // between iterations: the solve may be cancelled
+    // gradient and PSD Hessian
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(x.size());
+    system.zero();
+    double energy = 0;
+    for (size_t f = 0; f < faces.size(); ++f) {
+      const FaceGeometry& d = faces[f];
+      Eigen::Vector4d gJ;
+      Eigen::Matrix4d HJ;
+      const double w = d.area / state.total_area;
+      energy += w * face_untangle(state.jacobian(d, x), eps, &gJ, &HJ);
+      Eigen::Matrix<double, 4, 6> Dm = Eigen::Matrix<double, 4, 6>::Zero();
+      Dm.block<2, 3>(0, 0) = d.G;
+      Dm.block<2, 3>(2, 3) = d.G;
+      const Eigen::Matrix<double, 6, 1> gf = w * Dm.transpose() * gJ;
+      const Eigen::Matrix<double, 6, 6> Hf = w * Dm.transpose() * HJ * Dm;
+      const auto dof = face_dofs(d, n);
+      for (int k = 0; k < 6; ++k) g(dof[k]) += gf(k);
+      system.add_face(static_cast<int>(f), Hf);
+    }
+    for (int a = 0; a < s; ++a) {
+      const double v = x(2 * n + a), w = state.alpha_weight(a);
+      energy += w * (v + 1 / v);
+      g(2 * n + a) += w * (1 - 1 / (v * v));
+      system.add_diagonal(2 * n + a, 2 * w / (v * v * v));
+    }
+    const double scale = system.max_diagonal();
+    system.add_diagonal(1e-8 * scale);
+    const double rho = 1e4 * scale;
+    if (rows.C.rows()) system.add_CtC(rho);
+    if (!cholesky.try_factorize(system.matrix())) break;
+    // Newton step restricted to C dx = 0 (augmented Lagrangian, then exact projection)
+    Eigen::VectorXd lambda = Eigen::VectorXd::Zero(rows.C.rows()), dx;
+    for (int k = 0; k < 20; ++k) {
+      dx = cholesky.solve(-g - (rows.C.rows() ? Eigen::VectorXd(rows.C.transpose() * lambda)
+                                              : Eigen::VectorXd::Zero(x.size())));
+      if (rows.C.rows() == 0) break;
+      const Eigen::VectorXd r = rows.C * dx;
+      if (r.cwiseAbs().maxCoeff() < 1e-13 * std::max(1e-300, dx.cwiseAbs().maxCoeff())) break;
+      lambda += rho * r;
+    }
+    dx = projector.project(dx, zero_target);
+    // line search: Armijo on the smooth energy, alphas kept positive
+    double t = 1;
+    for (int a = 0; a < s; ++a)
+      if (dx(2 * n + a) < 0) t = std::min(t, -0.9 * x(2 * n + a) / dx(2 * n + a));
+    const double slope = g.dot(dx);
+    Eigen::VectorXd trial = x;
+    double trial_energy = energy;
+    bool moved = false;
+    for (int k = 0; k < 40; ++k, t *= 0.5) {
+      trial = x + t * dx;
+      trial_energy = state.energy(trial, eps);
+      if (trial_energy <= energy + 1e-4 * t * std::min(slope, 0.0)) {
+        moved = true;
+        break;
+      }
+    }
+    out.iterations = it + 1;
+    if (!moved) break;
+    x = trial;
+    // Garanzha et al.'s rule for eps
+    mindet = state.min_det(x);
+    const double sigma = std::max(1 - trial_energy / energy, 0.1);
+    const double mu = (1 - sigma) * chi(mindet, eps);
+    eps = mindet < mu ? 2 * std::sqrt(mu * (mu - mindet)) : 1e-10;
+    const size_t now_flipped = flipped_faces(mesh, to_uv(x, n)).size();
+    if (now_flipped < best_flipped) {
+      best_flipped = now_flipped;
+      since_best = 0;
+    } else {
+      ++since_best;
+    }
+  }
+  out.uv = to_uv(x, n);
+  out.alpha = x.tail(s);
+  out.violation = projector.violation(x);
+  out.success = done(x) && out.violation < 1e-10;
+  return out;
+}
+
+}  // namespace cuv
+
