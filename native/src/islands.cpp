@@ -1,12 +1,28 @@
 #include "cuv/islands.h"
 
 #include <algorithm>
+#include <array>
 #include <string>
+#include <utility>
 
 #include "cuv/errors.h"
 #include "cuv/union_find.h"
 
 namespace cuv {
+namespace {
+
+// The two pairs of corners (3 f + k) that meet at the ends of an edge used
+// by x and y: corner k of a face starts its use k -> k+1, so the same vertex
+// starts the other face's use when the two walk the edge in opposite
+// directions (consistent orientation).
+std::array<std::pair<int, int>, 2> corners_across(const EdgeUse& x, const EdgeUse& y) {
+  const int xa = 3 * x.face + x.corner, xb = 3 * x.face + (x.corner + 1) % 3;
+  const int ya = 3 * y.face + y.corner, yb = 3 * y.face + (y.corner + 1) % 3;
+  if (x.forward != y.forward) return {{{xa, yb}, {xb, ya}}};
+  return {{{xa, ya}, {xb, yb}}};
+}
+
+}  // namespace
 
 std::string describe_island(const Island& island) {
   return "island " + std::to_string(island.index) + " (" +
@@ -31,17 +47,7 @@ std::vector<Island> cut_along_seams(const MeshInput& input, const EdgeTable& edg
     const EdgeUse& y = edges.uses()[begin + 1];
     if (std::binary_search(seams.begin(), seams.end(), x.key)) continue;
     faces.unite(x.face, y.face);
-    // corner k of a face starts the edge k -> k+1: the same vertex starts
-    // the other face's use when the two walk it in opposite directions
-    const int xa = 3 * x.face + x.corner, xb = 3 * x.face + (x.corner + 1) % 3;
-    const int ya = 3 * y.face + y.corner, yb = 3 * y.face + (y.corner + 1) % 3;
-    if (x.forward != y.forward) {
-      corners.unite(xa, yb);
-      corners.unite(xb, ya);
-    } else {
-      corners.unite(xa, ya);
-      corners.unite(xb, yb);
-    }
+    for (const auto& [p, q] : corners_across(x, y)) corners.unite(p, q);
   }
 
   std::vector<Island> islands;
@@ -75,9 +81,9 @@ std::vector<Island> cut_along_seams(const MeshInput& input, const EdgeTable& edg
     if (g < 0 || edges.groups()[g].second - edges.groups()[g].first != 2) continue;
     const EdgeUse& x = edges.uses()[edges.groups()[g].first];
     const EdgeUse& y = edges.uses()[edges.groups()[g].first + 1];
-    const int xa = 3 * x.face + x.corner, xb = 3 * x.face + (x.corner + 1) % 3;
-    const int ya = 3 * y.face + y.corner, yb = 3 * y.face + (y.corner + 1) % 3;
-    if (corners.find(xa) == corners.find(yb) && corners.find(xb) == corners.find(ya))
+    const auto pairs = corners_across(x, y);
+    if (corners.find(pairs[0].first) == corners.find(pairs[0].second) &&
+        corners.find(pairs[1].first) == corners.find(pairs[1].second))
       islands[island_of_root[faces.find(x.face)]].idle_seams.push_back(
           {static_cast<int>(s), input.seams(s, 0), input.seams(s, 1)});
   }
