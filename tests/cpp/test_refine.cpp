@@ -36,6 +36,12 @@ Prepared step1(const cuv::MeshInput& in) {
   return p;
 }
 
+// Step 2 with the default re-weighting, on island 0.
+cuv::InjectivityOutcome reweight(const Prepared& p) {
+  cuv::Stitcher stitcher(p.islands[0].mesh, p.prepared[0].frames, p.theta, &p.lowered[0], true);
+  return cuv::stitch_without_flips(stitcher, p.islands[0].mesh, cuv::Options{});
+}
+
 // Signed areas computed here, not by the library.
 int flipped(const cuv::TriMesh& mesh, const cuv::MatX2d& uv) {
   int n = 0;
@@ -59,8 +65,7 @@ TEST(Refine, RemovesTheFlipsReweightingCannot) {
   Prepared p = step1(in);
   const cuv::TriMesh& mesh = p.islands[0].mesh;
   const auto& frames = p.prepared[0].frames;
-  cuv::Stitcher stitcher(mesh, frames, p.theta, &p.lowered[0], true);
-  const cuv::InjectivityOutcome reweighted = cuv::stitch_without_flips(stitcher, mesh, cuv::Options{});
+  const cuv::InjectivityOutcome reweighted = reweight(p);
   ASSERT_GT(flipped(mesh, reweighted.uv), 0);
 
   const cuv::MatX2d start = cuv::tutte_embedding(mesh, p.prepared[0].topology);
@@ -160,8 +165,7 @@ TEST(Refine, UntangleKeepsRowsExactWhereReweightingStalls) {
   Prepared p = step1(in);
   const cuv::TriMesh& mesh = p.islands[0].mesh;
   const auto& frames = p.prepared[0].frames;
-  cuv::Stitcher stitcher(mesh, frames, p.theta, &p.lowered[0], true);
-  const cuv::InjectivityOutcome reweighted = cuv::stitch_without_flips(stitcher, mesh, cuv::Options{});
+  const cuv::InjectivityOutcome reweighted = reweight(p);
   ASSERT_GT(flipped(mesh, reweighted.uv), 0);
 
   const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, frames, p.theta, p.lowered[0], true);

@@ -7,6 +7,7 @@ non-finite numbers inside constraint dicts, option dicts."""
 import json
 import math
 import os
+import sys
 
 import numpy as np
 import pytest
@@ -15,35 +16,13 @@ import cuv_native
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CATALOGUE = os.path.join(os.path.dirname(HERE), "bad_input")
+sys.path.insert(0, CATALOGUE)
+import catalogue_files  # noqa: E402  (tests/bad_input: shared with the other suite)
 
 
-def load_cases():
-    with open(os.path.join(CATALOGUE, "catalogue.json")) as f:
-        return json.load(f)["cases"]
-
-
+load_cases = catalogue_files.load_cases
 def read_mesh(path):
-    """The catalogue's own simple files: OBJ (v/f/l), ASCII OFF, ASCII PLY."""
-    verts, faces = [], []
-    with open(path) as f:
-        lines = f.read().split("\n")
-    if path.endswith(".obj"):
-        for line in lines:
-            p = line.split()
-            if p and p[0] == "v":
-                verts.append([float(x) for x in p[1:4]])
-            elif p and p[0] == "f":
-                faces.append([int(c.split("/")[0]) - 1 for c in p[1:]])
-    elif path.endswith(".off"):
-        nv, nf = (int(x) for x in lines[1].split()[:2])
-        verts = [[float(x) for x in lines[2 + i].split()[:3]] for i in range(nv)]
-        faces = [[int(x) for x in lines[2 + nv + i].split()[1:]] for i in range(nf)]
-    else:
-        end = lines.index("end_header")
-        nv = int(next(l for l in lines if l.startswith("element vertex")).split()[2])
-        nf = int(next(l for l in lines if l.startswith("element face")).split()[2])
-        verts = [[float(x) for x in lines[end + 1 + i].split()[:3]] for i in range(nv)]
-        faces = [[int(x) for x in lines[end + 1 + nv + i].split()[1:]] for i in range(nf)]
+    verts, faces, _ = catalogue_files.read_mesh(path)
     return np.array(verts, dtype=np.float64).reshape(-1, 3), faces
 
 
