@@ -28,6 +28,15 @@ Eigen::Matrix2d face_jacobian(const FaceGeometry& d, const MatX2d& uv) {
   return (d.G * X).transpose();
 }
 
+int inverted_faces(const std::vector<FaceGeometry>& faces, const MatX2d& uv) {
+  int count = 0;
+  for (const FaceGeometry& d : faces) {
+    const Eigen::Vector2d e1 = uv.row(d.v[1]) - uv.row(d.v[0]), e2 = uv.row(d.v[2]) - uv.row(d.v[0]);
+    if (!(e1.x() * e2.y() - e1.y() * e2.x() > 0)) ++count;
+  }
+  return count;
+}
+
 namespace {
 
 // position of (r, c), r >= c, in the compressed column-major lower triangle

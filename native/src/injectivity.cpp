@@ -73,7 +73,19 @@ InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
   };
   const bool additive = options.reweighting == Options::Reweighting::additive;
   solve();
-  while ((!out.flipped.empty() || !bad.empty()) && out.iterations < options.max_iterations) {
+  // With the refinement on, stop once the flips are few or stalled (the
+  // local repair takes them); without it, re-weighting is all there is.
+  const size_t few = static_cast<size_t>(kFewFlips * static_cast<double>(mesh.n_faces()));
+  std::vector<size_t> counts{out.flipped.size()};
+  auto leave_to_repair = [&] {
+    if (!options.refine || !bad.empty()) return false;
+    const size_t now = out.flipped.size();
+    const bool stalled = counts.size() > kStallIterations &&
+                         now > kProgress * static_cast<double>(counts[counts.size() - 1 - kStallIterations]);
+    return now <= few || stalled;
+  };
+  while ((!out.flipped.empty() || !bad.empty()) && out.iterations < options.max_iterations &&
+         !leave_to_repair()) {
     throw_if_cancelled(options);
     for (int f : faces_to_raise(mesh, out.flipped, options.reweighting, mark)) {
       const double raised = additive ? face_weight[f] + options.flip_weight_increment
@@ -83,6 +95,7 @@ InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
     for (int a : bad) scale_weight[a] *= 10;
     solve();
     ++out.iterations;
+    counts.push_back(out.flipped.size());
   }
   return out;
 }

@@ -8,6 +8,7 @@
 
 #include "cuv/cancel.h"
 #include "cuv/linalg/sparse_cholesky.h"
+#include "cuv/local_repair.h"
 #include "cuv/metrics.h"
 #include "cuv/tutte.h"
 #include "cuv/untangle.h"
@@ -109,8 +110,13 @@ double symmetric_dirichlet(const TriMesh& mesh, const LocalFrames& frames, const
 
 RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
                               const MatX2d& start, int max_iterations, double tolerance) {
-  const std::vector<FaceGeometry> faces = face_geometry(mesh, frames);
-  const int n = static_cast<int>(mesh.n_vertices()), size = 2 * n + rows.scales;
+  return refine_flip_free(face_geometry(mesh, frames), static_cast<int>(mesh.n_vertices()), rows,
+                          start, max_iterations, tolerance);
+}
+
+RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, const EdgeRows& rows,
+                              const MatX2d& start, int max_iterations, double tolerance) {
+  const int size = 2 * n + rows.scales;
   RefineResult out;
   RowProjector projector(rows);
   // a start that satisfies the rows keeps its scales; any other is first
@@ -205,7 +211,7 @@ RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, co
   }
   out.energy_end = energy;
   out.violation = projector.violation(stack(out.uv, alpha));
-  out.success = std::isfinite(energy) && out.violation < 1e-10 && flipped_faces(mesh, out.uv).empty() &&
+  out.success = std::isfinite(energy) && out.violation < 1e-10 && inverted_faces(faces, out.uv) == 0 &&
                 (alpha.array() > 0).all();
   return out;
 }
@@ -237,22 +243,34 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
   const bool wanted = flipped.empty() ? options.minimize_distortion : options.refine;
   if (!wanted || options.refine_iterations <= 0) return report;
   const EdgeRows rows = build_edge_rows(mesh, frames, theta, constraints, true);
+  // Flipped faces left: first where they are (local_repair.h).
+  LocalRepair local;
+  if (!flipped.empty()) {
+    local = repair_flips_locally(mesh, frames, rows, options, uv, flipped);
+    if (local.success) {
+      report.stage = "local untangle";
+      report.refine_iterations = local.iterations;
+      report.energy_after = symmetric_dirichlet(mesh, frames, uv);
+    }
+  }
   if (flipped.empty()) {
+    if (local.success && !options.minimize_distortion) return report;
     const RefineResult r = refine_flip_free(mesh, frames, rows, uv, options.refine_iterations,
                                                options.refine_tolerance);
-    report.refine_iterations = r.iterations;
-    if (r.success && r.energy_end < report.energy_before) {
+    report.refine_iterations += r.iterations;
+    if (r.success && r.energy_end < report.energy_after) {
       uv = r.uv;
-      report.stage = "refinement";
+      report.stage = local.success ? "local untangle+refinement" : "refinement";
       report.energy_after = r.energy_end;
     }
     return report;
   }
-  // Flipped faces left: untangle with the rows hard, from the re-weighted map
-  // (it satisfies them) and else from a Tutte map projected onto them; then
-  // refine. Without rows the Tutte start alone is flip-free: refine from it.
+  // Still flipped: untangle the whole island with the rows hard, from the
+  // re-weighted map (it satisfies them) and else from a Tutte map projected
+  // onto them; then refine. Without rows the Tutte start alone is flip-free:
+  // refine from it.
   const bool constrained = rows.C.rows() > 0;
-  int untangle_iterations = 0;
+  int untangle_iterations = local.iterations;
   auto take = [&](const MatX2d& map, int iterations, const char* stage, double energy) {
     uv = map;
     flipped.clear();

@@ -57,15 +57,12 @@ double face_untangle(const Eigen::Matrix2d& J, double eps, Eigen::Vector4d* grad
 struct State {
   const std::vector<FaceGeometry>& faces;
   int n;
-  double total_area;
+  std::vector<double> weight;  // per face: its area, floored (see face_weights), over the sum
   Eigen::VectorXd alpha_weight;  // barrier w (a + 1/a) per scale: a line may not turn back
   double energy(const Eigen::VectorXd& x, double eps) const {
     double e = 0;
-    for (const FaceGeometry& d : faces) {
-      Eigen::Matrix2d J = jacobian(d, x);
-      e += d.area * face_untangle(J, eps, nullptr, nullptr);
-    }
-    e /= total_area;
+    for (size_t f = 0; f < faces.size(); ++f)
+      e += weight[f] * face_untangle(jacobian(faces[f], x), eps, nullptr, nullptr);
     for (Eigen::Index a = 0; a < alpha_weight.size(); ++a) {
       const double v = x(2 * n + a);
       if (!(v > 0)) return std::numeric_limits<double>::infinity();
@@ -85,6 +82,21 @@ struct State {
   }
 };
 
+// Area weights, each at least a tenth of the mean: a sliver (a 179.9 degree
+// triangle, area 1e-6 of the mean, on mannequin-devil) weighed by its area
+// alone adds almost nothing to the energy, and the untangling stalled with it
+// inverted; the floor makes every inverted face count.
+std::vector<double> face_weights(const std::vector<FaceGeometry>& faces) {
+  double total = 0;
+  for (const FaceGeometry& d : faces) total += d.area;
+  const double floor = 0.1 * total / std::max<size_t>(faces.size(), 1);
+  std::vector<double> w(faces.size());
+  double sum = 0;
+  for (size_t f = 0; f < faces.size(); ++f) sum += w[f] = std::max(faces[f].area, floor);
+  for (double& x : w) x /= sum;
+  return w;
+}
+
 MatX2d to_uv(const Eigen::VectorXd& x, int n) {
   MatX2d uv(n, 2);
   uv.col(0) = x.head(n);
@@ -96,8 +108,13 @@ MatX2d to_uv(const Eigen::VectorXd& x, int n) {
 
 UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
                         const MatX2d& start, int max_iterations) {
-  const std::vector<FaceGeometry> faces = face_geometry(mesh, frames);
-  const int n = static_cast<int>(mesh.n_vertices()), s = rows.scales;
+  return untangle(face_geometry(mesh, frames), static_cast<int>(mesh.n_vertices()), rows, start,
+                  max_iterations);
+}
+
+UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const EdgeRows& rows,
+                        const MatX2d& start, int max_iterations) {
+  const int s = rows.scales;
   UntangleResult out;
   RowProjector projector(rows);
   Eigen::VectorXd x = projector.feasible(start);
@@ -109,8 +126,7 @@ UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const Ed
     x.tail(s).setOnes();
     if (keep_scales.ok()) x = keep_scales.project(x, rows.d);
   }
-  State state{faces, n, 0.0, Eigen::VectorXd::Zero(s)};
-  for (const FaceGeometry& d : faces) state.total_area += d.area;
+  State state{faces, n, face_weights(faces), Eigen::VectorXd::Zero(s)};
   if (s) {  // each scale weighs as much as one face per row it carries
     const Eigen::SparseMatrix<double> Ca = rows.C.rightCols(s);
     for (int a = 0; a < s; ++a) state.alpha_weight(a) = 0.5 * Ca.col(a).nonZeros() / faces.size();
@@ -118,9 +134,9 @@ UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const Ed
 
   auto done = [&](const Eigen::VectorXd& xx) {
     if ((xx.tail(s).array() <= 0).any()) return false;
-    return flipped_faces(mesh, to_uv(xx, n)).empty();
+    return inverted_faces(faces, to_uv(xx, n)) == 0;
   };
-  out.flipped_start = static_cast<int>(flipped_faces(mesh, to_uv(x, n)).size());
+  out.flipped_start = inverted_faces(faces, to_uv(x, n));
   if (!(x.tail(s).array() > 0).all() || !projector.ok()) {
     out.uv = to_uv(x, n);
     out.alpha = x.tail(s);
@@ -135,7 +151,7 @@ UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const Ed
   const Eigen::VectorXd zero_target = Eigen::VectorXd::Zero(rows.C.rows());
   // stalled: the count of inverted faces has not beaten its best for this long
   constexpr int kPatience = 40;
-  size_t best_flipped = static_cast<size_t>(out.flipped_start);
+  int best_flipped = out.flipped_start;
   int since_best = 0;
   for (int it = 0; it < max_iterations && !done(x) && since_best < kPatience; ++it) {
     poll_cancel();  // between iterations: the solve may be cancelled
@@ -147,7 +163,7 @@ UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const Ed
       const FaceGeometry& d = faces[f];
       Eigen::Vector4d gJ;
       Eigen::Matrix4d HJ;
-      const double w = d.area / state.total_area;
+      const double w = state.weight[f];
       energy += w * face_untangle(state.jacobian(d, x), eps, &gJ, &HJ);
       Eigen::Matrix<double, 4, 6> Dm = Eigen::Matrix<double, 4, 6>::Zero();
       Dm.block<2, 3>(0, 0) = d.G;
@@ -204,7 +220,7 @@ UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const Ed
     const double sigma = std::max(1 - trial_energy / energy, 0.1);
     const double mu = (1 - sigma) * chi(mindet, eps);
     eps = mindet < mu ? 2 * std::sqrt(mu * (mu - mindet)) : 1e-10;
-    const size_t now_flipped = flipped_faces(mesh, to_uv(x, n)).size();
+    const int now_flipped = inverted_faces(faces, to_uv(x, n));
     if (now_flipped < best_flipped) {
       best_flipped = now_flipped;
       since_best = 0;

@@ -29,6 +29,9 @@ std::array<int, 6> face_dofs(const FaceGeometry& d, int n);
 // J = (G X)^T: rows u, v; columns the frame's x, y.
 Eigen::Matrix2d face_jacobian(const FaceGeometry& d, const MatX2d& uv);
 
+// Faces whose signed UV area (corner order) is <= 0.
+int inverted_faces(const std::vector<FaceGeometry>& faces, const MatX2d& uv);
+
 // The lower triangle of a symmetric matrix over [u (n); v (n); alpha (scales)]
 // with a fixed pattern: face blocks (dofs u0 u1 u2 v0 v1 v2), C^T C, diagonal.
 class FaceSystem {

@@ -3,8 +3,9 @@
 // solve, every face with signed UV area <= 0 gets a higher weight, every
 // non-positive scale multiplier gets its weight multiplied by 10, and step 2
 // is solved again on the same pattern (the Stitcher's in-place update:
-// numeric refactorisation or a low-rank update), until nothing is flipped or
-// the iteration limit is reached. Constraint rows stay hard throughout.
+// numeric refactorisation or a low-rank update), until nothing is flipped,
+// the iteration limit is reached or (with the refinement on) the flips are
+// few or stalled, see kFewFlips. Constraint rows stay hard throughout.
 //
 // How the weights grow (Options::reweighting):
 //   multiplicative (default)  w *= 2 on each flipped face;
@@ -53,6 +54,24 @@ constexpr double kReweightingFactor = 2.0;
 // 1.8 s); 1000 keeps rho/H >= 10 and is above what the paper's +5 reaches
 // in 40 iterations (201).
 constexpr double kMaxFaceWeight = 1000.0;
+
+// When the refinement stage follows (Options::refine), re-weighting stops
+// early: once at most kFewFlips of the island's faces are flipped, or when
+// the last kStallIterations iterations have not brought the count below
+// kProgress times what it was before them. The local repair (local_repair.h) clears
+// a few small clusters for less than the re-weighting solves they would
+// take: per real mesh the count falls by 10-40% an iteration at first, then
+// creeps (bunny00 616 -> 35 in 7 iterations, then 28 more to reach 0;
+// mannequin-devil 2366 -> 1 in 8, then stuck at 1 for 32; man stalls near
+// 2000 from the 6th; with constraints the fall is slower and steadier). On
+// the 13 real meshes of 10k faces or more, step 2 + repair summed over one
+// run each: without constraints 4.3 s with this rule, 2.6-3.4 s with a fixed
+// 8 iterations, 3.8 s with the paper's 40, 26.7 s with none; with the
+// benchmark's constraint sets 23-31 s against 43 s (8) and 34 s (40). A
+// fixed count suits one kind of input; the rule is close to the best on both.
+constexpr double kFewFlips = 0.001;
+constexpr size_t kStallIterations = 4;
+constexpr double kProgress = 0.9;
 
 // The option's name in the case file ("additive", ...) and back; false for
 // an unknown name.

@@ -6,7 +6,9 @@ namespace cuv {
 struct SolveControl;  // cuv/cancel.h
 
 struct Options {
-  // Re-weighting iterations against flipped triangles (paper §4.2).
+  // Re-weighting iterations against flipped triangles (paper §4.2); with
+  // `refine`, re-weighting may stop sooner and leave the last flips to the
+  // local repair (injectivity.h says when).
   int max_iterations = 40;
   // Added to a flipped triangle's weight in each re-weighting iteration.
   double flip_weight_increment = 5.0;

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cuv/edge_rows.h"
+#include "cuv/face_system.h"
 #include "cuv/homology.h"
 #include "cuv/options.h"
 #include "cuv/types.h"
@@ -29,23 +30,30 @@ struct RefineResult {
 // energy by less than `tolerance` (relative) once feasible.
 RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
                               const MatX2d& start, int max_iterations, double tolerance = 1e-6);
+// The same on a list of faces over n vertices (a patch of an island: local_repair.h).
+RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, const EdgeRows& rows,
+                              const MatX2d& start, int max_iterations, double tolerance = 1e-6);
 
 // What produced an island's UVs, for the report.
 struct StageReport {
-  // "reweighting", "refinement" (SLIM from the flip-free re-weighted map or
-  // from a Tutte map), "untangle+refinement" (untangling with the rows hard,
-  // then SLIM) or "untangle" (untangled; the refinement did not improve it)
+  // "reweighting", "local untangle" (the flipped faces' neighbourhood
+  // untangled and refined: local_repair.h), "local untangle+refinement" (then
+  // SLIM over the island, with minimize_distortion), "refinement" (SLIM from
+  // the flip-free re-weighted map or from a Tutte map), "untangle+refinement"
+  // (the whole island untangled with the rows hard, then SLIM) or "untangle"
+  // (untangled; the refinement did not improve it)
   std::string stage = "reweighting";
   int refine_iterations = 0;  // Newton steps of the untangling plus SLIM iterations, every attempt
   double energy_before = 0, energy_after = 0;  // symmetric Dirichlet / area (4 = isometric)
 };
 
 // The stage after re-weighting: where faces are still flipped (or always,
-// with options.minimize_distortion), refine from a flip-free start and take
-// the result if it is flip-free with every constraint row holding. The start:
-// the re-weighted map if it has no flip; else, with constraint rows, the
-// re-weighted map untangled with the rows hard (untangle.h), failing that a
-// Tutte map projected onto the rows and untangled; without rows, a Tutte map.
+// with options.minimize_distortion), make the island flip-free and refine
+// it, and take the result if it is flip-free with every constraint row
+// holding. Flipped faces are first repaired where they are (local_repair.h);
+// failing that, the whole island starts over from the re-weighted map
+// untangled with the rows hard (untangle.h), failing that from a Tutte map
+// projected onto the rows and untangled; without rows, from a Tutte map.
 // uv and flipped are replaced only on success.
 StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology,
                          const std::vector<double>& theta, const IslandConstraints& constraints,

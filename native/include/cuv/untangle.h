@@ -36,5 +36,8 @@ struct UntangleResult {
 
 UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
                         const MatX2d& start, int max_iterations);
+// The same on a list of faces over n vertices (a patch of an island: local_repair.h).
+UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const EdgeRows& rows,
+                        const MatX2d& start, int max_iterations);
 
 }  // namespace cuv

@@ -1,0 +1,36 @@
+#pragma once
+// Repairing flipped faces where they are. The faces step 2 leaves flipped
+// sit in clusters (a finger tip, an ear, the end of a seam), a small part of
+// the island. The vertices within a few edge rings of them are set free,
+// every other vertex stays where step 2 put it, and that patch alone is
+// untangled and then refined (untangle.h, refine.h) with the constraint rows
+// that touch it still hard: a row on a free vertex stays a row, a scale
+// multiplier shared with rows outside the patch keeps its value, and the
+// patch's fixed vertices become pins. The patch grows (2, 4, 8, ... rings)
+// while it fails, up to half the island; past that the whole-island stage
+// (refine_stage) takes over. Faces outside the patch do not move, so the
+// result is flip-free exactly when the patch's faces are.
+
+#include <vector>
+
+#include "cuv/edge_rows.h"
+#include "cuv/local_frames.h"
+#include "cuv/options.h"
+#include "cuv/types.h"
+
+namespace cuv {
+
+struct LocalRepair {
+  bool success = false;
+  int rings = 0;       // of the patch that succeeded (or the last one tried)
+  int faces = 0;       // in that patch
+  int iterations = 0;  // untangling and refinement iterations, every attempt
+};
+
+// rows: the island's step-2 rows with its pins (build_edge_rows(..., true)),
+// which uv satisfies. On success uv is repaired and flipped cleared; on
+// failure neither changes.
+LocalRepair repair_flips_locally(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
+                                 const Options& options, MatX2d& uv, std::vector<int>& flipped);
+
+}  // namespace cuv

@@ -1,0 +1,187 @@
+#include "cuv/local_repair.h"
+
+#include <algorithm>
+
+#include "cuv/face_system.h"
+#include "cuv/metrics.h"
+#include "cuv/refine.h"
+#include "cuv/row_projector.h"
+#include "cuv/untangle.h"
+
+namespace cuv {
+namespace {
+
+// SLIM iterations on a repaired patch. Measured on the real meshes after 3,
+// 5 and 8 re-weighting iterations (armadillo, bunny00, diplodocus, man,
+// mannequin-devil): 3 iterations left the same isometric distortion as 10
+// or 100 (within 0.01; often lower, since SLIM lowers the symmetric
+// Dirichlet energy instead) at a fraction of the time.
+constexpr int kPatchRefineIterations = 3;
+
+// The faces that touch a free vertex, over their own vertex numbering.
+struct Patch {
+  std::vector<FaceGeometry> faces;  // corners numbered in `vertex`
+  std::vector<int> face;            // island face of each patch face
+  std::vector<int> vertex;          // island vertex of each patch vertex
+  std::vector<int> local;           // patch vertex of each island vertex, -1 outside
+};
+
+// Vertices within `rings` edge rings of the flipped faces' corners.
+std::vector<char> free_vertices(const TriMesh& mesh, const std::vector<int>& flipped, int rings) {
+  std::vector<char> free(mesh.n_vertices(), 0);
+  std::vector<int> frontier, next;
+  for (int f : flipped)
+    for (auto v : mesh.fv_range(mesh.face_handle(f)))
+      if (!free[v.idx()]) {
+        free[v.idx()] = 1;
+        frontier.push_back(v.idx());
+      }
+  for (int r = 0; r < rings && !frontier.empty(); ++r) {
+    next.clear();
+    for (int v : frontier)
+      for (auto w : mesh.vv_range(mesh.vertex_handle(v)))
+        if (!free[w.idx()]) {
+          free[w.idx()] = 1;
+          next.push_back(w.idx());
+        }
+    frontier.swap(next);
+  }
+  return free;
+}
+
+Patch make_patch(const std::vector<FaceGeometry>& island_faces, const std::vector<char>& free) {
+  Patch p;
+  p.local.assign(free.size(), -1);
+  for (size_t f = 0; f < island_faces.size(); ++f) {
+    const FaceGeometry& d = island_faces[f];
+    if (!free[d.v[0]] && !free[d.v[1]] && !free[d.v[2]]) continue;
+    FaceGeometry local = d;
+    for (int k = 0; k < 3; ++k) {
+      int& l = p.local[d.v[k]];
+      if (l < 0) {
+        l = static_cast<int>(p.vertex.size());
+        p.vertex.push_back(d.v[k]);
+      }
+      local.v[k] = l;
+    }
+    p.faces.push_back(local);
+    p.face.push_back(static_cast<int>(f));
+  }
+  return p;
+}
+
+// The island's rows that touch a free vertex, over the patch's unknowns
+// [u; v; free scales]: a scale stays free only if every row it appears in is
+// kept (else it keeps its value alpha), and each fixed patch vertex is pinned
+// where it is.
+EdgeRows patch_rows(const EdgeRows& rows, int n, const Patch& patch, const std::vector<char>& free,
+                    const Eigen::VectorXd& alpha, const MatX2d& uv) {
+  const Eigen::SparseMatrix<double>& C = rows.C;
+  std::vector<int> row_of(C.rows(), -1);
+  for (int c = 0; c < 2 * n; ++c)
+    if (free[c % n])
+      for (Eigen::SparseMatrix<double>::InnerIterator it(C, c); it; ++it) row_of[it.row()] = 0;
+  EdgeRows out;
+  for (Eigen::Index r = 0; r < C.rows(); ++r)
+    if (row_of[r] == 0) {
+      row_of[r] = static_cast<int>(out.owner.size());
+      out.owner.push_back(rows.owner[r]);
+    }
+  std::vector<int> scale_of(rows.scales, -1);
+  for (int a = 0; a < rows.scales; ++a) {
+    bool all_kept = true, any = false;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(C, 2 * n + a); it; ++it) {
+      any = true;
+      all_kept = all_kept && row_of[it.row()] >= 0;
+    }
+    if (any && all_kept) scale_of[a] = out.scales++;
+  }
+  const int nl = static_cast<int>(patch.vertex.size());
+  std::vector<double> d(out.owner.size());
+  for (Eigen::Index r = 0; r < C.rows(); ++r)
+    if (row_of[r] >= 0) d[row_of[r]] = rows.d(r);
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (int c = 0; c < C.cols(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(C, c); it; ++it) {
+      const int r = row_of[it.row()];
+      if (r < 0) continue;
+      if (c >= 2 * n) {
+        const int a = c - 2 * n;
+        if (scale_of[a] >= 0) triplets.emplace_back(r, 2 * nl + scale_of[a], it.value());
+        else d[r] -= it.value() * alpha(a);
+        continue;
+      }
+      const int v = c % n, axis = c / n, l = patch.local[v];
+      if (l >= 0) triplets.emplace_back(r, axis * nl + l, it.value());
+      else d[r] -= it.value() * uv(v, axis);  // (a row's vertices are all in the patch)
+    }
+  for (int l = 0; l < nl; ++l) {
+    const int v = patch.vertex[l];
+    if (free[v]) continue;
+    for (int axis = 0; axis < 2; ++axis) {
+      triplets.emplace_back(static_cast<int>(d.size()), axis * nl + l, 1.0);
+      d.push_back(uv(v, axis));
+      out.owner.push_back(-1);
+    }
+  }
+  out.C.resize(static_cast<Eigen::Index>(d.size()), 2 * nl + out.scales);
+  out.C.setFromTriplets(triplets.begin(), triplets.end());
+  out.d = Eigen::Map<Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size()));
+  return out;
+}
+
+}  // namespace
+
+LocalRepair repair_flips_locally(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
+                                 const Options& options, MatX2d& uv, std::vector<int>& flipped) {
+  LocalRepair out;
+  if (flipped.empty() || options.untangle_iterations <= 0) return out;
+  const int n = static_cast<int>(mesh.n_vertices());
+  Eigen::VectorXd alpha;
+  if (rows.scales) {
+    const RowProjector projector(rows);
+    if (!projector.ok()) return out;
+    const Eigen::VectorXd x = projector.with_alpha(uv);
+    alpha = x.tail(rows.scales);
+    // a constrained edge turned back is not a local defect
+    if (!(projector.violation(x) < 1e-9) || !(alpha.array() > 0).all()) return out;
+  }
+  const std::vector<FaceGeometry> island_faces = face_geometry(mesh, frames);
+  const size_t largest = island_faces.size() / 2;
+  for (int rings = 2;; rings *= 2) {
+    const std::vector<char> free = free_vertices(mesh, flipped, rings);
+    const Patch patch = make_patch(island_faces, free);
+    if (patch.faces.size() > largest) break;  // the whole-island stage does better
+    out.rings = rings;
+    out.faces = static_cast<int>(patch.faces.size());
+    const EdgeRows local_rows = patch_rows(rows, n, patch, free, alpha, uv);
+    const int nl = static_cast<int>(patch.vertex.size());
+    MatX2d start(nl, 2);
+    for (int l = 0; l < nl; ++l) start.row(l) = uv.row(patch.vertex[l]);
+    const UntangleResult u = untangle(patch.faces, nl, local_rows, start, options.untangle_iterations);
+    out.iterations += u.iterations;
+    if (u.success) {
+      MatX2d local_uv = u.uv;
+      const RefineResult r = refine_flip_free(
+          patch.faces, nl, local_rows, u.uv,
+          std::min(kPatchRefineIterations, options.refine_iterations), options.refine_tolerance);
+      out.iterations += r.iterations;
+      if (r.success && r.energy_end <= r.energy_start) local_uv = r.uv;
+      MatX2d repaired = uv;
+      for (int l = 0; l < nl; ++l)
+        if (free[patch.vertex[l]]) repaired.row(patch.vertex[l]) = local_uv.row(l);
+      bool flip_free = true;
+      for (int f : patch.face)
+        flip_free = flip_free && signed_uv_area(mesh, repaired, mesh.face_handle(f)) > 0;
+      if (flip_free) {
+        uv = std::move(repaired);
+        flipped.clear();
+        out.success = true;
+        return out;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace cuv

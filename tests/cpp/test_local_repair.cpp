@@ -1,0 +1,131 @@
+// Repairing flipped faces where they are (local_repair.h): a sphere cap with
+// a small hole flips a ring of faces around the hole after step 2.
+#include <gtest/gtest.h>
+
+#include "cuv/edge_rows.h"
+#include "cuv/frames.h"
+#include "cuv/injectivity.h"
+#include "cuv/local_repair.h"
+#include "cuv/rotations.h"
+#include "cuv/solve_island.h"
+#include "geometry_checks.h"
+#include "mesh_fixtures.h"
+
+namespace cuv_test {
+namespace {
+
+// Signed areas computed here, not by the library.
+std::vector<int> flipped_here(const cuv::TriMesh& mesh, const cuv::MatX2d& uv) {
+  std::vector<int> out;
+  for (auto f : mesh.faces()) {
+    auto fv = mesh.cfv_iter(f);
+    const int a = (fv++)->idx(), b = (fv++)->idx(), c = fv->idx();
+    const Eigen::Vector2d e1 = uv.row(b) - uv.row(a), e2 = uv.row(c) - uv.row(a);
+    if (!(e1.x() * e2.y() - e1.y() * e2.x() > 0)) out.push_back(f.idx());
+  }
+  return out;
+}
+
+// Edge-ring distance of every vertex from the given faces' corners.
+std::vector<int> rings_from(const cuv::TriMesh& mesh, const std::vector<int>& faces) {
+  std::vector<int> d(mesh.n_vertices(), -1), frontier;
+  for (int f : faces)
+    for (auto v : mesh.fv_range(mesh.face_handle(f)))
+      if (d[v.idx()] < 0) d[v.idx()] = 0, frontier.push_back(v.idx());
+  for (size_t k = 0; k < frontier.size(); ++k)
+    for (auto w : mesh.vv_range(mesh.vertex_handle(frontier[k])))
+      if (d[w.idx()] < 0) d[w.idx()] = d[frontier[k]] + 1, frontier.push_back(w.idx());
+  return d;
+}
+
+struct FirstSolve {
+  std::vector<cuv::Island> islands;
+  std::vector<cuv::PreparedIsland> prepared;
+  std::vector<cuv::IslandConstraints> lowered;
+  std::vector<double> theta;
+  cuv::InjectivityOutcome stitched;
+};
+
+// Steps 1 and 2 on island 0, without re-weighting.
+FirstSolve first_solve(const cuv::MeshInput& in) {
+  FirstSolve p;
+  p.islands = cuv::cut_along_seams(in);
+  for (auto& island : p.islands) p.prepared.push_back(cuv::prepare_island(island));
+  p.lowered = cuv::lower_constraints(in, p.islands, p.prepared);
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const auto& frames = p.prepared[0].frames;
+  const auto w = cuv::solve_rotations(
+      cuv::build_rotation_system(mesh, frames, p.prepared[0].topology, &p.lowered[0]), "test");
+  p.theta = cuv::propagate_frames(mesh, frames, w);
+  cuv::Stitcher stitcher(mesh, frames, p.theta, &p.lowered[0], true);
+  cuv::Options once;
+  once.max_iterations = 0;
+  p.stitched = cuv::stitch_without_flips(stitcher, mesh, once);
+  return p;
+}
+
+cuv::MeshInput cap_with_meridian(cuv::Constraint* line) {
+  cuv::MeshInput in = sphere_with_hole(16, 32, 0.2);
+  line->type = cuv::ConstraintType::Line;
+  for (int r = 0; r < 8; ++r) line->vertices.push_back(r * 32 + 7);  // from the hole outwards
+  in.constraints = {*line};
+  return in;
+}
+
+TEST(LocalRepair, UnflipsTheClusterAndLeavesTheRestWhereStep2PutIt) {
+  const FirstSolve p = first_solve(sphere_with_hole(16, 32, 0.2));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const std::vector<int> before = flipped_here(mesh, p.stitched.uv);
+  ASSERT_GT(before.size(), 10u);
+  ASSERT_LT(before.size(), mesh.n_faces() / 3);
+
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
+  cuv::MatX2d uv = p.stitched.uv;
+  std::vector<int> flipped = p.stitched.flipped;
+  const cuv::LocalRepair r =
+      cuv::repair_flips_locally(mesh, p.prepared[0].frames, rows, cuv::Options{}, uv, flipped);
+  ASSERT_TRUE(r.success);
+  EXPECT_TRUE(flipped.empty());
+  EXPECT_TRUE(flipped_here(mesh, uv).empty());
+  EXPECT_TRUE(uv.allFinite());
+  // every vertex beyond the patch's rings is exactly where step 2 put it
+  const std::vector<int> distance = rings_from(mesh, before);
+  int kept = 0;
+  for (size_t v = 0; v < distance.size(); ++v) {
+    if (distance[v] >= 0 && distance[v] <= r.rings) continue;
+    EXPECT_EQ(uv(v, 0), p.stitched.uv(v, 0)) << "vertex " << v;
+    EXPECT_EQ(uv(v, 1), p.stitched.uv(v, 1)) << "vertex " << v;
+    ++kept;
+  }
+  EXPECT_GT(kept, 0);
+}
+
+TEST(LocalRepair, KeepsALineThroughTheClusterStraight) {
+  cuv::Constraint line;
+  const cuv::MeshInput in = cap_with_meridian(&line);
+  const FirstSolve p = first_solve(in);
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  ASSERT_GT(flipped_here(mesh, p.stitched.uv).size(), 10u);
+
+  cuv::Options once;
+  once.max_iterations = 0;
+  const cuv::Result r = cuv::unwrap(in, once);
+  EXPECT_EQ(count_flipped(r), 0);
+  EXPECT_EQ(r.islands.at(0).stage, "local untangle");
+  EXPECT_LT(line_residual(vertex_uv(in, r), line.vertices), 1e-9);
+  EXPECT_LT(max_corner_gap(in, r, false), 1e-12);
+}
+
+TEST(LocalRepair, DoesNothingWithoutFlips) {
+  const FirstSolve p = first_solve(sphere_with_hole(12, 24, 0.8));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  ASSERT_TRUE(flipped_here(mesh, p.stitched.uv).empty());
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
+  cuv::MatX2d uv = p.stitched.uv;
+  std::vector<int> flipped;
+  EXPECT_FALSE(cuv::repair_flips_locally(mesh, p.prepared[0].frames, rows, cuv::Options{}, uv, flipped).success);
+  EXPECT_EQ((uv - p.stitched.uv).cwiseAbs().maxCoeff(), 0.0);
+}
+
+}  // namespace
+}  // namespace cuv_test
