@@ -37,7 +37,10 @@ def components(n: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         if not open_.any():
             break
         a, b, pa, pb = a[open_], b[open_], pa[open_], pb[open_]
-        np.minimum.at(parent, np.maximum(pa, pb), np.minimum(pa, pb))
+        # hang each higher root under a lower one; where a root meets several
+        # (the last write wins) the others stay open for the next round.
+        # Several times faster than np.minimum.at (numpy < 1.25), same labels.
+        parent[np.maximum(pa, pb)] = np.minimum(pa, pb)
         while True:  # every node points at its root again
             jumped = parent[parent]
             if np.array_equal(jumped, parent):
