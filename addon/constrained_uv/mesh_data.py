@@ -7,9 +7,9 @@ works on numpy arrays.
 
 Conventions:
 
-- Positions are float64 (the solver's precision); ``foreach_get`` fills a
-  float64 buffer directly. Object transforms are not applied (Blender's own
-  Unwrap works on the unscaled mesh as well).
+- Positions are float64 (the solver's precision), read as the float32
+  Blender stores and converted (see :func:`_get`). Object transforms are
+  not applied (Blender's own Unwrap works on the unscaled mesh as well).
 - Polygons are triangulated by Blender itself (``mesh.loop_triangles``), so
   quads, n-gons and concave polygons all work; each triangle corner is a
   Blender *loop*, which is where per-corner UVs and pins live.
@@ -100,11 +100,15 @@ class MeshSnapshot:
         return dict(zip((low * n + high).tolist(), range(len(low))))
 
 
-def _get(collection, attribute: str, count: int, dtype) -> np.ndarray:
-    buffer = np.empty(count, dtype=dtype)
+def _get(collection, attribute: str, count: int, dtype, stored=None) -> np.ndarray:
+    """``foreach_get`` into a ``dtype`` array. ``stored``: the type Blender
+    keeps the values in; ``foreach_get`` copies in bulk only into a buffer of
+    that type (and converts value by value otherwise: 5-17x slower for
+    indices into int64, measured on 3.4 and 5.0), so read that and convert."""
+    buffer = np.empty(count, dtype=stored or dtype)
     if count:
         collection.foreach_get(attribute, buffer)
-    return buffer
+    return buffer if stored is None else buffer.astype(dtype)
 
 
 def _attribute(mesh: bpy.types.Mesh, name: str, domain: str, data_type: str):
@@ -229,8 +233,8 @@ def read_mesh(ob: bpy.types.Object, only_selected: bool = True, uv_layer: str = 
     n_triangles = len(mesh.loop_triangles)
     tri_polygons = _get(mesh.loop_triangles, "polygon_index", n_triangles, np.int64)
     keep = include[tri_polygons]
-    tri_vertices = _get(mesh.loop_triangles, "vertices", 3 * n_triangles, np.int64)
-    tri_loops = _get(mesh.loop_triangles, "loops", 3 * n_triangles, np.int64)
+    tri_vertices = _get(mesh.loop_triangles, "vertices", 3 * n_triangles, np.int64, np.uint32)
+    tri_loops = _get(mesh.loop_triangles, "loops", 3 * n_triangles, np.int64, np.uint32)
 
     layer = target_uv_layer(mesh, uv_layer)
     loop_uv = None
@@ -242,8 +246,8 @@ def read_mesh(ob: bpy.types.Object, only_selected: bool = True, uv_layer: str = 
 
     return MeshSnapshot(
         name=ob.name,
-        positions=_get(mesh.vertices, "co", 3 * n_vertices, np.float64).reshape(-1, 3),
-        edge_vertices=_get(mesh.edges, "vertices", 2 * n_edges, np.int64).reshape(-1, 2),
+        positions=_get(mesh.vertices, "co", 3 * n_vertices, np.float64, np.float32).reshape(-1, 3),
+        edge_vertices=_get(mesh.edges, "vertices", 2 * n_edges, np.int64, np.uint32).reshape(-1, 2),
         edge_seam=_get(mesh.edges, "use_seam", n_edges, bool),
         edge_sharp=_get(mesh.edges, "use_edge_sharp", n_edges, bool),
         edge_constraint=_int_attribute(mesh, EDGE_CONSTRAINT_ATTRIBUTE, "EDGE", n_edges),

@@ -21,6 +21,7 @@ solver                                   artist
 
 from __future__ import annotations
 
+import functools
 import re
 from dataclasses import dataclass, field
 
@@ -86,7 +87,11 @@ class Translator:
         self.snapshot = snapshot
         self.cut = cut
         self.origins = origins
-        self.edge_index = snapshot.edge_key_index()
+
+    @functools.cached_property
+    def edge_index(self) -> dict[int, int]:
+        """Blender edge by key; built only when an error names an edge (0.15 s at 300k faces)."""
+        return self.snapshot.edge_key_index()
 
     # --- element names ---------------------------------------------------------
 

@@ -288,6 +288,8 @@ def _copy_edge(cut, a: int, b: int) -> np.ndarray:
 
 
 def _add_angles(out, snapshot, cut) -> None:
+    if not snapshot.angles:
+        return  # (the edge index costs 0.15 s at 300k faces)
     key_index = snapshot.edge_key_index()
     n = cut.n_vertices
     for angle in snapshot.angles:

@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "cuv/face_system.h"
-#include "cuv/metrics.h"
 #include "cuv/refine.h"
 #include "cuv/row_projector.h"
 #include "cuv/untangle.h"
@@ -130,6 +129,35 @@ EdgeRows patch_rows(const EdgeRows& rows, int n, const Patch& patch, const std::
   return out;
 }
 
+// Positive with room to spare. The add-on stores UVs as float32 (6e-8
+// relative steps); untangling only to a positive area, a needle (the
+// catalogue's BI-05d, relative height 1e-9) came out with 1e-12 of the
+// island's area and flipped when rounded, and so did a 179.9-degree sliver
+// on mannequin-devil. An area above kMargin x its longest edge x the
+// island's diagonal survives the rounding.
+constexpr double kMargin = 1e-7;
+bool clearly_positive(const TriMesh& mesh, const MatX2d& uv, int f, double diagonal) {
+  auto fv = mesh.cfv_iter(mesh.face_handle(f));
+  const int a = (fv++)->idx(), b = (fv++)->idx(), c = fv->idx();
+  const Eigen::Vector2d e1 = uv.row(b) - uv.row(a), e2 = uv.row(c) - uv.row(a), e3 = e2 - e1;
+  const double longest = std::max({e1.norm(), e2.norm(), e3.norm()});
+  return 0.5 * (e1.x() * e2.y() - e1.y() * e2.x()) > kMargin * longest * diagonal;
+}
+
+// The untangling's target for each patch face: the Jacobian determinant
+// (UV area / 3D area) at which clearly_positive holds for a UV triangle of
+// its 3D shape.
+std::vector<double> least_determinants(const TriMesh& mesh, const Patch& patch, double diagonal) {
+  std::vector<double> out(patch.face.size());
+  for (size_t k = 0; k < patch.face.size(); ++k) {
+    double longest = 0;
+    for (auto h : mesh.fh_range(mesh.face_handle(patch.face[k])))
+      longest = std::max(longest, mesh.calc_edge_length(h));
+    out[k] = kMargin * longest * diagonal / patch.faces[k].area;
+  }
+  return out;
+}
+
 }  // namespace
 
 LocalRepair repair_flips_locally(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
@@ -147,6 +175,7 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const LocalFrames& frames,
     if (!(projector.violation(x) < 1e-9) || !(alpha.array() > 0).all()) return out;
   }
   const std::vector<FaceGeometry> island_faces = face_geometry(mesh, frames);
+  const double diagonal = (uv.colwise().maxCoeff() - uv.colwise().minCoeff()).norm();
   const size_t largest = island_faces.size() / 2;
   for (int rings = 2;; rings *= 2) {
     const std::vector<char> free = free_vertices(mesh, flipped, rings);
@@ -158,22 +187,25 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const LocalFrames& frames,
     const int nl = static_cast<int>(patch.vertex.size());
     MatX2d start(nl, 2);
     for (int l = 0; l < nl; ++l) start.row(l) = uv.row(patch.vertex[l]);
-    const UntangleResult u = untangle(patch.faces, nl, local_rows, start, options.untangle_iterations);
+    const std::vector<double> min_det = least_determinants(mesh, patch, diagonal);
+    const UntangleResult u =
+        untangle(patch.faces, nl, local_rows, start, options.untangle_iterations, &min_det);
     out.iterations += u.iterations;
-    if (u.success) {
-      MatX2d local_uv = u.uv;
-      const RefineResult r = refine_flip_free(
-          patch.faces, nl, local_rows, u.uv,
-          std::min(kPatchRefineIterations, options.refine_iterations), options.refine_tolerance);
-      out.iterations += r.iterations;
-      if (r.success && r.energy_end <= r.energy_start) local_uv = r.uv;
+    if (!u.success) continue;
+    const RefineResult r = refine_flip_free(
+        patch.faces, nl, local_rows, u.uv,
+        std::min(kPatchRefineIterations, options.refine_iterations), options.refine_tolerance);
+    out.iterations += r.iterations;
+    // the refined patch if it is better and keeps the margin, else the untangled one
+    const bool refined = r.success && r.energy_end <= r.energy_start;
+    for (const MatX2d* local_uv : {refined ? &r.uv : nullptr, &u.uv}) {
+      if (!local_uv) continue;
       MatX2d repaired = uv;
       for (int l = 0; l < nl; ++l)
-        if (free[patch.vertex[l]]) repaired.row(patch.vertex[l]) = local_uv.row(l);
-      bool flip_free = true;
-      for (int f : patch.face)
-        flip_free = flip_free && signed_uv_area(mesh, repaired, mesh.face_handle(f)) > 0;
-      if (flip_free) {
+        if (free[patch.vertex[l]]) repaired.row(patch.vertex[l]) = local_uv->row(l);
+      bool clear = true;
+      for (int f : patch.face) clear = clear && clearly_positive(mesh, repaired, f, diagonal);
+      if (clear) {
         uv = std::move(repaired);
         flipped.clear();
         out.success = true;

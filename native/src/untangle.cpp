@@ -109,11 +109,22 @@ MatX2d to_uv(const Eigen::VectorXd& x, int n) {
 UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
                         const MatX2d& start, int max_iterations) {
   return untangle(face_geometry(mesh, frames), static_cast<int>(mesh.n_vertices()), rows, start,
-                  max_iterations);
+                  max_iterations, nullptr);
 }
 
 UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const EdgeRows& rows,
-                        const MatX2d& start, int max_iterations) {
+                        const MatX2d& start, int max_iterations, const std::vector<double>* min_det) {
+  // faces below their least Jacobian determinant (0: inverted faces)
+  auto short_faces = [&](const Eigen::VectorXd& xx) {
+    if (!min_det) return inverted_faces(faces, to_uv(xx, n));
+    int count = 0;
+    for (size_t f = 0; f < faces.size(); ++f) {
+      Eigen::Matrix<double, 3, 2> X;
+      for (int k = 0; k < 3; ++k) X.row(k) << xx(faces[f].v[k]), xx(n + faces[f].v[k]);
+      count += !((faces[f].G * X).determinant() > (*min_det)[f]);
+    }
+    return count;
+  };
   const int s = rows.scales;
   UntangleResult out;
   RowProjector projector(rows);
@@ -134,9 +145,9 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
 
   auto done = [&](const Eigen::VectorXd& xx) {
     if ((xx.tail(s).array() <= 0).any()) return false;
-    return inverted_faces(faces, to_uv(xx, n)) == 0;
+    return short_faces(xx) == 0;
   };
-  out.flipped_start = inverted_faces(faces, to_uv(x, n));
+  out.flipped_start = short_faces(x);
   if (!(x.tail(s).array() > 0).all() || !projector.ok()) {
     out.uv = to_uv(x, n);
     out.alpha = x.tail(s);
@@ -220,7 +231,7 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
     const double sigma = std::max(1 - trial_energy / energy, 0.1);
     const double mu = (1 - sigma) * chi(mindet, eps);
     eps = mindet < mu ? 2 * std::sqrt(mu * (mu - mindet)) : 1e-10;
-    const int now_flipped = inverted_faces(faces, to_uv(x, n));
+    const int now_flipped = short_faces(x);
     if (now_flipped < best_flipped) {
       best_flipped = now_flipped;
       since_best = 0;

@@ -81,5 +81,23 @@ TEST(Injectivity, DefaultNeedsFewerIterationsThanAdditive) {
   }
 }
 
+// Where re-weighting stalls (a nearly closed sphere), it runs to the limit
+// when it is all there is, and stops once the flip count stalls when the
+// local repair follows; the result is then flip-free all the same.
+TEST(Injectivity, StopsEarlyWhereTheRepairFollows) {
+  const cuv::MeshInput in = sphere_with_hole(16, 32, 0.08);
+  cuv::Options reweighting_only;
+  reweighting_only.refine = false;
+  const cuv::Result alone = cuv::unwrap(in, reweighting_only);
+  ASSERT_GT(count_flipped(alone), 0);
+  EXPECT_EQ(alone.iterations, reweighting_only.max_iterations);
+
+  const cuv::Result repaired = cuv::unwrap(in);
+  EXPECT_LT(repaired.iterations, alone.iterations);
+  EXPECT_GE(repaired.iterations, static_cast<int>(cuv::kStallIterations));
+  EXPECT_EQ(count_flipped(repaired), 0);
+  EXPECT_LT(max_corner_gap(in, repaired, false), 1e-12);
+}
+
 }  // namespace
 }  // namespace cuv_test

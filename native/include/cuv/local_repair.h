@@ -9,7 +9,8 @@
 // patch's fixed vertices become pins. The patch grows (2, 4, 8, ... rings)
 // while it fails, up to half the island; past that the whole-island stage
 // (refine_stage) takes over. Faces outside the patch do not move, so the
-// result is flip-free exactly when the patch's faces are.
+// result is flip-free when the patch's faces are; a patch is taken only if
+// each of its faces is positive by a margin that float32 storage keeps.
 
 #include <vector>
 

@@ -36,8 +36,11 @@ struct UntangleResult {
 
 UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
                         const MatX2d& start, int max_iterations);
-// The same on a list of faces over n vertices (a patch of an island: local_repair.h).
+// The same on a list of faces over n vertices (a patch of an island:
+// local_repair.h); with min_det, done only once each face's Jacobian
+// determinant exceeds its entry (instead of 0).
 UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const EdgeRows& rows,
-                        const MatX2d& start, int max_iterations);
+                        const MatX2d& start, int max_iterations,
+                        const std::vector<double>* min_det = nullptr);
 
 }  // namespace cuv
