@@ -191,6 +191,10 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const LocalFrames& frames,
     const UntangleResult u =
         untangle(patch.faces, nl, local_rows, start, options.untangle_iterations, &min_det);
     out.iterations += u.iterations;
+    // no face came right: the flips are held by the constraint rows or far
+    // reaching (constrained man: 0 of 988 in 40 iterations at 2, 4, 8 and 16
+    // rings), and a larger patch would only cost more
+    if (!u.success && u.flipped_best >= u.flipped_start) break;
     if (!u.success) continue;
     const RefineResult r = refine_flip_free(
         patch.faces, nl, local_rows, u.uv,

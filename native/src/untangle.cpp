@@ -147,7 +147,7 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
     if ((xx.tail(s).array() <= 0).any()) return false;
     return short_faces(xx) == 0;
   };
-  out.flipped_start = short_faces(x);
+  out.flipped_start = out.flipped_best = short_faces(x);
   if (!(x.tail(s).array() > 0).all() || !projector.ok()) {
     out.uv = to_uv(x, n);
     out.alpha = x.tail(s);
@@ -239,6 +239,7 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
       ++since_best;
     }
   }
+  out.flipped_best = best_flipped;
   out.uv = to_uv(x, n);
   out.alpha = x.tail(s);
   out.violation = projector.violation(x);

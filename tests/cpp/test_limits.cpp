@@ -79,16 +79,19 @@ TEST(Cancel, FromAnotherThreadDuringABigSolve) {
 }
 
 TEST(Cancel, ManyIslandsStopBetweenIslands) {
-  // 400 separate triangles; the flag set before the islands are solved.
+  // 400 separate 8x8 grids, cancelled once 5 are solved. Each island takes
+  // long enough (a fraction of a millisecond) that the canceller, which may
+  // wait for a core on a loaded machine, sets the flag long before the last
+  // one: with single triangles the solve sometimes finished first.
+  const cuv::MeshInput one = cuv_test::grid(8);
+  const int k = 400, nv = static_cast<int>(one.vertices.rows()), nt = static_cast<int>(one.triangles.rows());
   cuv::MeshInput mesh;
-  const int k = 400;
-  mesh.vertices.resize(3 * k, 3);
-  mesh.triangles.resize(k, 3);
-  for (int t = 0; t < k; ++t) {
-    mesh.vertices.row(3 * t) << 2.0 * t, 0, 0;
-    mesh.vertices.row(3 * t + 1) << 2.0 * t + 1, 0, 0;
-    mesh.vertices.row(3 * t + 2) << 2.0 * t, 1, 0;
-    mesh.triangles.row(t) << 3 * t, 3 * t + 1, 3 * t + 2;
+  mesh.vertices.resize(k * nv, 3);
+  mesh.triangles.resize(k * nt, 3);
+  for (int i = 0; i < k; ++i) {
+    mesh.vertices.middleRows(i * nv, nv) = one.vertices;
+    mesh.vertices.middleRows(i * nv, nv).col(0).array() += 2.0 * i;
+    mesh.triangles.middleRows(i * nt, nt) = one.triangles.array() + i * nv;
   }
   cuv::SolveControl control;
   cuv::Options options;

@@ -30,7 +30,8 @@ struct UntangleResult {
   Eigen::VectorXd alpha;
   bool success = false;  // no face with area <= 0, every row holds, every alpha > 0
   int iterations = 0;
-  int flipped_start = 0;  // inverted faces at the (projected) start
+  int flipped_start = 0;  // inverted faces (short of min_det) at the (projected) start
+  int flipped_best = 0;   // the fewest at any iteration
   double violation = 0;   // max |C x - d|
 };
 
