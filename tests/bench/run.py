@@ -190,24 +190,29 @@ def fmt_r(x):
     return "-" if x is None else f"{x:.2f}x"
 
 
-def refined(summary):
-    """Whether the flip-free refinement produced the result (island stages),
-    ran without producing it (its time spent, result still re-weighting's),
-    or did not run."""
+def flip_free_stage(summary):
+    """What made the result flip-free after re-weighting (the islands'
+    stages): "local" (the flipped faces' neighbourhoods untangled),
+    "island" (a whole island untangled or refined), "failed" (it ran and
+    flips are left), "-" (re-weighting alone), with the stage's seconds."""
     stages = summary.get("stages")
     if stages is None:
         return "?"
     seconds = summary.get("timings", {}).get("refine", {}).get("median", 0.0)
-    if "refinement" in stages:
-        return f"yes ({fmt_t(seconds)} s)"
-    return f"failed ({fmt_t(seconds)} s)" if summary.get("flipped") and seconds > 0.1 else "no"
+    if summary.get("flipped") and seconds > 0.1:
+        return f"failed ({fmt_t(seconds)} s)"
+    if any(s in ("refinement", "untangle", "untangle+refinement") for s in stages):
+        return f"island ({fmt_t(seconds)} s)"
+    if any(s.startswith("local") for s in stages):
+        return f"local ({fmt_t(seconds)} s)"
+    return "-"
 
 
 def table(rows, args):
     head = ("| mesh | faces | Blender Conformal s | Blender Angle Based s | ours s | ours / Conformal "
             "| ours constrained s | constrained / Conformal | constraints | flips C / AB / ours / ours-c "
             "| isometric C / AB / ours / ours-c | ours: native s (op overhead s) | CLI total s "
-            "| CLI step1 / step2 / refine s | re-weighting it. (plain / c) | refined (plain / c) | CLI peak MB |")
+            "| CLI step1 / step2 / refine s | re-weighting it. (plain / c) | flip-free stage (plain / c) | CLI peak MB |")
     lines = [head, "|" + "|".join(["---"] * (head.count("|") - 1)) + "|"]
     for r in rows:
         b = r["blender"]
@@ -245,7 +250,7 @@ def table(rows, args):
             f"{fmt_t(nat.get('timings', {}).get('step2', {}).get('median'))} / "
             f"{fmt_t(nat.get('timings', {}).get('refine', {}).get('median'))} "
             f"| {nat.get('iterations', '-')} / {nat_c.get('iterations', '-')} "
-            f"| {refined(nat)} / {refined(nat_c)} "
+            f"| {flip_free_stage(nat)} / {flip_free_stage(nat_c)} "
             f"| {fmt_t((nat.get('peak_memory_mb') or {}).get('median'))} |")
     return "\n".join(lines) + "\n"
 

@@ -3,12 +3,11 @@
 #include <gtest/gtest.h>
 
 #include "cuv/edge_rows.h"
-#include "cuv/frames.h"
 #include "cuv/injectivity.h"
 #include "cuv/local_repair.h"
-#include "cuv/rotations.h"
 #include "cuv/solve_island.h"
 #include "geometry_checks.h"
+#include "island_steps.h"
 #include "mesh_fixtures.h"
 
 namespace cuv_test {
@@ -38,26 +37,16 @@ std::vector<int> rings_from(const cuv::TriMesh& mesh, const std::vector<int>& fa
   return d;
 }
 
-struct FirstSolve {
-  std::vector<cuv::Island> islands;
-  std::vector<cuv::PreparedIsland> prepared;
-  std::vector<cuv::IslandConstraints> lowered;
-  std::vector<double> theta;
+struct FirstSolve : SteppedIsland {
   cuv::InjectivityOutcome stitched;
 };
 
 // Steps 1 and 2 on island 0, without re-weighting.
 FirstSolve first_solve(const cuv::MeshInput& in) {
   FirstSolve p;
-  p.islands = cuv::cut_along_seams(in);
-  for (auto& island : p.islands) p.prepared.push_back(cuv::prepare_island(island));
-  p.lowered = cuv::lower_constraints(in, p.islands, p.prepared);
+  static_cast<SteppedIsland&>(p) = step1(in);
   const cuv::TriMesh& mesh = p.islands[0].mesh;
-  const auto& frames = p.prepared[0].frames;
-  const auto w = cuv::solve_rotations(
-      cuv::build_rotation_system(mesh, frames, p.prepared[0].topology, &p.lowered[0]), "test");
-  p.theta = cuv::propagate_frames(mesh, frames, w);
-  cuv::Stitcher stitcher(mesh, frames, p.theta, &p.lowered[0], true);
+  cuv::Stitcher stitcher(mesh, p.prepared[0].frames, p.theta, &p.lowered[0], true);
   cuv::Options once;
   once.max_iterations = 0;
   p.stitched = cuv::stitch_without_flips(stitcher, mesh, once);

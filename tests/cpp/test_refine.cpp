@@ -11,30 +11,13 @@
 #include "cuv/tutte.h"
 #include "cuv/untangle.h"
 #include "geometry_checks.h"
+#include "island_steps.h"
 #include "mesh_fixtures.h"
 
 namespace cuv_test {
 namespace {
 
-struct Prepared {
-  std::vector<cuv::Island> islands;
-  std::vector<cuv::PreparedIsland> prepared;
-  std::vector<cuv::IslandConstraints> lowered;
-  std::vector<double> theta;
-};
-
-Prepared step1(const cuv::MeshInput& in) {
-  Prepared p;
-  p.islands = cuv::cut_along_seams(in);
-  for (auto& island : p.islands) p.prepared.push_back(cuv::prepare_island(island));
-  p.lowered = cuv::lower_constraints(in, p.islands, p.prepared);
-  const cuv::TriMesh& mesh = p.islands[0].mesh;
-  const auto& frames = p.prepared[0].frames;
-  const auto w = cuv::solve_rotations(
-      cuv::build_rotation_system(mesh, frames, p.prepared[0].topology, &p.lowered[0]), "test");
-  p.theta = cuv::propagate_frames(mesh, frames, w);
-  return p;
-}
+using Prepared = SteppedIsland;
 
 // Step 2 with the default re-weighting, on island 0.
 cuv::InjectivityOutcome reweight(const Prepared& p) {
