@@ -78,7 +78,7 @@ InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
   const size_t few = static_cast<size_t>(kFewFlips * static_cast<double>(mesh.n_faces()));
   std::vector<size_t> counts{out.flipped.size()};
   auto leave_to_repair = [&] {
-    if (!options.refine || !bad.empty()) return false;
+    if (!options.refine || options.refine_iterations <= 0 || !bad.empty()) return false;
     const size_t now = out.flipped.size();
     const bool stalled = counts.size() > kStallIterations &&
                          now > kProgress * static_cast<double>(counts[counts.size() - 1 - kStallIterations]);

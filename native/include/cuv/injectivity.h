@@ -58,9 +58,9 @@ constexpr double kMaxFaceWeight = 1000.0;
 // When the refinement stage follows (Options::refine), re-weighting stops
 // early: once at most kFewFlips of the island's faces are flipped, or when
 // the last kStallIterations iterations have not brought the count below
-// kProgress times what it was before them. The local repair (local_repair.h) clears
-// a few small clusters for less than the re-weighting solves they would
-// take: per real mesh the count falls by 10-40% an iteration at first, then
+// kProgress times what it was before them. The local repair
+// (local_repair.h) clears a few small clusters for less than the
+// re-weighting solves they would take: per real mesh the count falls by 10-40% an iteration at first, then
 // creeps (bunny00 616 -> 35 in 7 iterations, then 28 more to reach 0;
 // mannequin-devil 2366 -> 1 in 8, then stuck at 1 for 32; man stalls near
 // 2000 from the 6th; with constraints the fall is slower and steadier). On
