@@ -53,7 +53,7 @@ def default_memory_limit_gb() -> float:
 class Settings:
     """What the operator's options control; defaults match the operator's."""
 
-    max_iterations: int = 40  # re-weighting iterations against flipped triangles
+    max_iterations: int = 40  # most re-weighting iterations against flipped triangles
     pack_islands: bool = True  # run Blender's packer after the row layout
     margin: float = 0.001  # space between islands, in UV units
     only_selected: bool = True  # unwrap selected faces only (else all visible)
