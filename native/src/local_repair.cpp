@@ -160,8 +160,9 @@ std::vector<double> least_determinants(const TriMesh& mesh, const Patch& patch, 
 
 }  // namespace
 
-LocalRepair repair_flips_locally(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
-                                 const Options& options, MatX2d& uv, std::vector<int>& flipped) {
+LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeometry>& island_faces,
+                                 const EdgeRows& rows, const Options& options, MatX2d& uv,
+                                 std::vector<int>& flipped) {
   LocalRepair out;
   if (flipped.empty() || options.untangle_iterations <= 0) return out;
   const int n = static_cast<int>(mesh.n_vertices());
@@ -174,7 +175,6 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const LocalFrames& frames,
     // a constrained edge turned back is not a local defect
     if (!(projector.violation(x) < 1e-9) || !(alpha.array() > 0).all()) return out;
   }
-  const std::vector<FaceGeometry> island_faces = face_geometry(mesh, frames);
   const double diagonal = (uv.colwise().maxCoeff() - uv.colwise().minCoeff()).norm();
   const size_t largest = island_faces.size() / 2;
   for (int rings = 2;; rings *= 2) {

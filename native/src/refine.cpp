@@ -238,7 +238,9 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
                          const std::vector<double>& theta, const IslandConstraints& constraints,
                          const Options& options, MatX2d& uv, std::vector<int>& flipped) {
   StageReport report;
-  report.energy_before = symmetric_dirichlet(mesh, frames, uv);
+  const std::vector<FaceGeometry> faces = face_geometry(mesh, frames);  // once for every stage
+  const int n = static_cast<int>(mesh.n_vertices());
+  report.energy_before = total_energy(faces, uv);
   report.energy_after = report.energy_before;
   const bool wanted = flipped.empty() ? options.minimize_distortion : options.refine;
   if (!wanted || options.refine_iterations <= 0) return report;
@@ -246,17 +248,17 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
   // Flipped faces left: first where they are (local_repair.h).
   LocalRepair local;
   if (!flipped.empty()) {
-    local = repair_flips_locally(mesh, frames, rows, options, uv, flipped);
+    local = repair_flips_locally(mesh, faces, rows, options, uv, flipped);
     if (local.success) {
       report.stage = "local untangle";
       report.refine_iterations = local.iterations;
-      report.energy_after = symmetric_dirichlet(mesh, frames, uv);
+      report.energy_after = total_energy(faces, uv);
     }
   }
   if (flipped.empty()) {
     if (local.success && !options.minimize_distortion) return report;
-    const RefineResult r = refine_flip_free(mesh, frames, rows, uv, options.refine_iterations,
-                                               options.refine_tolerance);
+    const RefineResult r = refine_flip_free(faces, n, rows, uv, options.refine_iterations,
+                                            options.refine_tolerance);
     report.refine_iterations += r.iterations;
     if (r.success && r.energy_end < report.energy_after) {
       uv = r.uv;
@@ -280,15 +282,15 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
   };
   auto untangle_and_refine = [&](const MatX2d& start) {
     if (options.untangle_iterations <= 0) return false;
-    const UntangleResult u = untangle(mesh, frames, rows, start, options.untangle_iterations);
+    const UntangleResult u = untangle(faces, n, rows, start, options.untangle_iterations);
     untangle_iterations += u.iterations;
     if (!u.success) return false;
-    const RefineResult r = refine_flip_free(mesh, frames, rows, u.uv, options.refine_iterations,
-                                               options.refine_tolerance);
+    const RefineResult r = refine_flip_free(faces, n, rows, u.uv, options.refine_iterations,
+                                            options.refine_tolerance);
     if (r.success && r.energy_end <= r.energy_start)
       take(r.uv, r.iterations, "untangle+refinement", r.energy_end);
     else
-      take(u.uv, 0, "untangle", symmetric_dirichlet(mesh, frames, u.uv));
+      take(u.uv, 0, "untangle", total_energy(faces, u.uv));
     return true;
   };
   if (constrained) {
@@ -299,7 +301,7 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
     return report;
   }
   const MatX2d tutte = scaled_tutte(mesh, frames, topology);
-  const RefineResult r = refine_flip_free(mesh, frames, rows, tutte, options.refine_iterations,
+  const RefineResult r = refine_flip_free(faces, n, rows, tutte, options.refine_iterations,
                                           options.refine_tolerance);
   report.refine_iterations = r.iterations;
   if (r.success) take(r.uv, r.iterations, "refinement", r.energy_end);

@@ -10,11 +10,17 @@ namespace {
 
 using Schedule = cuv::Options::Reweighting;
 
+// Step 2 solved once: no re-weighting, no refinement stage.
+cuv::Options step2_once() {
+  cuv::Options o;
+  o.max_iterations = 0;
+  o.refine = false;
+  return o;
+}
+
 TEST(Injectivity, SphereWithSmallHoleFlipsWithoutReweightingAndNotWith) {
   const cuv::MeshInput in = sphere_with_hole(12, 24, 0.3);
-  cuv::Options plain;
-  plain.max_iterations = 0;
-  plain.refine = false;
+  const cuv::Options plain = step2_once();
   EXPECT_GT(count_flipped(cuv::unwrap(in, plain)), 0);
 
   // up to 40 iterations, no refinement stage: the default schedule and the paper's +5
@@ -48,9 +54,7 @@ TEST(Injectivity, DefaultScheduleIsMultiplicative) {
 // Flips counted from the UVs' signed areas.
 TEST(Injectivity, DefaultNeedsFewerIterationsThanAdditive) {
   const cuv::MeshInput in = sphere_with_hole(14, 28, 0.25);
-  cuv::Options plain;
-  plain.max_iterations = 0;
-  plain.refine = false;
+  const cuv::Options plain = step2_once();
   ASSERT_GT(count_flipped(cuv::unwrap(in, plain)), 50);
 
   cuv::Options growth;

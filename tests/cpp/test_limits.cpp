@@ -20,10 +20,12 @@
 #include "cuv/linalg/sparse_cholesky.h"
 #include "cuv/unwrap.h"
 #include "mesh_fixtures.h"
+#include "test_support.h"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using cuv_test::thrown_message;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -109,17 +111,14 @@ TEST(Cancel, ManyIslandsStopBetweenIslands) {
 TEST(MemoryLimit, AFewMegabytesRefuseABigGridNamingTheLimit) {
   cuv::Options options;
   options.memory_limit_mb = 4;
-  try {
-    cuv::unwrap(bumpy(100), options);  // 20000 triangles
-    FAIL() << "no MemoryLimitError";
-  } catch (const cuv::MemoryLimitError& e) {
-    const std::string message = e.what();
-    EXPECT_TRUE(std::regex_search(
-        message, std::regex("^the mesh \\(20000 faces\\) needs about [0-9.]+ MB for its set-up, "
-                            "over the 4\\.0 MB memory limit: raise the limit or unwrap fewer "
-                            "faces at once$")))
-        << message;
-  }
+  const std::string message = thrown_message<cuv::MemoryLimitError>(
+      [&] { cuv::unwrap(bumpy(100), options); });  // 20000 triangles
+  ASSERT_FALSE(message.empty()) << "no MemoryLimitError";
+  EXPECT_TRUE(std::regex_search(
+      message, std::regex("^the mesh \\(20000 faces\\) needs about [0-9.]+ MB for its set-up, "
+                          "over the 4\\.0 MB memory limit: raise the limit or unwrap fewer "
+                          "faces at once$")))
+      << message;
   options.memory_limit_mb = 0;  // no limit
   EXPECT_NO_THROW(cuv::unwrap(bumpy(100), options));
   options.memory_limit_mb = 4000;  // a roomy one
@@ -131,18 +130,15 @@ TEST(MemoryLimit, AnIslandsFactorisationOverTheLimitIsRefusedBeforeItIsAllocated
   // factorisation on top it does not.
   cuv::Options options;
   options.memory_limit_mb = 45;
-  try {
-    cuv::unwrap(bumpy(200), options);
-    FAIL() << "no MemoryLimitError";
-  } catch (const cuv::MemoryLimitError& e) {
-    const std::string message = e.what();
-    EXPECT_TRUE(std::regex_search(
-        message,
-        std::regex("^island 0 \\(80000 faces, e\\.g\\. face 0\\) needs about [0-9.]+ MB for its "
-                   "step [12] factorisation \\([0-9.]+ MB with the rest of the solve\\), over the "
-                   "45\\.0 MB memory limit: raise the limit or split the mesh with seams$")))
-        << message;
-  }
+  const std::string message =
+      thrown_message<cuv::MemoryLimitError>([&] { cuv::unwrap(bumpy(200), options); });
+  ASSERT_FALSE(message.empty()) << "no MemoryLimitError";
+  EXPECT_TRUE(std::regex_search(
+      message,
+      std::regex("^island 0 \\(80000 faces, e\\.g\\. face 0\\) needs about [0-9.]+ MB for its "
+                 "step [12] factorisation \\([0-9.]+ MB with the rest of the solve\\), over the "
+                 "45\\.0 MB memory limit: raise the limit or split the mesh with seams$")))
+      << message;
 }
 
 TEST(MemoryLimit, IsAlsoASolverError) {
@@ -170,17 +166,14 @@ TEST(MemoryLimit, TheFactorisationIsCheckedAfterItsAnalysis) {
   {
     const cuv::IslandScope scope(context);
     cuv::SparseCholesky cholesky("step 2");
-    try {
-      cholesky.factorize(A);
-      FAIL() << "no MemoryLimitError";
-    } catch (const cuv::MemoryLimitError& e) {
-      const std::string message = e.what();
-      EXPECT_TRUE(std::regex_search(
-          message, std::regex("^island 7 \\(12 faces, e\\.g\\. face 3\\) needs about [0-9.]+ [kM]B "
-                              "for its step 2 factorisation, over the 100 kB memory limit: "
-                              "raise the limit or split the mesh with seams$")))
-          << message;
-    }
+    const std::string message =
+        thrown_message<cuv::MemoryLimitError>([&] { cholesky.factorize(A); });
+    EXPECT_FALSE(message.empty()) << "no MemoryLimitError";
+    EXPECT_TRUE(std::regex_search(
+        message, std::regex("^island 7 \\(12 faces, e\\.g\\. face 3\\) needs about [0-9.]+ [kM]B "
+                            "for its step 2 factorisation, over the 100 kB memory limit: "
+                            "raise the limit or split the mesh with seams$")))
+        << message;
     EXPECT_EQ(cholesky.stats().factorizations, 0);  // refused before the numeric work
   }
   cuv::SparseCholesky outside("step 2");  // no island scope: no limit applies

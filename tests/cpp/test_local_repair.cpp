@@ -72,7 +72,8 @@ TEST(LocalRepair, UnflipsTheClusterAndLeavesTheRestWhereStep2PutIt) {
   cuv::MatX2d uv = p.stitched.uv;
   std::vector<int> flipped = p.stitched.flipped;
   const cuv::LocalRepair r =
-      cuv::repair_flips_locally(mesh, p.prepared[0].frames, rows, cuv::Options{}, uv, flipped);
+      cuv::repair_flips_locally(mesh, cuv::face_geometry(mesh, p.prepared[0].frames), rows,
+                                 cuv::Options{}, uv, flipped);
   ASSERT_TRUE(r.success);
   EXPECT_TRUE(flipped.empty());
   EXPECT_TRUE(flipped_here(mesh, uv).empty());
@@ -112,7 +113,8 @@ TEST(LocalRepair, DoesNothingWithoutFlips) {
   const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
   cuv::MatX2d uv = p.stitched.uv;
   std::vector<int> flipped;
-  EXPECT_FALSE(cuv::repair_flips_locally(mesh, p.prepared[0].frames, rows, cuv::Options{}, uv, flipped).success);
+  const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, p.prepared[0].frames);
+  EXPECT_FALSE(cuv::repair_flips_locally(mesh, faces, rows, cuv::Options{}, uv, flipped).success);
   EXPECT_EQ((uv - p.stitched.uv).cwiseAbs().maxCoeff(), 0.0);
 }
 

@@ -30,15 +30,21 @@ struct CommandRun {
 // captured in files of the current test's scratch folder.
 CommandRun run_cuv(const std::string& args, const std::string& group);
 
-// The message of the InputError `f` throws, or "" if it throws none.
-template <typename F>
-std::string input_error(F&& f) {
+// The message of the `Error` that `f` throws, or "" if it throws none.
+template <typename Error, typename F>
+std::string thrown_message(F&& f) {
   try {
     std::forward<F>(f)();
-  } catch (const cuv::InputError& e) {
+  } catch (const Error& e) {
     return e.what();
   }
   return "";
+}
+
+// The message of the InputError `f` throws, or "" if it throws none.
+template <typename F>
+std::string input_error(F&& f) {
+  return thrown_message<cuv::InputError>(std::forward<F>(f));
 }
 
 // An OBJ as the CLI writes it: positions, texture coordinates and faces

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "cuv/edge_rows.h"
-#include "cuv/local_frames.h"
+#include "cuv/face_system.h"
 #include "cuv/options.h"
 #include "cuv/types.h"
 
@@ -28,10 +28,11 @@ struct LocalRepair {
   int iterations = 0;  // untangling and refinement iterations, every attempt
 };
 
-// rows: the island's step-2 rows with its pins (build_edge_rows(..., true)),
-// which uv satisfies. On success uv is repaired and flipped cleared; on
-// failure neither changes.
-LocalRepair repair_flips_locally(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
-                                 const Options& options, MatX2d& uv, std::vector<int>& flipped);
+// faces: face_geometry(mesh, frames). rows: the island's step-2 rows with
+// its pins (build_edge_rows(..., true)), which uv satisfies. On success uv
+// is repaired and flipped cleared; on failure neither changes.
+LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeometry>& faces,
+                                 const EdgeRows& rows, const Options& options, MatX2d& uv,
+                                 std::vector<int>& flipped);
 
 }  // namespace cuv
