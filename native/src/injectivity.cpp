@@ -59,20 +59,23 @@ InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
   std::vector<char> mark(mesh.n_faces(), 0);
   InjectivityOutcome out;
   std::vector<int> bad;
-  auto solve = [&] {
+  // Runs one step-2 solve and records its UVs, flipped faces, bad scales
+  // and time (a polish's time is its solve's: added to the last entry).
+  auto take = [&](auto step, bool polish) {
     const auto start = std::chrono::steady_clock::now();
-    StitchResult r = stitcher.solve(face_weight, scale_weight);
+    StitchResult r = step();
     out.flipped = flipped_faces(mesh, r.uv);
     out.uv = std::move(r.uv);
     bad.clear();
     for (Eigen::Index a = 0; a < r.alpha.size(); ++a)
       if (!(r.alpha(a) > 0)) bad.push_back(static_cast<int>(a));
     out.bad_scales = static_cast<int>(bad.size());
-    out.seconds.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (polish) out.seconds.back() += seconds;
+    else out.seconds.push_back(seconds);
   };
   const bool additive = options.reweighting == Options::Reweighting::additive;
-  solve();
+  take([&] { return stitcher.solve(face_weight, scale_weight); }, false);
   // With the refinement on, stop once the flips are few or stalled (the
   // local repair takes them); without it, re-weighting is all there is.
   const size_t few = static_cast<size_t>(kFewFlips * static_cast<double>(mesh.n_faces()));
@@ -84,18 +87,29 @@ InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
                          now > kProgress * static_cast<double>(counts[counts.size() - 1 - kStallIterations]);
     return now <= few || stalled;
   };
-  while ((!out.flipped.empty() || !bad.empty()) && out.iterations < options.max_iterations &&
-         !leave_to_repair()) {
-    throw_if_cancelled(options);
-    for (int f : faces_to_raise(mesh, out.flipped, options.reweighting, mark)) {
-      const double raised = additive ? face_weight[f] + options.flip_weight_increment
-                                     : face_weight[f] * kReweightingFactor;
-      face_weight[f] = std::min(raised, kMaxFaceWeight);
+  auto go_on = [&] {
+    return (!out.flipped.empty() || !bad.empty()) && out.iterations < options.max_iterations &&
+           !leave_to_repair();
+  };
+  // Intermediate solves are drafts (stitch.h); the one re-weighting stops
+  // at is polished to round-off, and re-weighting resumes if that changed
+  // its verdict.
+  while (true) {
+    while (go_on()) {
+      throw_if_cancelled(options);
+      for (int f : faces_to_raise(mesh, out.flipped, options.reweighting, mark)) {
+        const double raised = additive ? face_weight[f] + options.flip_weight_increment
+                                       : face_weight[f] * kReweightingFactor;
+        face_weight[f] = std::min(raised, kMaxFaceWeight);
+      }
+      for (int a : bad) scale_weight[a] *= 10;
+      take([&] { return stitcher.solve(face_weight, scale_weight, Stitcher::Accuracy::draft); }, false);
+      ++out.iterations;
+      counts.push_back(out.flipped.size());
     }
-    for (int a : bad) scale_weight[a] *= 10;
-    solve();
-    ++out.iterations;
-    counts.push_back(out.flipped.size());
+    if (!stitcher.needs_polish()) break;
+    take([&] { return stitcher.polish(); }, true);
+    counts.back() = out.flipped.size();
   }
   return out;
 }

@@ -216,7 +216,7 @@ void Stitcher::refactor_or_update(const std::vector<Eigen::Triplet<double>>& col
 }
 
 StitchResult Stitcher::solve(const std::vector<double>& face_weight,
-                             const std::vector<double>& scale_weight) {
+                             const std::vector<double>& scale_weight, Accuracy accuracy) {
   const auto start = std::chrono::steady_clock::now();
   const bool first = cholesky_.stats().factorizations == 0;
   std::vector<Eigen::Triplet<double>> columns;
@@ -258,25 +258,35 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
     for (int c = 0; c < n; ++c) largest = std::max(largest, std::abs(h_values_[M_.outerIndexPtr()[c]]));
     rho_ = 1e4 * largest;
   }
-  const double rho = rho_;
   double* values = M_.valuePtr();
-  for (size_t k = 0; k < h_values_.size(); ++k) values[k] = h_values_[k] + rho * ctc_values_[k];
+  for (size_t k = 0; k < h_values_.size(); ++k) values[k] = h_values_[k] + rho_ * ctc_values_[k];
   stats_.assemble += since(start);
   if (first) cholesky_.factorize(M_);
   else refactor_or_update(columns, rank, can_update);
 
+  draft_ = accuracy == Accuracy::draft;
+  if (draft_) return solve_multipliers(kDraftTolerance * (1 + d_.cwiseAbs().maxCoeff()), false);
+  return solve_multipliers(exact_tolerance(), true);
+}
+
+StitchResult Stitcher::polish() {
+  if (!draft_) throw SolverError("step 2: polish without a draft solve");
+  draft_ = false;
+  return solve_multipliers(exact_tolerance(), true);
+}
+
+StitchResult Stitcher::solve_multipliers(double tolerance, bool check) {
   Eigen::VectorXd x;
-  const double tolerance = 1e-13 * (1 + d_.cwiseAbs().maxCoeff());
   double violation = 0;
   for (int it = 0; it < 100; ++it) {
-    x = cholesky_.solve(rhs_.col(0) + Ct_ * (rho * d_ - lambda_));
+    x = cholesky_.solve(rhs_.col(0) + Ct_ * (rho_ * d_ - lambda_));
     ++stats_.multiplier_solves;
     const Eigen::VectorXd r = C_ * x - d_;
     violation = r.cwiseAbs().maxCoeff();
+    lambda_ += rho_ * r;  // also after the last: the next solve starts from it
     if (violation < tolerance) break;
-    lambda_ += rho * r;
   }
-  if (!(violation < 1e3 * tolerance)) {
+  if (check && !(violation < 1e3 * tolerance)) {
     // the edge equations contradict each other (or the pins): name the owners
     const Eigen::VectorXd r = C_ * x - d_;
     std::set<int> owners;
@@ -289,7 +299,6 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
   }
   return expand(x.segment(0, n_free_), x.segment(n_free_, n_free_), x.tail(n_alpha_));
 }
-
 
 StitchResult Stitcher::expand(const Eigen::VectorXd& u, const Eigen::VectorXd& v,
                               Eigen::VectorXd alpha) const {

@@ -3,6 +3,7 @@
 
 #include "cuv/injectivity.h"
 #include "geometry_checks.h"
+#include "island_steps.h"
 #include "mesh_fixtures.h"
 
 namespace cuv_test {
@@ -101,6 +102,69 @@ TEST(Injectivity, StopsEarlyWhereTheRepairFollows) {
   EXPECT_GE(repaired.iterations, static_cast<int>(cuv::kStallIterations));
   EXPECT_EQ(count_flipped(repaired), 0);
   EXPECT_LT(max_corner_gap(in, repaired, false), 1e-12);
+}
+
+// A line from a small hole outwards, on a cap that flips around the hole:
+// re-weighting needs several solves under the line's rows.
+cuv::MeshInput cap_with_line(std::vector<int>* chain) {
+  cuv::MeshInput in = sphere_with_hole(16, 32, 0.2);
+  cuv::Constraint line;
+  line.type = cuv::ConstraintType::Line;
+  for (int r = 0; r < 8; ++r) line.vertices.push_back(r * 32 + 7);
+  in.constraints = {line};
+  *chain = line.vertices;
+  return in;
+}
+
+// Intermediate re-weighting solves stop the multiplier iterations early
+// (stitch.h, drafts); the result must still meet the rows to round-off.
+TEST(Injectivity, ConstrainedReweightingEndsWithTheLineExact) {
+  std::vector<int> chain;
+  const cuv::MeshInput in = cap_with_line(&chain);
+  cuv::Options reweighting_only;
+  reweighting_only.refine = false;
+  const cuv::Result r = cuv::unwrap(in, reweighting_only);
+  ASSERT_GT(r.iterations, 1);
+  EXPECT_EQ(count_flipped(r), 0);
+  EXPECT_LT(line_residual(vertex_uv(in, r), chain), 1e-12);
+  EXPECT_LT(max_corner_gap(in, r, false), 1e-12);
+}
+
+// A polished draft is the exact solve with the same weights; the draft
+// itself misses the line by no more than the draft tolerance.
+TEST(Injectivity, PolishedDraftEqualsTheExactSolve) {
+  std::vector<int> chain;
+  const SteppedIsland p = step1(cap_with_line(&chain));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const auto& frames = p.prepared[0].frames;
+  for (int& v : chain)  // input vertex -> island vertex
+    v = static_cast<int>(std::find(p.islands[0].source_vertex.begin(), p.islands[0].source_vertex.end(), v) -
+                         p.islands[0].source_vertex.begin());
+  std::vector<double> w(mesh.n_faces(), 1.0);
+  cuv::Stitcher drafted(mesh, frames, p.theta, &p.lowered[0], true);
+  const std::vector<double> scales(drafted.scale_unknowns(), 1.0);
+  const cuv::StitchResult first = drafted.solve(w, scales);
+  for (auto f : mesh.faces()) {  // raise the weights of the flipped faces, as re-weighting does
+    auto fv = mesh.cfv_iter(f);
+    const int a = (fv++)->idx(), b = (fv++)->idx(), c = fv->idx();
+    const Eigen::Vector2d e1 = first.uv.row(b) - first.uv.row(a), e2 = first.uv.row(c) - first.uv.row(a);
+    if (!(e1.x() * e2.y() - e1.y() * e2.x() > 0)) w[f.idx()] = 4.0;
+  }
+  ASSERT_NE(std::count(w.begin(), w.end(), 4.0), 0);
+
+  const cuv::StitchResult draft = drafted.solve(w, scales, cuv::Stitcher::Accuracy::draft);
+  EXPECT_TRUE(drafted.needs_polish());
+  const double draft_miss = line_residual(draft.uv, chain);
+  EXPECT_LT(draft_miss, 10 * cuv::kDraftTolerance);
+  const cuv::StitchResult polished = drafted.polish();
+  EXPECT_FALSE(drafted.needs_polish());
+
+  cuv::Stitcher exact(mesh, frames, p.theta, &p.lowered[0], true);
+  exact.solve(std::vector<double>(mesh.n_faces(), 1.0), scales);
+  const cuv::StitchResult reference = exact.solve(w, scales);
+  EXPECT_LT(line_residual(polished.uv, chain), 1e-12);
+  EXPECT_LT((polished.uv - reference.uv).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_LT(line_residual(polished.uv, chain), draft_miss);
 }
 
 }  // namespace

@@ -20,6 +20,17 @@
 // changed, CHOLMOD's low-rank update of the factorisation (each face's
 // change is two rank-1 terms per block), by a fixed rule on the rank.
 // The multipliers lambda carry over as the next solve's starting point.
+//
+// Accuracy::draft stops the multiplier iterations at kDraftTolerance
+// instead of round-off: re-weighting only needs the signs of the UV areas
+// of its intermediate solves, and each multiplier iteration gains about 3
+// digits from a warm lambda (1e-7 -> 1e-10 -> 1e-13 on bunny00), so a draft
+// is one or two solves instead of four or five. polish() then finishes the
+// last draft to round-off on the same factorisation. Measured with the
+// benchmark's constraint sets: multiplier solves 38 -> 22 (bunny00),
+// 205 -> 83 (armadillo), the same iterations and flips on 6 real meshes;
+// a draft tolerance of 1e-6 saved a little more but changed armadillo's
+// re-weighting path (38 -> 40 iterations).
 
 #include <array>
 #include <vector>
@@ -39,6 +50,10 @@ struct StitchResult {
   Eigen::VectorXd alpha;  // per scale unknown
 };
 
+// The constraint rows' largest miss a draft solve accepts, relative to
+// the island (whose bounding-box diagonal is 1, solve_island.cpp).
+constexpr double kDraftTolerance = 1e-7;
+
 // Where step 2's time goes, accumulated over a Stitcher's solves (seconds).
 struct StitchStats {
   double setup = 0;     // constraint rows, pattern, C^T C (constructor)
@@ -57,8 +72,17 @@ class Stitcher {
   Stitcher(const TriMesh& mesh, const LocalFrames& frames, std::vector<double> theta,
            const IslandConstraints* constraints, bool use_pins);
 
+  enum class Accuracy { exact, draft };
+
   // face_weight: one per face (> 0); scale_weight: one per scale unknown.
-  StitchResult solve(const std::vector<double>& face_weight, const std::vector<double>& scale_weight);
+  // Accuracy applies with constraint rows only (without, a solve is exact).
+  StitchResult solve(const std::vector<double>& face_weight, const std::vector<double>& scale_weight,
+                     Accuracy accuracy = Accuracy::exact);
+  // True when the last solve left the constraint rows at a draft's miss.
+  bool needs_polish() const { return draft_; }
+  // The last solve's weights to round-off: more multiplier iterations, no
+  // refactorisation. Only after a solve.
+  StitchResult polish();
 
   int scale_unknowns() const { return n_alpha_; }
   StitchStats stats() const;
@@ -78,6 +102,11 @@ class Stitcher {
   void refactor_or_update(const std::vector<Eigen::Triplet<double>>& columns, int rank, bool can_update);
   // Position of entry (row, col), row >= col, in the values array.
   int slot(int row, int col) const;
+  // Multiplier iterations on the current factorisation until the rows
+  // miss by less than `tolerance`; with check, throws InputError naming
+  // the constraints that cannot all hold.
+  StitchResult solve_multipliers(double tolerance, bool check);
+  double exact_tolerance() const { return 1e-13 * (1 + d_.cwiseAbs().maxCoeff()); }
   StitchResult expand(const Eigen::VectorXd& u, const Eigen::VectorXd& v, Eigen::VectorXd alpha) const;
 
   const TriMesh& mesh_;
@@ -101,6 +130,7 @@ class Stitcher {
   std::vector<double> scale_weight_;        // scale weights now in the values
   Eigen::VectorXd lambda_;                  // multipliers of the last solve
   double rho_ = 0;                          // augmented-Lagrangian weight, fixed at the first solve
+  bool draft_ = false;                      // the last solve stopped at kDraftTolerance
   SparseCholesky cholesky_;
   StitchStats stats_;
 };
