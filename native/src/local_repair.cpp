@@ -1,10 +1,13 @@
 #include "cuv/local_repair.h"
 
 #include <algorithm>
+#include <unordered_map>
 
 #include "cuv/face_system.h"
+#include "cuv/metrics.h"
 #include "cuv/refine.h"
 #include "cuv/row_projector.h"
+#include "cuv/union_find.h"
 #include "cuv/untangle.h"
 
 namespace cuv {
@@ -17,12 +20,15 @@ namespace {
 // Dirichlet energy instead) at a fraction of the time.
 constexpr int kPatchRefineIterations = 3;
 
-// The faces that touch a free vertex, over their own vertex numbering.
-struct Patch {
-  std::vector<FaceGeometry> faces;  // corners numbered in `vertex`
-  std::vector<int> face;            // island face of each patch face
-  std::vector<int> vertex;          // island vertex of each patch vertex
-  std::vector<int> local;           // patch vertex of each island vertex, -1 outside
+// The free vertices of one round (2, 4, 8, ... rings around the flipped
+// faces still to repair), split where no face joins them: each cluster is
+// repaired on its own, so an easy one is not held back by a hard one and
+// each system is small. Patches of different clusters share no face and
+// no free vertex, so the order they are repaired in does not matter.
+struct Clusters {
+  std::vector<int> of_vertex;               // cluster of each free island vertex, -1 if fixed
+  std::vector<std::vector<int>> faces;      // per cluster: island faces touching its free vertices
+  std::vector<std::vector<int>> flipped;    // per cluster: its flipped faces
 };
 
 // Vertices within `rings` edge rings of the flipped faces' corners.
@@ -48,78 +54,117 @@ std::vector<char> free_vertices(const TriMesh& mesh, const std::vector<int>& fli
   return free;
 }
 
-Patch make_patch(const std::vector<FaceGeometry>& island_faces, const std::vector<char>& free) {
-  Patch p;
-  p.local.assign(free.size(), -1);
-  for (size_t f = 0; f < island_faces.size(); ++f) {
-    const FaceGeometry& d = island_faces[f];
-    if (!free[d.v[0]] && !free[d.v[1]] && !free[d.v[2]]) continue;
-    FaceGeometry local = d;
-    for (int k = 0; k < 3; ++k) {
-      int& l = p.local[d.v[k]];
-      if (l < 0) {
-        l = static_cast<int>(p.vertex.size());
-        p.vertex.push_back(d.v[k]);
+Clusters split_clusters(const std::vector<FaceGeometry>& faces, const std::vector<char>& free,
+                        const std::vector<int>& flipped) {
+  const int n = static_cast<int>(free.size());
+  UnionFind sets(n);
+  for (const FaceGeometry& d : faces)
+    for (int k = 0; k < 2; ++k)
+      for (int l = k + 1; l < 3; ++l)
+        if (free[d.v[k]] && free[d.v[l]]) sets.unite(d.v[k], d.v[l]);
+  Clusters out;
+  out.of_vertex.assign(n, -1);
+  std::vector<int> of_root(n, -1);
+  for (int v = 0; v < n; ++v) {
+    if (!free[v]) continue;
+    int& c = of_root[sets.find(v)];
+    if (c < 0) c = static_cast<int>(out.faces.size()), out.faces.emplace_back();
+    out.of_vertex[v] = c;
+  }
+  out.flipped.resize(out.faces.size());
+  for (size_t f = 0; f < faces.size(); ++f)
+    for (int v : faces[f].v)
+      if (out.of_vertex[v] >= 0) {
+        out.faces[out.of_vertex[v]].push_back(static_cast<int>(f));
+        break;
       }
-      local.v[k] = l;
+  for (int f : flipped) out.flipped[out.of_vertex[faces[f].v[0]]].push_back(f);
+  return out;
+}
+
+// One cluster's faces over their own vertex numbering.
+struct Patch {
+  std::vector<FaceGeometry> faces;  // corners numbered in `vertex`
+  std::vector<int> face;            // island face of each patch face
+  std::vector<int> vertex;          // island vertex of each patch vertex
+  std::vector<char> free;           // per patch vertex: free (else pinned where it is)
+  std::unordered_map<int, int> local;  // patch vertex of each island vertex in the patch
+};
+
+Patch make_patch(const std::vector<FaceGeometry>& island_faces, const Clusters& clusters, int c) {
+  Patch p;
+  for (int f : clusters.faces[c]) {
+    FaceGeometry local = island_faces[f];
+    for (int& v : local.v) {
+      const auto [it, added] = p.local.emplace(v, static_cast<int>(p.vertex.size()));
+      if (added) {
+        p.vertex.push_back(v);
+        p.free.push_back(clusters.of_vertex[v] == c);
+      }
+      v = it->second;
     }
     p.faces.push_back(local);
-    p.face.push_back(static_cast<int>(f));
+    p.face.push_back(f);
   }
   return p;
 }
 
-// The island's rows that touch a free vertex, over the patch's unknowns
-// [u; v; free scales]: a scale stays free only if every row it appears in is
-// kept (else it keeps its value alpha), and each fixed patch vertex is pinned
-// where it is.
-EdgeRows patch_rows(const EdgeRows& rows, int n, const Patch& patch, const std::vector<char>& free,
-                    const Eigen::VectorXd& alpha, const MatX2d& uv) {
+// The island's rows that touch a free patch vertex, over the patch's
+// unknowns [u; v; free scales]: a scale stays free only if every row it
+// appears in is kept (else it keeps its value alpha), and each fixed patch
+// vertex is pinned where it is. C_by_row: rows.C in row-major order.
+EdgeRows patch_rows(const EdgeRows& rows, const Eigen::SparseMatrix<double, Eigen::RowMajor>& C_by_row,
+                    const Patch& patch, const Eigen::VectorXd& alpha, const MatX2d& uv) {
   const Eigen::SparseMatrix<double>& C = rows.C;
-  std::vector<int> row_of(C.rows(), -1);
-  for (int c = 0; c < 2 * n; ++c)
-    if (free[c % n])
-      for (Eigen::SparseMatrix<double>::InnerIterator it(C, c); it; ++it) row_of[it.row()] = 0;
-  EdgeRows out;
-  for (Eigen::Index r = 0; r < C.rows(); ++r)
-    if (row_of[r] == 0) {
-      row_of[r] = static_cast<int>(out.owner.size());
-      out.owner.push_back(rows.owner[r]);
-    }
-  std::vector<int> scale_of(rows.scales, -1);
-  for (int a = 0; a < rows.scales; ++a) {
-    bool all_kept = true, any = false;
-    for (Eigen::SparseMatrix<double>::InnerIterator it(C, 2 * n + a); it; ++it) {
-      any = true;
-      all_kept = all_kept && row_of[it.row()] >= 0;
-    }
-    if (any && all_kept) scale_of[a] = out.scales++;
+  const int n = static_cast<int>(uv.rows()), nl = static_cast<int>(patch.vertex.size());
+  std::unordered_map<int, int> row_of;  // island row -> patch row
+  std::vector<int> kept;
+  for (int l = 0; l < nl; ++l) {
+    if (!patch.free[l]) continue;
+    for (int axis = 0; axis < 2; ++axis)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(C, axis * n + patch.vertex[l]); it; ++it)
+        if (row_of.emplace(static_cast<int>(it.row()), 0).second) kept.push_back(static_cast<int>(it.row()));
   }
-  const int nl = static_cast<int>(patch.vertex.size());
-  std::vector<double> d(out.owner.size());
-  for (Eigen::Index r = 0; r < C.rows(); ++r)
-    if (row_of[r] >= 0) d[row_of[r]] = rows.d(r);
+  std::sort(kept.begin(), kept.end());
+  EdgeRows out;
+  for (int r : kept) {
+    row_of[r] = static_cast<int>(out.owner.size());
+    out.owner.push_back(rows.owner[r]);
+  }
+  std::unordered_map<int, int> scale_of;  // island scale -> patch scale, -1 held
+  for (int r : kept)
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(C_by_row, r); it; ++it) {
+      const int a = static_cast<int>(it.col()) - 2 * n;
+      if (a < 0 || scale_of.count(a)) continue;
+      bool all_kept = true;
+      for (Eigen::SparseMatrix<double>::InnerIterator jt(C, 2 * n + a); jt; ++jt)
+        all_kept = all_kept && row_of.count(static_cast<int>(jt.row()));
+      scale_of[a] = all_kept ? out.scales++ : -1;
+    }
+  std::vector<double> d(kept.size());
   std::vector<Eigen::Triplet<double>> triplets;
-  for (int c = 0; c < C.cols(); ++c)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(C, c); it; ++it) {
-      const int r = row_of[it.row()];
-      if (r < 0) continue;
+  for (int r : kept) {
+    const int pr = row_of[r];
+    d[pr] = rows.d(r);
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(C_by_row, r); it; ++it) {
+      const int c = static_cast<int>(it.col());
       if (c >= 2 * n) {
-        const int a = c - 2 * n;
-        if (scale_of[a] >= 0) triplets.emplace_back(r, 2 * nl + scale_of[a], it.value());
-        else d[r] -= it.value() * alpha(a);
+        const int a = scale_of[c - 2 * n];
+        if (a >= 0) triplets.emplace_back(pr, 2 * nl + a, it.value());
+        else d[pr] -= it.value() * alpha(c - 2 * n);
         continue;
       }
-      const int v = c % n, axis = c / n, l = patch.local[v];
-      if (l >= 0) triplets.emplace_back(r, axis * nl + l, it.value());
-      else d[r] -= it.value() * uv(v, axis);  // (a row's vertices are all in the patch)
+      const int v = c % n, axis = c / n;
+      const auto l = patch.local.find(v);
+      if (l != patch.local.end()) triplets.emplace_back(pr, axis * nl + l->second, it.value());
+      else d[pr] -= it.value() * uv(v, axis);  // (a row's vertices are all in the patch)
     }
+  }
   for (int l = 0; l < nl; ++l) {
-    const int v = patch.vertex[l];
-    if (free[v]) continue;
+    if (patch.free[l]) continue;
     for (int axis = 0; axis < 2; ++axis) {
       triplets.emplace_back(static_cast<int>(d.size()), axis * nl + l, 1.0);
-      d.push_back(uv(v, axis));
+      d.push_back(uv(patch.vertex[l], axis));
       out.owner.push_back(-1);
     }
   }
@@ -158,6 +203,48 @@ std::vector<double> least_determinants(const TriMesh& mesh, const Patch& patch, 
   return out;
 }
 
+struct Attempt {
+  bool repaired = false;  // uv holds the repaired patch
+  bool hopeless = false;  // the untangling unflipped no face at all
+  int iterations = 0;
+};
+
+// Untangles and refines one patch; on success writes its free vertices into uv.
+Attempt repair_patch(const TriMesh& mesh, const Patch& patch, const EdgeRows& rows,
+                     const Eigen::SparseMatrix<double, Eigen::RowMajor>& C_by_row,
+                     const Eigen::VectorXd& alpha, double diagonal, const Options& options, MatX2d& uv) {
+  Attempt out;
+  const EdgeRows local_rows = patch_rows(rows, C_by_row, patch, alpha, uv);
+  const int nl = static_cast<int>(patch.vertex.size());
+  MatX2d start(nl, 2);
+  for (int l = 0; l < nl; ++l) start.row(l) = uv.row(patch.vertex[l]);
+  const std::vector<double> min_det = least_determinants(mesh, patch, diagonal);
+  const UntangleResult u =
+      untangle(patch.faces, nl, local_rows, start, options.untangle_iterations, &min_det);
+  out.iterations += u.iterations;
+  out.hopeless = !u.success && u.flipped_best >= u.flipped_start;
+  if (!u.success) return out;
+  const RefineResult r = refine_flip_free(
+      patch.faces, nl, local_rows, u.uv,
+      std::min(kPatchRefineIterations, options.refine_iterations), options.refine_tolerance);
+  out.iterations += r.iterations;
+  // the refined patch if it is better and keeps the margin, else the untangled one
+  const bool refined = r.success && r.energy_end <= r.energy_start;
+  for (const MatX2d* local_uv : {refined ? &r.uv : nullptr, &u.uv}) {
+    if (!local_uv) continue;
+    for (int l = 0; l < nl; ++l)
+      if (patch.free[l]) uv.row(patch.vertex[l]) = local_uv->row(l);
+    bool clear = true;
+    for (int f : patch.face) clear = clear && clearly_positive(mesh, uv, f, diagonal);
+    if (clear) {
+      out.repaired = true;
+      return out;
+    }
+  }
+  for (int l = 0; l < nl; ++l) uv.row(patch.vertex[l]) = start.row(l);
+  return out;
+}
+
 }  // namespace
 
 LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeometry>& island_faces,
@@ -165,7 +252,6 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
                                  std::vector<int>& flipped) {
   LocalRepair out;
   if (flipped.empty() || options.untangle_iterations <= 0) return out;
-  const int n = static_cast<int>(mesh.n_vertices());
   Eigen::VectorXd alpha;
   if (rows.scales) {
     const RowProjector projector(rows);
@@ -177,46 +263,34 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
   }
   const double diagonal = (uv.colwise().maxCoeff() - uv.colwise().minCoeff()).norm();
   const size_t largest = island_faces.size() / 2;
-  for (int rings = 2;; rings *= 2) {
-    const std::vector<char> free = free_vertices(mesh, flipped, rings);
-    const Patch patch = make_patch(island_faces, free);
-    if (patch.faces.size() > largest) break;  // the whole-island stage does better
-    out.rings = rings;
-    out.faces = static_cast<int>(patch.faces.size());
-    const EdgeRows local_rows = patch_rows(rows, n, patch, free, alpha, uv);
-    const int nl = static_cast<int>(patch.vertex.size());
-    MatX2d start(nl, 2);
-    for (int l = 0; l < nl; ++l) start.row(l) = uv.row(patch.vertex[l]);
-    const std::vector<double> min_det = least_determinants(mesh, patch, diagonal);
-    const UntangleResult u =
-        untangle(patch.faces, nl, local_rows, start, options.untangle_iterations, &min_det);
-    out.iterations += u.iterations;
-    // no face came right: the flips are held by the constraint rows or far
-    // reaching (constrained man: 0 of 988 in 40 iterations at 2, 4, 8 and 16
-    // rings), and a larger patch would only cost more
-    if (!u.success && u.flipped_best >= u.flipped_start) break;
-    if (!u.success) continue;
-    const RefineResult r = refine_flip_free(
-        patch.faces, nl, local_rows, u.uv,
-        std::min(kPatchRefineIterations, options.refine_iterations), options.refine_tolerance);
-    out.iterations += r.iterations;
-    // the refined patch if it is better and keeps the margin, else the untangled one
-    const bool refined = r.success && r.energy_end <= r.energy_start;
-    for (const MatX2d* local_uv : {refined ? &r.uv : nullptr, &u.uv}) {
-      if (!local_uv) continue;
-      MatX2d repaired = uv;
-      for (int l = 0; l < nl; ++l)
-        if (free[patch.vertex[l]]) repaired.row(patch.vertex[l]) = local_uv->row(l);
-      bool clear = true;
-      for (int f : patch.face) clear = clear && clearly_positive(mesh, repaired, f, diagonal);
-      if (clear) {
-        uv = std::move(repaired);
-        flipped.clear();
-        out.success = true;
-        return out;
-      }
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> C_by_row = rows.C;
+  std::vector<int> pending = flipped;  // flipped faces of the clusters not yet repaired
+  bool hopeless = false;
+  auto give_up = [&] {  // the clusters repaired so far stay
+    flipped = flipped_faces(mesh, uv);
+    return out;
+  };
+  for (int rings = 2; !pending.empty(); rings *= 2) {
+    std::vector<int> failed;
+    const Clusters clusters = split_clusters(island_faces, free_vertices(mesh, pending, rings), pending);
+    for (size_t c = 0; c < clusters.faces.size(); ++c) {
+      const Patch patch = make_patch(island_faces, clusters, static_cast<int>(c));
+      if (patch.faces.size() > largest) return give_up();  // the whole-island stage does better
+      out.rings = std::max(out.rings, rings);
+      out.faces = std::max(out.faces, static_cast<int>(patch.faces.size()));
+      const Attempt a = repair_patch(mesh, patch, rows, C_by_row, alpha, diagonal, options, uv);
+      out.iterations += a.iterations;
+      // no face came right: the flips are held by the constraint rows or far
+      // reaching (constrained man: 0 of 988 in 40 iterations at 2, 4, 8 and 16
+      // rings), and a larger patch would only cost more; the others go on
+      hopeless = hopeless || a.hopeless;
+      if (!a.repaired && !a.hopeless) failed.insert(failed.end(), clusters.flipped[c].begin(), clusters.flipped[c].end());
     }
+    pending.swap(failed);
   }
+  if (hopeless) return give_up();
+  flipped.clear();
+  out.success = true;
   return out;
 }
 

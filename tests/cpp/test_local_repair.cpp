@@ -90,6 +90,42 @@ TEST(LocalRepair, UnflipsTheClusterAndLeavesTheRestWhereStep2PutIt) {
   EXPECT_GT(kept, 0);
 }
 
+// A second cluster far from the ring around the hole: one vertex near the
+// south pole pushed across its neighbours folds its fan. Both clusters are
+// repaired, each within its own rings.
+TEST(LocalRepair, RepairsSeparateClustersEachWhereItIs) {
+  const FirstSolve p = first_solve(sphere_with_hole(16, 32, 0.2));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const std::vector<int> ring = flipped_here(mesh, p.stitched.uv);
+  ASSERT_GT(ring.size(), 10u);
+  // the vertex farthest (in rings) from the flipped faces, moved onto a neighbour's far side
+  const std::vector<int> from_ring = rings_from(mesh, ring);
+  const int far = static_cast<int>(std::max_element(from_ring.begin(), from_ring.end()) - from_ring.begin());
+  ASSERT_GT(from_ring[far], 6);
+  const int next = mesh.cvv_begin(mesh.vertex_handle(far))->idx();
+  cuv::MatX2d uv = p.stitched.uv;
+  uv.row(far) += 1.5 * (uv.row(next) - uv.row(far));
+  const std::vector<int> before = flipped_here(mesh, uv);
+  ASSERT_GT(before.size(), ring.size());
+
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
+  std::vector<int> flipped = before;
+  const cuv::LocalRepair r =
+      cuv::repair_flips_locally(mesh, cuv::face_geometry(mesh, p.prepared[0].frames), rows,
+                                 cuv::Options{}, uv, flipped);
+  ASSERT_TRUE(r.success);
+  EXPECT_TRUE(flipped_here(mesh, uv).empty());
+  const std::vector<int> distance = rings_from(mesh, before);
+  int kept = 0;
+  for (size_t v = 0; v < distance.size(); ++v) {
+    if (static_cast<int>(v) == far || (distance[v] >= 0 && distance[v] <= r.rings)) continue;
+    EXPECT_EQ(uv(v, 0), p.stitched.uv(v, 0)) << "vertex " << v;
+    EXPECT_EQ(uv(v, 1), p.stitched.uv(v, 1)) << "vertex " << v;
+    ++kept;
+  }
+  EXPECT_GT(kept, 0);
+}
+
 TEST(LocalRepair, KeepsALineThroughTheClusterStraight) {
   cuv::Constraint line;
   const cuv::MeshInput in = cap_with_meridian(&line);

@@ -6,11 +6,14 @@
 // untangled and then refined (untangle.h, refine.h) with the constraint rows
 // that touch it still hard: a row on a free vertex stays a row, a scale
 // multiplier shared with rows outside the patch keeps its value, and the
-// patch's fixed vertices become pins. The patch grows (2, 4, 8, ... rings)
-// while it fails, up to half the island; past that the whole-island stage
-// (refine_stage) takes over. Faces outside the patch do not move, so the
-// result is flip-free when the patch's faces are; a patch is taken only if
-// each of its faces is positive by a margin that float32 storage keeps.
+// patch's fixed vertices become pins. The free vertices split into
+// clusters that no face joins, each repaired on its own (man: 2149 flipped
+// faces in one 12k-face patch took 54 Newton steps on the whole of it).
+// A cluster's patch grows (2, 4, 8, ... rings) while it fails, up to half
+// the island; past that the whole-island stage (refine_stage) takes over.
+// Faces outside the patches do not move, so the result is flip-free when
+// the patches' faces are; a patch is taken only if each of its faces is
+// positive by a margin that float32 storage keeps.
 
 #include <vector>
 
@@ -23,14 +26,15 @@ namespace cuv {
 
 struct LocalRepair {
   bool success = false;
-  int rings = 0;       // of the patch that succeeded (or the last one tried)
-  int faces = 0;       // in that patch
+  int rings = 0;       // the most any cluster's patch took (or was tried with)
+  int faces = 0;       // the largest patch tried
   int iterations = 0;  // untangling and refinement iterations, every attempt
 };
 
 // faces: face_geometry(mesh, frames). rows: the island's step-2 rows with
 // its pins (build_edge_rows(..., true)), which uv satisfies. On success uv
-// is repaired and flipped cleared; on failure neither changes.
+// is repaired and flipped cleared; on failure uv keeps the clusters that
+// were repaired and flipped lists the faces still flipped.
 LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeometry>& faces,
                                  const EdgeRows& rows, const Options& options, MatX2d& uv,
                                  std::vector<int>& flipped);
