@@ -130,6 +130,22 @@ TEST(Injectivity, ConstrainedReweightingEndsWithTheLineExact) {
   EXPECT_LT(max_corner_gap(in, r, false), 1e-12);
 }
 
+// With constraint rows re-weighting leaves more to the repair (up to 1% of
+// the faces, kFewFlipsWithRows): fewer iterations than re-weighting alone
+// needs, and the result is flip-free with the line exact all the same.
+TEST(Injectivity, WithRowsStopsSoonerAndTheRepairKeepsTheLine) {
+  std::vector<int> chain;
+  const cuv::MeshInput in = cap_with_line(&chain);
+  cuv::Options reweighting_only;
+  reweighting_only.refine = false;
+  const cuv::Result alone = cuv::unwrap(in, reweighting_only);
+  const cuv::Result repaired = cuv::unwrap(in);
+  EXPECT_LT(repaired.iterations, alone.iterations);
+  EXPECT_EQ(count_flipped(repaired), 0);
+  EXPECT_LT(line_residual(vertex_uv(in, repaired), chain), 1e-9);
+  EXPECT_LT(max_corner_gap(in, repaired, false), 1e-12);
+}
+
 // A polished draft is the exact solve with the same weights; the draft
 // itself misses the line by no more than the draft tolerance.
 TEST(Injectivity, PolishedDraftEqualsTheExactSolve) {

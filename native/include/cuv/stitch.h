@@ -85,6 +85,8 @@ class Stitcher {
   StitchResult polish();
 
   int scale_unknowns() const { return n_alpha_; }
+  // True with constraint rows (or pins): u, v and the scales solved coupled.
+  bool has_rows() const { return blocks_ == 2; }
   StitchStats stats() const;
 
  private:
