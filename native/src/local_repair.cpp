@@ -1,10 +1,13 @@
 #include "cuv/local_repair.h"
 
 #include <algorithm>
+#include <numeric>
 #include <unordered_map>
 
+#include "cuv/cancel.h"
 #include "cuv/face_system.h"
 #include "cuv/metrics.h"
+#include "cuv/parallel.h"
 #include "cuv/refine.h"
 #include "cuv/row_projector.h"
 #include "cuv/union_find.h"
@@ -206,6 +209,8 @@ std::vector<double> least_determinants(const TriMesh& mesh, const Patch& patch, 
 struct Attempt {
   bool repaired = false;  // uv holds the repaired patch
   bool hopeless = false;  // the untangling unflipped no face at all
+  bool too_large = false;  // the patch is over half the island: not tried
+  int faces = 0;           // in the patch
   int iterations = 0;
 };
 
@@ -270,15 +275,37 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
     flipped = flipped_faces(mesh, uv);
     return out;
   };
+  // Clusters in parallel where the island has the threads (cancel.h): their
+  // patches share no face and no free vertex, so each writes only its own
+  // rows of uv and reads none that another writes.
+  const int threads = current_island() ? current_island()->threads : 1;
   for (int rings = 2; !pending.empty(); rings *= 2) {
-    std::vector<int> failed;
     const Clusters clusters = split_clusters(island_faces, free_vertices(mesh, pending, rings), pending);
-    for (size_t c = 0; c < clusters.faces.size(); ++c) {
-      const Patch patch = make_patch(island_faces, clusters, static_cast<int>(c));
-      if (patch.faces.size() > largest) return give_up();  // the whole-island stage does better
+    const int count = static_cast<int>(clusters.faces.size());
+    std::vector<int> largest_first(count);
+    std::iota(largest_first.begin(), largest_first.end(), 0);
+    std::stable_sort(largest_first.begin(), largest_first.end(),
+                     [&](int a, int b) { return clusters.faces[a].size() > clusters.faces[b].size(); });
+    std::vector<Attempt> attempts(count);
+    {
+      const int used = thread_count(count, threads);
+      SingleThreadedBlas blas(used > 1);
+      parallel_for(largest_first, used, [&](int c) {
+        const Patch patch = make_patch(island_faces, clusters, c);
+        if (patch.faces.size() > largest) {
+          attempts[c].too_large = true;
+          return;
+        }
+        attempts[c] = repair_patch(mesh, patch, rows, C_by_row, alpha, diagonal, options, uv);
+        attempts[c].faces = static_cast<int>(patch.faces.size());
+      });
+    }
+    std::vector<int> failed;
+    for (int c = 0; c < count; ++c) {
+      const Attempt& a = attempts[c];
+      if (a.too_large) return give_up();  // the whole-island stage does better
       out.rings = std::max(out.rings, rings);
-      out.faces = std::max(out.faces, static_cast<int>(patch.faces.size()));
-      const Attempt a = repair_patch(mesh, patch, rows, C_by_row, alpha, diagonal, options, uv);
+      out.faces = std::max(out.faces, a.faces);
       out.iterations += a.iterations;
       // no face came right: the flips are held by the constraint rows or far
       // reaching (constrained man: 0 of 988 in 40 iterations at 2, 4, 8 and 16

@@ -77,7 +77,8 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   const TriMesh& mesh = island.mesh;
   const LocalFrames& frames = prepared.frames;
   const std::string where = describe_island(island);
-  const IslandContext context{&options, where, current_island() ? current_island()->base_bytes : 0.0};
+  const IslandContext* outer = current_island();
+  const IslandContext context{&options, where, outer ? outer->base_bytes : 0.0, outer ? outer->threads : 1};
   const IslandScope scope(context);  // cancel polls and the memory limit inside the stages
 
   std::map<std::string, double>& profile = out.profile;

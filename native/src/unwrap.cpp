@@ -1,7 +1,5 @@
 #include "cuv/unwrap.h"
 
-#include <dlfcn.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -16,71 +14,13 @@
 #include "cuv/islands.h"
 #include "cuv/linalg/checks.h"
 #include "cuv/lower_constraints.h"
+#include "cuv/parallel.h"
 #include "cuv/solve_island.h"
 #include "cuv/timer.h"
 #include "cuv/validate.h"
 
 namespace cuv {
 namespace {
-
-// The number of threads parallel_for uses for n jobs.
-int thread_count(int n, int threads_wanted) {
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return std::max(1, std::min(n, threads_wanted > 0 ? threads_wanted : hardware));
-}
-
-// Runs job(order[k]) for k in [0, n) on a few threads, taking the jobs in
-// that order (largest island first balances the threads); rethrows the error
-// of the lowest failing index so the message does not depend on thread timing.
-void parallel_for(const std::vector<int>& order, int threads_wanted,
-                  const std::function<void(int)>& job) {
-  const int n = static_cast<int>(order.size());
-  std::vector<std::exception_ptr> errors(n);
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int k = next++; k < n; k = next++) {
-      try {
-        job(order[k]);
-      } catch (...) {
-        errors[order[k]] = std::current_exception();
-      }
-    }
-  };
-  const int threads = thread_count(n, threads_wanted);
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
-}
-
-// OpenBLAS runs its own threads under CHOLMOD's supernodal factorisation.
-// While islands are solved on several threads at once, each island's BLAS
-// runs on its own thread instead: two levels of threads on the same cores
-// only contend (OpenBLAS's idle threads spin), measured slower on 2 cores.
-// Looked up at run time: the reference BLAS has no such calls.
-class SingleThreadedBlas {
- public:
-  explicit SingleThreadedBlas(bool active) {
-    if (!active) return;
-    get_ = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
-    set_ = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
-    if (!get_ || !set_) return;
-    saved_ = get_();
-    set_(1);
-  }
-  ~SingleThreadedBlas() {
-    if (saved_ > 0) set_(saved_);
-  }
-  SingleThreadedBlas(const SingleThreadedBlas&) = delete;
-  SingleThreadedBlas& operator=(const SingleThreadedBlas&) = delete;
-
- private:
-  int (*get_)() = nullptr;
-  void (*set_)(int) = nullptr;
-  int saved_ = 0;
-};
 
 // Places the islands side by side along u so they do not overlap, the
 // smallest first: an island 1e-12 across placed after one 1e12 across would
@@ -178,7 +118,9 @@ Result unwrap(const MeshInput& input, const Options& options) {
     SingleThreadedBlas blas(threads > 1);
     parallel_for_cancellable(largest_first, options, [&](int i) {
       // Each factorisation's memory check counts the set-up's on top.
-      const IslandContext context{&options, describe_island(islands[i]), setup_bytes};
+      // With one island at a time, its own stages (the local repair) may use the threads.
+      const IslandContext context{&options, describe_island(islands[i]), setup_bytes,
+                                  threads > 1 ? 1 : thread_count(1 << 20, options.threads)};
       const IslandScope scope(context);
       solutions[i] = solve_island(islands[i], prepared[i], lowered[i], options);
       if (options.control) ++options.control->islands_done;

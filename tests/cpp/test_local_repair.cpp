@@ -2,6 +2,7 @@
 // a small hole flips a ring of faces around the hole after step 2.
 #include <gtest/gtest.h>
 
+#include "cuv/cancel.h"
 #include "cuv/edge_rows.h"
 #include "cuv/injectivity.h"
 #include "cuv/local_repair.h"
@@ -109,10 +110,20 @@ TEST(LocalRepair, RepairsSeparateClustersEachWhereItIs) {
   ASSERT_GT(before.size(), ring.size());
 
   const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
-  std::vector<int> flipped = before;
-  const cuv::LocalRepair r =
-      cuv::repair_flips_locally(mesh, cuv::face_geometry(mesh, p.prepared[0].frames), rows,
-                                 cuv::Options{}, uv, flipped);
+  const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, p.prepared[0].frames);
+  // the clusters on two threads (an island solved alone may use them) and on one
+  const cuv::Options options;
+  const cuv::IslandContext two_threads{&options, "island 0", 0.0, 2};
+  cuv::MatX2d uv_one = uv;
+  std::vector<int> flipped = before, flipped_one = before;
+  cuv::LocalRepair r;
+  {
+    const cuv::IslandScope scope(two_threads);
+    r = cuv::repair_flips_locally(mesh, faces, rows, options, uv, flipped);
+  }
+  const cuv::LocalRepair one = cuv::repair_flips_locally(mesh, faces, rows, options, uv_one, flipped_one);
+  ASSERT_TRUE(one.success);
+  EXPECT_EQ((uv - uv_one).cwiseAbs().maxCoeff(), 0.0);
   ASSERT_TRUE(r.success);
   EXPECT_TRUE(flipped_here(mesh, uv).empty());
   const std::vector<int> distance = rings_from(mesh, before);

@@ -39,6 +39,7 @@ struct IslandContext {
   const Options* options = nullptr;
   std::string island;  // describe_island(): "island 0 (1000 faces, e.g. face 0)"
   double base_bytes = 0;  // held by the rest of the solve meanwhile (the set-up estimate)
+  int threads = 1;        // threads the island's own stages may use (1 while islands run side by side)
 };
 
 namespace detail {

@@ -1,0 +1,40 @@
+#pragma once
+// Threads for independent jobs: islands (unwrap.cpp) and the clusters of a
+// local repair (local_repair.cpp).
+
+#include <functional>
+#include <vector>
+
+namespace cuv {
+
+// The number of threads parallel_for uses for n jobs: threads_wanted, or
+// the hardware's when it is 0, and never more than n.
+int thread_count(int n, int threads_wanted);
+
+// Runs job(order[k]) for k in [0, n) on thread_count(n, threads_wanted)
+// threads, taking the jobs in that order (largest first balances the
+// threads); rethrows the error of the lowest failing index so the message
+// does not depend on thread timing. Each worker runs inside the calling
+// thread's island scope (cancel polls and the memory limit, cancel.h).
+void parallel_for(const std::vector<int>& order, int threads_wanted,
+                  const std::function<void(int)>& job);
+
+// OpenBLAS runs its own threads under CHOLMOD's supernodal factorisation.
+// While jobs run on several threads at once, each one's BLAS runs on its
+// own thread instead: two levels of threads on the same cores only contend
+// (OpenBLAS's idle threads spin), measured slower on 2 cores. Looked up at
+// run time: the reference BLAS has no such calls.
+class SingleThreadedBlas {
+ public:
+  explicit SingleThreadedBlas(bool active);
+  ~SingleThreadedBlas();
+  SingleThreadedBlas(const SingleThreadedBlas&) = delete;
+  SingleThreadedBlas& operator=(const SingleThreadedBlas&) = delete;
+
+ private:
+  int (*get_)() = nullptr;
+  void (*set_)(int) = nullptr;
+  int saved_ = 0;
+};
+
+}  // namespace cuv

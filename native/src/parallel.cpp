@@ -1,0 +1,59 @@
+#include "cuv/parallel.h"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <optional>
+#include <thread>
+
+#include "cuv/cancel.h"
+
+namespace cuv {
+
+int thread_count(int n, int threads_wanted) {
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, std::min(n, threads_wanted > 0 ? threads_wanted : hardware));
+}
+
+void parallel_for(const std::vector<int>& order, int threads_wanted,
+                  const std::function<void(int)>& job) {
+  const int n = static_cast<int>(order.size());
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<int> next{0};
+  const IslandContext* island = current_island();
+  auto worker = [&] {
+    std::optional<IslandScope> scope;
+    if (island) scope.emplace(*island);
+    for (int k = next++; k < n; k = next++) {
+      try {
+        job(order[k]);
+      } catch (...) {
+        errors[order[k]] = std::current_exception();
+      }
+    }
+  };
+  const int threads = thread_count(n, threads_wanted);
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+SingleThreadedBlas::SingleThreadedBlas(bool active) {
+  if (!active) return;
+  get_ = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  set_ = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  if (!get_ || !set_) return;
+  saved_ = get_();
+  set_(1);
+}
+
+SingleThreadedBlas::~SingleThreadedBlas() {
+  if (saved_ > 0) set_(saved_);
+}
+
+}  // namespace cuv
