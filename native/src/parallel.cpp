@@ -56,4 +56,16 @@ SingleThreadedBlas::~SingleThreadedBlas() {
   if (saved_ > 0) set_(saved_);
 }
 
+SerialOpenMp::SerialOpenMp() {
+  get_ = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
+  set_ = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"));
+  if (!get_ || !set_) return;
+  saved_ = get_();
+  set_(0);
+}
+
+SerialOpenMp::~SerialOpenMp() {
+  if (saved_ >= 0) set_(saved_);
+}
+
 }  // namespace cuv

@@ -79,6 +79,7 @@ void parallel_for_cancellable(const std::vector<int>& order, const Options& opti
 }  // namespace
 
 Result unwrap(const MeshInput& input, const Options& options) {
+  const SerialOpenMp serial_openmp;
   Result result;
   StageTimer timer(result.timings);
   throw_if_cancelled(options);

@@ -37,4 +37,28 @@ class SingleThreadedBlas {
   int saved_ = 0;
 };
 
+// CHOLMOD (Debian's build) runs small loops of its supernodal factorisation
+// and its updates as OpenMP regions of 4 threads, whatever the machine; on
+// 2 cores, beside OpenBLAS's threads, those only contend. While this lives,
+// every OpenMP region runs on its calling thread alone (max-active-levels
+// 0, a process-wide setting of the OpenMP runtime, restored after).
+// (CHOLMOD's regions are not nested in ours, so nothing else changes.)
+// Measured with the CLI, the solve without file input and output, best of
+// 5 interleaved: armadillo 0.78 -> 0.68 s, diplodocus 0.60 -> 0.54 s,
+// lion 0.098 -> 0.090 s, bunny00 0.84 -> 0.81 s, the same as with
+// OMP_THREAD_LIMIT=1 (which is read only when the runtime loads); a 100k
+// grid unchanged. Looked up at run time: a CHOLMOD without OpenMP has none.
+class SerialOpenMp {
+ public:
+  SerialOpenMp();
+  ~SerialOpenMp();
+  SerialOpenMp(const SerialOpenMp&) = delete;
+  SerialOpenMp& operator=(const SerialOpenMp&) = delete;
+
+ private:
+  int (*get_)() = nullptr;
+  void (*set_)(int) = nullptr;
+  int saved_ = -1;
+};
+
 }  // namespace cuv
