@@ -5,12 +5,33 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <initializer_list>
 #include <optional>
 #include <thread>
 
 #include "cuv/cancel.h"
 
 namespace cuv {
+namespace {
+
+// A function of a library already in the process: global, or loaded
+// locally with this module (Python imports extension modules with
+// RTLD_LOCAL, and CHOLMOD's BLAS and OpenMP come with them); null if none.
+void* loaded_function(const char* name, std::initializer_list<const char*> libraries) {
+  if (void* f = dlsym(RTLD_DEFAULT, name)) return f;
+  for (const char* library : libraries)
+    if (void* handle = dlopen(library, RTLD_LAZY | RTLD_NOLOAD)) {
+      void* f = dlsym(handle, name);
+      dlclose(handle);  // drops only the reference RTLD_NOLOAD added
+      if (f) return f;
+    }
+  return nullptr;
+}
+
+constexpr std::initializer_list<const char*> kBlas = {"libopenblas.so.0", "libblas.so.3"};
+constexpr std::initializer_list<const char*> kOpenMp = {"libgomp.so.1"};
+
+}  // namespace
 
 int thread_count(int n, int threads_wanted) {
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -45,8 +66,8 @@ void parallel_for(const std::vector<int>& order, int threads_wanted,
 
 SingleThreadedBlas::SingleThreadedBlas(bool active) {
   if (!active) return;
-  get_ = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
-  set_ = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  get_ = reinterpret_cast<int (*)()>(loaded_function("openblas_get_num_threads", kBlas));
+  set_ = reinterpret_cast<void (*)(int)>(loaded_function("openblas_set_num_threads", kBlas));
   if (!get_ || !set_) return;
   saved_ = get_();
   set_(1);
@@ -57,8 +78,8 @@ SingleThreadedBlas::~SingleThreadedBlas() {
 }
 
 SerialOpenMp::SerialOpenMp() {
-  get_ = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
-  set_ = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"));
+  get_ = reinterpret_cast<int (*)()>(loaded_function("omp_get_max_active_levels", kOpenMp));
+  set_ = reinterpret_cast<void (*)(int)>(loaded_function("omp_set_max_active_levels", kOpenMp));
   if (!get_ || !set_) return;
   saved_ = get_();
   set_(0);
