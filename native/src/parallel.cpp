@@ -64,29 +64,27 @@ void parallel_for(const std::vector<int>& order, int threads_wanted,
     if (e) std::rethrow_exception(e);
 }
 
+RuntimeSetting::RuntimeSetting(const char* getter, const char* setter,
+                               std::initializer_list<const char*> libraries, int value) {
+  const auto get = reinterpret_cast<int (*)()>(loaded_function(getter, libraries));
+  set_ = reinterpret_cast<void (*)(int)>(loaded_function(setter, libraries));
+  if (!get || !set_) {
+    set_ = nullptr;
+    return;
+  }
+  saved_ = get();
+  set_(value);
+}
+
+RuntimeSetting::~RuntimeSetting() {
+  if (set_) set_(saved_);
+}
+
 SingleThreadedBlas::SingleThreadedBlas(bool active) {
-  if (!active) return;
-  get_ = reinterpret_cast<int (*)()>(loaded_function("openblas_get_num_threads", kBlas));
-  set_ = reinterpret_cast<void (*)(int)>(loaded_function("openblas_set_num_threads", kBlas));
-  if (!get_ || !set_) return;
-  saved_ = get_();
-  set_(1);
+  if (active) threads_.emplace("openblas_get_num_threads", "openblas_set_num_threads", kBlas, 1);
 }
 
-SingleThreadedBlas::~SingleThreadedBlas() {
-  if (saved_ > 0) set_(saved_);
-}
-
-SerialOpenMp::SerialOpenMp() {
-  get_ = reinterpret_cast<int (*)()>(loaded_function("omp_get_max_active_levels", kOpenMp));
-  set_ = reinterpret_cast<void (*)(int)>(loaded_function("omp_set_max_active_levels", kOpenMp));
-  if (!get_ || !set_) return;
-  saved_ = get_();
-  set_(0);
-}
-
-SerialOpenMp::~SerialOpenMp() {
-  if (saved_ >= 0) set_(saved_);
-}
+SerialOpenMp::SerialOpenMp()
+    : levels_("omp_get_max_active_levels", "omp_set_max_active_levels", kOpenMp, 0) {}
 
 }  // namespace cuv

@@ -3,6 +3,8 @@
 // local repair (local_repair.cpp).
 
 #include <functional>
+#include <initializer_list>
+#include <optional>
 #include <vector>
 
 namespace cuv {
@@ -19,22 +21,34 @@ int thread_count(int n, int threads_wanted);
 void parallel_for(const std::vector<int>& order, int threads_wanted,
                   const std::function<void(int)>& job);
 
+// An int setting of a runtime library already in the process (the BLAS,
+// OpenMP), found at run time by its getter and setter: set to `value`
+// while this lives, restored after; a no-op where the library or the
+// functions are missing.
+class RuntimeSetting {
+ public:
+  RuntimeSetting(const char* getter, const char* setter, std::initializer_list<const char*> libraries,
+                 int value);
+  ~RuntimeSetting();
+  RuntimeSetting(const RuntimeSetting&) = delete;
+  RuntimeSetting& operator=(const RuntimeSetting&) = delete;
+
+ private:
+  void (*set_)(int) = nullptr;
+  int saved_ = 0;
+};
+
 // OpenBLAS runs its own threads under CHOLMOD's supernodal factorisation.
 // While jobs run on several threads at once, each one's BLAS runs on its
 // own thread instead: two levels of threads on the same cores only contend
-// (OpenBLAS's idle threads spin), measured slower on 2 cores. Looked up at
-// run time: the reference BLAS has no such calls.
+// (OpenBLAS's idle threads spin), measured slower on 2 cores. The
+// reference BLAS has no such setting.
 class SingleThreadedBlas {
  public:
   explicit SingleThreadedBlas(bool active);
-  ~SingleThreadedBlas();
-  SingleThreadedBlas(const SingleThreadedBlas&) = delete;
-  SingleThreadedBlas& operator=(const SingleThreadedBlas&) = delete;
 
  private:
-  int (*get_)() = nullptr;
-  void (*set_)(int) = nullptr;
-  int saved_ = 0;
+  std::optional<RuntimeSetting> threads_;
 };
 
 // CHOLMOD (Debian's build) runs small loops of its supernodal factorisation
@@ -47,18 +61,13 @@ class SingleThreadedBlas {
 // 5 interleaved: armadillo 0.78 -> 0.68 s, diplodocus 0.60 -> 0.54 s,
 // lion 0.098 -> 0.090 s, bunny00 0.84 -> 0.81 s, the same as with
 // OMP_THREAD_LIMIT=1 (which is read only when the runtime loads); a 100k
-// grid unchanged. Looked up at run time: a CHOLMOD without OpenMP has none.
+// grid unchanged. A CHOLMOD without OpenMP has no such setting.
 class SerialOpenMp {
  public:
   SerialOpenMp();
-  ~SerialOpenMp();
-  SerialOpenMp(const SerialOpenMp&) = delete;
-  SerialOpenMp& operator=(const SerialOpenMp&) = delete;
 
  private:
-  int (*get_)() = nullptr;
-  void (*set_)(int) = nullptr;
-  int saved_ = -1;
+  RuntimeSetting levels_;
 };
 
 }  // namespace cuv
