@@ -12,6 +12,7 @@
 #include "cuv/refine.h"
 #include "cuv/rotations.h"
 #include "cuv/stitch.h"
+#include "cuv/stitch_ahead.h"
 #include "cuv/timer.h"
 
 namespace cuv {
@@ -81,6 +82,8 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   const IslandContext context{&options, where, outer ? outer->base_bytes : 0.0, outer ? outer->threads : 1};
   const IslandScope scope(context);  // cancel polls and the memory limit inside the stages
 
+  StitchAhead step2(mesh, frames, constraints, context);  // may start step 2 on another thread
+
   std::map<std::string, double>& profile = out.profile;
   StageTimer detail(profile);
   const RotationSystem system = build_rotation_system(mesh, frames, prepared.topology, &constraints);
@@ -128,7 +131,7 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
     add_stats(free.stats());
     detail.lap("step2_free");
   }
-  Stitcher stitcher(mesh, frames, theta, &constraints, true);
+  Stitcher& stitcher = step2.with_rotations(theta);
   InjectivityOutcome stitched = stitch_without_flips(stitcher, mesh, options);
   add_stats(stitcher.stats());
   detail.skip();

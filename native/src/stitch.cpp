@@ -126,10 +126,11 @@ int Stitcher::slot(int row, int col) const {
 // delta times face f's share of 1/2 w |u_j - u_i - target|^2 over its three
 // halfedges: the weighted cotangent Laplacian (once per block) and its
 // right-hand side (rotated frames, fixed vertices moved over).
-void Stitcher::add_face(int f, double delta) {
+void Stitcher::add_face(int f, double delta, Terms terms) {
+  const bool matrix = terms != Terms::rhs, rhs = terms != Terms::matrix;
   const auto fh = mesh_.face_handle(f);
   const auto& c = frames_.corner[f];
-  const Eigen::Rotation2D<double> R(theta_[f]);
+  const Eigen::Rotation2D<double> R(rhs ? theta_[f] : 0.0);
   double* values = blocks_ == 1 ? M_.valuePtr() : h_values_.data();
   for (int k = 0; k < 3; ++k) {
     const auto h = face_halfedge(mesh_, fh, k);
@@ -140,15 +141,15 @@ void Stitcher::add_face(int f, double delta) {
     for (int axis = 0; axis < 2; ++axis) {
       const int col = blocks_ == 1 ? axis : 0;
       const int offset = blocks_ == 1 ? 0 : axis * n_free_;
-      if (i >= 0) {
+      if (rhs && i >= 0) {
         rhs_(offset + i, col) -= w * target(axis);
         if (j < 0) rhs_(offset + i, col) += w * fixed_uv_(vj, axis);
       }
-      if (j >= 0) {
+      if (rhs && j >= 0) {
         rhs_(offset + j, col) += w * target(axis);
         if (i < 0) rhs_(offset + j, col) += w * fixed_uv_(vi, axis);
       }
-      if (blocks_ == 1 && axis == 1) continue;  // one matrix for both coordinates
+      if (!matrix || (blocks_ == 1 && axis == 1)) continue;  // one matrix for both coordinates
       if (i >= 0) values[slot(offset + i, offset + i)] += w;
       if (j >= 0) values[slot(offset + j, offset + j)] += w;
       if (i >= 0 && j >= 0) values[slot(offset + std::max(i, j), offset + std::min(i, j))] -= w;
@@ -215,18 +216,41 @@ void Stitcher::refactor_or_update(const std::vector<Eigen::Triplet<double>>& col
   cholesky_.factorize(M_);
 }
 
+void Stitcher::factorize_ahead(const std::vector<double>& face_weight) {
+  if (blocks_ != 1 || cholesky_.stats().factorizations > 0)
+    throw SolverError("step 2: factorize_ahead needs a Stitcher without rows, before its first solve");
+  const auto start = std::chrono::steady_clock::now();
+  for (size_t f = 0; f < weight_.size(); ++f) {
+    add_face(static_cast<int>(f), face_weight[f] - weight_[f], Terms::matrix);
+    weight_[f] = face_weight[f];
+  }
+  rhs_pending_ = true;
+  stats_.assemble += since(start);
+  cholesky_.factorize(M_);
+}
+
+void Stitcher::set_rotations(std::vector<double> theta) {
+  if (!rhs_pending_) throw SolverError("step 2: set_rotations only after factorize_ahead");
+  theta_ = std::move(theta);
+}
+
 StitchResult Stitcher::solve(const std::vector<double>& face_weight,
                              const std::vector<double>& scale_weight, Accuracy accuracy) {
   const auto start = std::chrono::steady_clock::now();
   const bool first = cholesky_.stats().factorizations == 0;
+  if (rhs_pending_) {  // factorize_ahead assembled the matrix only
+    for (size_t f = 0; f < weight_.size(); ++f) add_face(static_cast<int>(f), weight_[f], Terms::rhs);
+    rhs_pending_ = false;
+  }
   std::vector<Eigen::Triplet<double>> columns;
   int rank = 0;
-  bool can_update = !first;
+  bool can_update = !first, changed = false;
   for (size_t f = 0; f < weight_.size(); ++f) {
     if (face_weight[f] == weight_[f]) continue;
     const double delta = face_weight[f] - weight_[f];
     add_face(static_cast<int>(f), delta);
     weight_[f] = face_weight[f];
+    changed = true;
     if (first) continue;
     ++stats_.changed_faces;
     if (can_update && !(delta > 0 && face_update_columns(static_cast<int>(f), delta, columns, rank)))
@@ -239,13 +263,14 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
     h_values_[slot(a0 + a, a0 + a)] += delta;
     rhs_(a0 + a, 0) += delta;
     scale_weight_[a] = scale_weight[a];
+    changed = true;
     if (delta > 0) columns.emplace_back(a0 + a, rank++, std::sqrt(delta));
     else can_update = false;
   }
   if (blocks_ == 1) {  // u and v decouple: one matrix, two right-hand sides
     stats_.assemble += since(start);
     if (first) cholesky_.factorize(M_);
-    else refactor_or_update(columns, rank, can_update);
+    else if (changed) refactor_or_update(columns, rank, can_update);
     const Eigen::MatrixXd x = cholesky_.solve(rhs_);
     return expand(x.col(0), x.col(1), Eigen::VectorXd());
   }

@@ -72,6 +72,24 @@ TEST(Unwrap, CurvedSurfacesAreFlipFreeAndFinite) {
   }
 }
 
+// One island with two threads: step 2's matrix is factorised on the second
+// while step 1 runs (solve_island.cpp), and the flips are repaired cluster
+// by cluster on both. The same UVs as on one thread, up to the BLAS's
+// rounding (step 1 then runs on one BLAS thread).
+TEST(Unwrap, TwoThreadsOnOneIslandGiveTheSameUVs) {
+  const cuv::MeshInput in = sphere_with_hole(16, 32, 0.2);
+  cuv::Options one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const cuv::Result a = cuv::unwrap(in, one), b = cuv::unwrap(in, two);
+  ASSERT_EQ(a.uv.rows(), b.uv.rows());
+  EXPECT_GT(a.iterations, 0);
+  EXPECT_EQ(count_flipped(a), 0);
+  EXPECT_EQ(count_flipped(b), 0);
+  EXPECT_LT((a.uv - b.uv).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(max_corner_gap(in, b, false), 1e-12);
+}
+
 TEST(Unwrap, SeamsSplitIntoIslandsThatDoNotOverlap) {
   cuv::MeshInput in = grid(4);
   // cut the grid along its middle column x = 0.5 (vertices 2, 7, 12, 17, 22)

@@ -66,7 +66,8 @@ struct StitchStats {
 
 class Stitcher {
  public:
-  // theta: per-face frame rotation from step 1. `constraints` may be null;
+  // theta: per-face frame rotation from step 1 (empty: factorize_ahead and
+  // set_rotations, without constraint rows). `constraints` may be null;
   // its pins are used only if use_pins. Keeps the CHOLMOD analysis across
   // solve() calls.
   Stitcher(const TriMesh& mesh, const LocalFrames& frames, std::vector<double> theta,
@@ -78,6 +79,14 @@ class Stitcher {
   // Accuracy applies with constraint rows only (without, a solve is exact).
   StitchResult solve(const std::vector<double>& face_weight, const std::vector<double>& scale_weight,
                      Accuracy accuracy = Accuracy::exact);
+  // Without constraint rows or pins the matrix does not depend on step 1's
+  // rotations: factorise it for these weights ahead (on another thread
+  // while step 1 runs; the Stitcher made with no theta), then
+  // set_rotations(), and the first solve() with the same weights only
+  // solves. The same sums in the same order as the usual way.
+  void factorize_ahead(const std::vector<double>& face_weight);
+  void set_rotations(std::vector<double> theta);
+
   // True when the last solve left the constraint rows at a draft's miss.
   bool needs_polish() const { return draft_; }
   // The last solve's weights to round-off: more multiplier iterations, no
@@ -92,8 +101,10 @@ class Stitcher {
  private:
   void build_constraint_rows(const IslandConstraints& constraints);
   void build_pattern();
-  // Adds delta times face f's energy terms to the matrix values and the rhs.
-  void add_face(int f, double delta);
+  // Adds delta times face f's energy terms to the matrix values and the rhs
+  // (or to one of them).
+  enum class Terms { all, matrix, rhs };
+  void add_face(int f, double delta, Terms terms = Terms::all);
   // delta times face f's matrix terms as two rank-1 columns per block
   // (r r^T summed = the face's cotangent Laplacian); false if not PD.
   bool face_update_columns(int f, double delta, std::vector<Eigen::Triplet<double>>& columns,
@@ -133,6 +144,7 @@ class Stitcher {
   Eigen::VectorXd lambda_;                  // multipliers of the last solve
   double rho_ = 0;                          // augmented-Lagrangian weight, fixed at the first solve
   bool draft_ = false;                      // the last solve stopped at kDraftTolerance
+  bool rhs_pending_ = false;                // factorize_ahead left the rhs to the first solve
   SparseCholesky cholesky_;
   StitchStats stats_;
 };

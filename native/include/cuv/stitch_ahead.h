@@ -1,0 +1,50 @@
+#pragma once
+// Step 2's Stitcher for an island, its matrix factorised ahead where that
+// applies. Without constraint rows or pins the step-2 matrix does not
+// depend on step 1: where the island has a second thread (cancel.h), a
+// worker factorises it there while step 1 runs (each on one BLAS thread
+// meanwhile, which changes the UVs only by the BLAS's rounding, 5e-12 on
+// lion). Solve time, best of 4 interleaved: bear 0.22 -> 0.13 s, diplodocus
+// 0.66 -> 0.55 s, armadillo 0.89 -> 0.71 s, bunny00 1.11 -> 1.06 s; a 1M
+// grid through the CLI 7.9 -> 6.3 s. Both factors are then held at once
+// (1M: peak 0.98 -> 1.22 GB), which each factorisation's memory check does
+// not see: under a memory limit, only with room for four times the set-up
+// (the whole peak was 2.4 times it at 1M).
+
+#include <exception>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "cuv/cancel.h"
+#include "cuv/parallel.h"
+#include "cuv/stitch.h"
+
+namespace cuv {
+
+class StitchAhead {
+ public:
+  // Starts the worker when the island qualifies; `context` is the island's
+  // scope (cancel polls, memory limit, threads) and must outlive this.
+  StitchAhead(const TriMesh& mesh, const LocalFrames& frames, const IslandConstraints& constraints,
+              const IslandContext& context);
+  ~StitchAhead();  // joins the worker (step 1 may have thrown)
+  StitchAhead(const StitchAhead&) = delete;
+  StitchAhead& operator=(const StitchAhead&) = delete;
+
+  // The Stitcher with step 1's rotations: the one factorised ahead (the
+  // worker joined, its error rethrown) or a new one.
+  Stitcher& with_rotations(const std::vector<double>& theta);
+
+ private:
+  const TriMesh& mesh_;
+  const LocalFrames& frames_;
+  const IslandConstraints& constraints_;
+  std::optional<Stitcher> stitcher_;
+  std::optional<SingleThreadedBlas> blas_;
+  std::exception_ptr error_;
+  std::thread worker_;
+  bool ahead_ = false;
+};
+
+}  // namespace cuv
