@@ -1,7 +1,6 @@
 #include "cuv/local_repair.h"
 
 #include <algorithm>
-#include <numeric>
 #include <unordered_map>
 
 #include "cuv/cancel.h"
@@ -282,15 +281,13 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
   for (int rings = 2; !pending.empty(); rings *= 2) {
     const Clusters clusters = split_clusters(island_faces, free_vertices(mesh, pending, rings), pending);
     const int count = static_cast<int>(clusters.faces.size());
-    std::vector<int> largest_first(count);
-    std::iota(largest_first.begin(), largest_first.end(), 0);
-    std::stable_sort(largest_first.begin(), largest_first.end(),
-                     [&](int a, int b) { return clusters.faces[a].size() > clusters.faces[b].size(); });
+    const std::vector<int> order =
+        largest_first(count, [&](int c) { return clusters.faces[c].size(); });
     std::vector<Attempt> attempts(count);
     {
       const int used = thread_count(count, threads);
       SingleThreadedBlas blas(used > 1);
-      parallel_for(largest_first, used, [&](int c) {
+      parallel_for(order, used, [&](int c) {
         const Patch patch = make_patch(island_faces, clusters, c);
         if (patch.faces.size() > largest) {
           attempts[c].too_large = true;

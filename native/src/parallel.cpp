@@ -6,6 +6,8 @@
 #include <atomic>
 #include <exception>
 #include <initializer_list>
+#include <limits>
+#include <numeric>
 #include <optional>
 #include <thread>
 
@@ -36,6 +38,17 @@ constexpr std::initializer_list<const char*> kOpenMp = {"libgomp.so.1"};
 int thread_count(int n, int threads_wanted) {
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return std::max(1, std::min(n, threads_wanted > 0 ? threads_wanted : hardware));
+}
+
+int threads_available(int threads_wanted) {
+  return thread_count(std::numeric_limits<int>::max(), threads_wanted);
+}
+
+std::vector<int> largest_first(int n, const std::function<size_t(int)>& size) {
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return size(a) > size(b); });
+  return order;
 }
 
 void parallel_for(const std::vector<int>& order, int threads_wanted,

@@ -12,6 +12,8 @@ namespace cuv {
 
 namespace {
 
+constexpr double kExactTolerance = 1e-13;  // the rows at round-off
+
 double since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -290,14 +292,13 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
   else refactor_or_update(columns, rank, can_update);
 
   draft_ = accuracy == Accuracy::draft;
-  if (draft_) return solve_multipliers(kDraftTolerance * (1 + d_.cwiseAbs().maxCoeff()), false);
-  return solve_multipliers(exact_tolerance(), true);
+  return solve_multipliers(row_tolerance(draft_ ? kDraftTolerance : kExactTolerance), !draft_);
 }
 
 StitchResult Stitcher::polish() {
   if (!draft_) throw SolverError("step 2: polish without a draft solve");
   draft_ = false;
-  return solve_multipliers(exact_tolerance(), true);
+  return solve_multipliers(row_tolerance(kExactTolerance), true);
 }
 
 StitchResult Stitcher::solve_multipliers(double tolerance, bool check) {

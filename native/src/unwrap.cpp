@@ -5,7 +5,6 @@
 #include <chrono>
 #include <exception>
 #include <functional>
-#include <numeric>
 #include <optional>
 #include <thread>
 
@@ -95,17 +94,14 @@ Result unwrap(const MeshInput& input, const Options& options) {
   std::vector<Island> islands = cut_along_seams(input, *edges);
   edges.reset();  // about 100 bytes per face
   const int n = static_cast<int>(islands.size());
-  std::vector<int> largest_first(n);
-  std::iota(largest_first.begin(), largest_first.end(), 0);
-  std::stable_sort(largest_first.begin(), largest_first.end(), [&](int a, int b) {
-    return islands[a].triangles.size() > islands[b].triangles.size();
-  });
+  const std::vector<int> order =
+      largest_first(n, [&](int i) { return islands[i].triangles.size(); });
   std::vector<PreparedIsland> prepared(n);
   if (options.control) {
     options.control->islands_total = n;
     options.control->islands_done = 0;
   }
-  parallel_for_cancellable(largest_first, options,
+  parallel_for_cancellable(order, options,
                            [&](int i) { prepared[i] = prepare_island(islands[i]); });
   timer.lap("islands");
   const std::vector<IslandConstraints> lowered = lower_constraints(input, islands, prepared);
@@ -117,11 +113,11 @@ Result unwrap(const MeshInput& input, const Options& options) {
   const auto solve_start = std::chrono::steady_clock::now();
   {
     SingleThreadedBlas blas(threads > 1);
-    parallel_for_cancellable(largest_first, options, [&](int i) {
+    parallel_for_cancellable(order, options, [&](int i) {
       // Each factorisation's memory check counts the set-up's on top.
       // With one island at a time, its own stages (the local repair) may use the threads.
       const IslandContext context{&options, describe_island(islands[i]), setup_bytes,
-                                  threads > 1 ? 1 : thread_count(1 << 20, options.threads)};
+                                  threads > 1 ? 1 : threads_available(options.threads)};
       const IslandScope scope(context);
       solutions[i] = solve_island(islands[i], prepared[i], lowered[i], options);
       if (options.control) ++options.control->islands_done;

@@ -19,6 +19,13 @@ cuv::Options step2_once() {
   return o;
 }
 
+// Re-weighting up to its limit, without the refinement stage after it.
+cuv::Options reweighting_only() {
+  cuv::Options o;
+  o.refine = false;
+  return o;
+}
+
 TEST(Injectivity, SphereWithSmallHoleFlipsWithoutReweightingAndNotWith) {
   const cuv::MeshInput in = sphere_with_hole(12, 24, 0.3);
   const cuv::Options plain = step2_once();
@@ -26,10 +33,9 @@ TEST(Injectivity, SphereWithSmallHoleFlipsWithoutReweightingAndNotWith) {
 
   // up to 40 iterations, no refinement stage: the default schedule and the paper's +5
   for (Schedule schedule : {cuv::Options{}.reweighting, Schedule::additive}) {
-    cuv::Options reweighting_only;
-    reweighting_only.refine = false;
-    reweighting_only.reweighting = schedule;
-    const cuv::Result r = cuv::unwrap(in, reweighting_only);
+    cuv::Options options = reweighting_only();
+    options.reweighting = schedule;
+    const cuv::Result r = cuv::unwrap(in, options);
     EXPECT_EQ(count_flipped(r), 0) << cuv::reweighting_name(schedule);
     EXPECT_LT(max_corner_gap(in, r, false), 1e-12);
     EXPECT_TRUE(r.uv.allFinite());
@@ -91,11 +97,9 @@ TEST(Injectivity, DefaultNeedsFewerIterationsThanAdditive) {
 // local repair follows; the result is then flip-free all the same.
 TEST(Injectivity, StopsEarlyWhereTheRepairFollows) {
   const cuv::MeshInput in = sphere_with_hole(16, 32, 0.08);
-  cuv::Options reweighting_only;
-  reweighting_only.refine = false;
-  const cuv::Result alone = cuv::unwrap(in, reweighting_only);
+  const cuv::Result alone = cuv::unwrap(in, reweighting_only());
   ASSERT_GT(count_flipped(alone), 0);
-  EXPECT_EQ(alone.iterations, reweighting_only.max_iterations);
+  EXPECT_EQ(alone.iterations, reweighting_only().max_iterations);
 
   const cuv::Result repaired = cuv::unwrap(in);
   EXPECT_LT(repaired.iterations, alone.iterations);
@@ -121,9 +125,7 @@ cuv::MeshInput cap_with_line(std::vector<int>* chain) {
 TEST(Injectivity, ConstrainedReweightingEndsWithTheLineExact) {
   std::vector<int> chain;
   const cuv::MeshInput in = cap_with_line(&chain);
-  cuv::Options reweighting_only;
-  reweighting_only.refine = false;
-  const cuv::Result r = cuv::unwrap(in, reweighting_only);
+  const cuv::Result r = cuv::unwrap(in, reweighting_only());
   ASSERT_GT(r.iterations, 1);
   EXPECT_EQ(count_flipped(r), 0);
   EXPECT_LT(line_residual(vertex_uv(in, r), chain), 1e-12);
@@ -136,9 +138,7 @@ TEST(Injectivity, ConstrainedReweightingEndsWithTheLineExact) {
 TEST(Injectivity, WithRowsStopsSoonerAndTheRepairKeepsTheLine) {
   std::vector<int> chain;
   const cuv::MeshInput in = cap_with_line(&chain);
-  cuv::Options reweighting_only;
-  reweighting_only.refine = false;
-  const cuv::Result alone = cuv::unwrap(in, reweighting_only);
+  const cuv::Result alone = cuv::unwrap(in, reweighting_only());
   const cuv::Result repaired = cuv::unwrap(in);
   EXPECT_LT(repaired.iterations, alone.iterations);
   EXPECT_EQ(count_flipped(repaired), 0);

@@ -13,6 +13,13 @@ namespace cuv {
 // the hardware's when it is 0, and never more than n.
 int thread_count(int n, int threads_wanted);
 
+// The threads wanted, or the hardware's when 0: what one job may use alone.
+int threads_available(int threads_wanted);
+
+// Job indices 0..n-1, the largest first (size(i)), ties in index order: the
+// order parallel_for balances best in.
+std::vector<int> largest_first(int n, const std::function<size_t(int)>& size);
+
 // Runs job(order[k]) for k in [0, n) on thread_count(n, threads_wanted)
 // threads, taking the jobs in that order (largest first balances the
 // threads); rethrows the error of the lowest failing index so the message

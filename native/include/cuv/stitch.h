@@ -119,7 +119,9 @@ class Stitcher {
   // miss by less than `tolerance`; with check, throws InputError naming
   // the constraints that cannot all hold.
   StitchResult solve_multipliers(double tolerance, bool check);
-  double exact_tolerance() const { return 1e-13 * (1 + d_.cwiseAbs().maxCoeff()); }
+  // The rows' miss a solve accepts: `relative` (1e-13 exact, kDraftTolerance
+  // for a draft) of the island, scaled up with the pins' coordinates.
+  double row_tolerance(double relative) const { return relative * (1 + d_.cwiseAbs().maxCoeff()); }
   StitchResult expand(const Eigen::VectorXd& u, const Eigen::VectorXd& v, Eigen::VectorXd alpha) const;
 
   const TriMesh& mesh_;
