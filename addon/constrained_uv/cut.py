@@ -67,6 +67,7 @@ class Cut:
     n_vertices: int  # Blender vertex count (for keys)
     side_order: np.ndarray  # sides sorted by key (for copy_edges)
     sorted_side_key: np.ndarray  # side_key[side_order]
+    border_copy: np.ndarray  # (c,) bool: the copy ends a side no other side is joined to
 
     @property
     def n_islands(self) -> int:
@@ -127,6 +128,12 @@ def cut_along_seams(tri_vertices: np.ndarray, n_vertices: int, seam_keys: np.nda
     island_of_copy = np.zeros(n_copies, dtype=np.int64)
     island_of_copy[copy_of_corner] = np.repeat(island_of_triangle, 3)
 
+    joined_side = np.zeros(3 * m, dtype=bool)
+    joined_side[s1] = joined_side[s2] = True
+    border_copy = np.zeros(n_copies, dtype=bool)
+    border_copy[copy_of_corner[side_start[~joined_side]]] = True
+    border_copy[copy_of_corner[side_end[~joined_side]]] = True
+
     low_is_start = va <= vb
     copy_start, copy_end = copy_of_corner[side_start], copy_of_corner[side_end]
     side_copies = np.stack(
@@ -147,6 +154,7 @@ def cut_along_seams(tri_vertices: np.ndarray, n_vertices: int, seam_keys: np.nda
         n_vertices=n_vertices,
         side_order=order,
         sorted_side_key=sorted_key,
+        border_copy=border_copy,
     )
 
 

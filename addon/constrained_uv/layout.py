@@ -11,6 +11,8 @@ also keeps it from merging two islands that happen to share a UV position.
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 
 
@@ -47,6 +49,65 @@ def island_bounds(uv: np.ndarray, island_of_face: np.ndarray, n_islands: int):
     lower[present] = np.minimum.reduceat(per_face_min, starts, axis=0)
     upper[present] = np.maximum.reduceat(per_face_max, starts, axis=0)
     return lower, upper
+
+
+def outline_points(
+    uv: np.ndarray, copy_of_corner: np.ndarray, island_of_copy: np.ndarray, outline: np.ndarray,
+    n_islands: int,
+) -> list[np.ndarray]:
+    """Each island's UV points that its convex hull can pass through.
+
+    :arg uv: (m, 3, 2) corner UVs.
+    :arg copy_of_corner: (3m,) copy (solver vertex) of each corner.
+    :arg island_of_copy: (c,) island of each copy.
+    :arg outline: (c,) bool, the copies to take: an island's border copies
+       suffice where no face is flipped (an interior vertex of a locally
+       injective map lies inside its one-ring, so never on the hull).
+    :return: per island, a (k, 2) array of its outline copies' UVs, each copy once.
+    """
+    corner_uv = np.asarray(uv, dtype=np.float64).reshape(-1, 2)
+    corners = np.flatnonzero(outline[copy_of_corner])
+    copies, first = np.unique(copy_of_corner[corners], return_index=True)
+    corner = corners[first]
+    order = np.argsort(island_of_copy[copies], kind="stable")
+    islands = island_of_copy[copies][order]
+    bounds = np.searchsorted(islands, np.arange(n_islands + 1))
+    points = corner_uv[corner[order]]
+    return [points[bounds[i] : bounds[i + 1]] for i in range(n_islands)]
+
+
+def packer_rotations(
+    points: list[np.ndarray], fit_angle: Callable[[list], float], turn: np.ndarray | None = None
+) -> np.ndarray:
+    """Per island, the rotation (radians, counter-clockwise) that Blender's
+    packer before 3.5 gives it with ``rotate=True``: the angle ``fit_angle``
+    (``mathutils.geometry.box_fit_2d``: the smallest box around the convex
+    hull) and a quarter turn more if the island then lies wider than tall.
+
+    :arg points: per island, its outline UVs (:func:`outline_points`).
+    :arg turn: (n_islands,) bool, the islands to rotate (None: all); others get 0.
+    """
+    angles = np.zeros(len(points))
+    for i, xy in enumerate(points):
+        if len(xy) < 3 or (turn is not None and not turn[i]):
+            continue
+        angle = float(fit_angle(xy.tolist()))
+        c, s = np.cos(angle), np.sin(angle)
+        turned = xy @ np.array([[c, s], [-s, c]])
+        width, height = turned.max(axis=0) - turned.min(axis=0)
+        angles[i] = angle + (0.5 * np.pi if height < width else 0.0)
+    return angles
+
+
+def rotate_islands(uv: np.ndarray, island_of_face: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """Corner UVs with each island rotated about the origin by its angle.
+
+    :arg uv: (m, 3, 2); :arg island_of_face: (m,); :arg angles: per island.
+    """
+    c = np.cos(angles)[island_of_face][:, None]
+    s = np.sin(angles)[island_of_face][:, None]
+    x, y = uv[..., 0], uv[..., 1]
+    return np.stack([c * x - s * y, s * x + c * y], axis=-1)
 
 
 def shelf_layout(

@@ -368,6 +368,22 @@ def object_mode(context: bpy.types.Context):
             ob.select_set(ob in selected)
 
 
+# Before 3.5, the packer's ``rotate`` turns each island by the angle that
+# fits the convex hull of its UVs into the smallest box, then upright (read
+# in 3.4's uvedit_islands.c, checked by tests/blender): the add-on does that
+# itself from each island's border (solve._turned_for_packer) and packs
+# without rotating. Later packers search rotations of their own.
+PACKER_TURNS_BY_BOX_FIT = bpy.app.version < (3, 5)
+
+
+def box_fit_angle(points: list) -> float:
+    """The packer's own fit: the angle that turns ``points`` (2D) into the
+    smallest axis-aligned box around them."""
+    import mathutils
+
+    return mathutils.geometry.box_fit_2d(points)
+
+
 def pack_islands(
     context: bpy.types.Context,
     margin: float,

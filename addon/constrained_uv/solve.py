@@ -124,6 +124,8 @@ class Outcome:
     seconds: float = 0.0  # wall time of the whole call
     # Some line has an absolute U / V direction: the packer must not rotate.
     axis_aligned: bool = False
+    # The islands were turned as the packer would (_turned_for_packer).
+    turned_for_packer: bool = False
 
     @property
     def ok(self) -> bool:
@@ -358,7 +360,28 @@ def unwrap_meshes(objects, settings: Settings, progress=None, cancel=None) -> Ou
     return plan.write()
 
 
+def _turned_for_packer(s: _Solved, uv: np.ndarray, island_of_face: np.ndarray, count: int,
+                       keep: np.ndarray) -> np.ndarray:
+    """``uv`` with each island to be packed already turned as Blender's
+    packer (before 3.5) would turn it (``layout.packer_rotations``), so
+    that the packer can run without rotating: its own turning spent 0.1 s
+    of 0.15 on a 75k-face island collecting every UV, where the island's
+    border is enough."""
+    island_of_copy = np.zeros(len(s.cut.copy_vertex), dtype=np.int64)
+    island_of_copy[s.cut.copy_of_corner] = np.repeat(island_of_face, 3)
+    outline = s.cut.border_copy.copy()
+    flipped = np.asarray(s.result["flipped_faces"], dtype=np.int64)
+    if len(flipped):  # a flipped face may put an inner vertex on the hull
+        outline |= np.isin(island_of_copy, island_of_face[flipped])
+    points = layout.outline_points(uv, s.cut.copy_of_corner, island_of_copy, outline, count)
+    angles = layout.packer_rotations(points, mesh_data.box_fit_angle, turn=~keep)
+    return layout.rotate_islands(uv, island_of_face, angles)
+
+
 def _write(solved: list[_Solved], settings: Settings, notes: list[str]) -> Outcome:
+    axis_aligned = any("axis" in c for s in solved for c in s.cset.constraints)
+    # Rotating islands would turn U-lines into V-lines (or tilt them).
+    turn_here = settings.pack_islands and not axis_aligned and mesh_data.PACKER_TURNS_BY_BOX_FIT
     uvs, islands, counts, keeps = [], [], [], []
     for s in solved:
         uv = np.array(s.result["uv"], dtype=np.float64)
@@ -369,6 +392,8 @@ def _write(solved: list[_Solved], settings: Settings, notes: list[str]) -> Outco
             mine = s.cut.island_of_triangle == island
             uv[mine] *= scale
             keep[np.unique(island_of_face[mine])] = True
+        if turn_here:
+            uv = _turned_for_packer(s, uv, island_of_face, count, keep)
         uvs.append(uv)
         islands.append(island_of_face)
         counts.append(count)
@@ -391,7 +416,8 @@ def _write(solved: list[_Solved], settings: Settings, notes: list[str]) -> Outco
         stored.append((s, uv32, flipped))
 
     outcome = Outcome(notes=notes)
-    outcome.axis_aligned = any("axis" in c for s in solved for c in s.cset.constraints)
+    outcome.axis_aligned = axis_aligned
+    outcome.turned_for_packer = turn_here
     for s, uv32, flipped in stored:
         mesh = s.ob.data
         layer = mesh_data.write_corner_uvs(mesh, s.snapshot.tri_loops, uv32, settings.uv_map)
@@ -543,10 +569,9 @@ def _pack(context, outcome: Outcome, settings: Settings) -> None:
             return
         mesh_data.select_only_faces(context, to_pack)
     # Rotating islands would turn U-lines into V-lines (or tilt them).
+    rotate = not outcome.axis_aligned and not outcome.turned_for_packer
     layers = {o.mesh: o.uv_layer for o in outcome.objects}
-    if not mesh_data.pack_islands(
-        context, settings.margin, rotate=not outcome.axis_aligned, uv_layers=layers
-    ):
+    if not mesh_data.pack_islands(context, settings.margin, rotate=rotate, uv_layers=layers):
         outcome.notes.append("Blender's island packer did not run; islands left in rows")
     if pinned:
         mesh_data.select_only_faces(context, {o.mesh: o.polygons for o in outcome.objects})

@@ -226,6 +226,7 @@ class SharedEdges:
     vertices: np.ndarray  # (n, 2) vertex pairs, low index first
     seam: np.ndarray  # (n,) bool, the edge is marked as a seam
     gaps: np.ndarray  # (n, 2) UV distance between the two polygons' corners, per end
+    polygons: np.ndarray  # (n, 2) the two polygons
 
 
 def shared_edges(arrays: MeshArrays, uv: np.ndarray, polygons=None) -> SharedEdges:
@@ -257,7 +258,37 @@ def shared_edges(arrays: MeshArrays, uv: np.ndarray, polygons=None) -> SharedEdg
         vertices=np.stack([low[s1], high[s1]], axis=1),
         seam=np.isin(key[s1], seam_keys),
         gaps=gaps,
+        polygons=np.stack([sides.polygon[s1], sides.polygon[s2]], axis=1),
     )
+
+
+def uv_islands(arrays: MeshArrays, uv: np.ndarray) -> np.ndarray:
+    """(P,) island label of each polygon: polygons sharing an edge whose two
+    sides meet in UV at both ends (gaps below 1e-6) are in one island."""
+    edges = shared_edges(arrays, uv)
+    joined = edges.polygons[edges.gaps.max(axis=1) < 1e-6]
+    parent = list(range(len(arrays.polygon_start)))
+
+    def root(p):
+        while parent[p] != p:
+            parent[p] = parent[parent[p]]
+            p = parent[p]
+        return p
+
+    for a, b in joined.tolist():
+        parent[root(a)] = root(b)
+    return np.unique([root(p) for p in range(len(parent))], return_inverse=True)[1]
+
+
+def island_boxes(arrays: MeshArrays, uv: np.ndarray, islands: np.ndarray) -> np.ndarray:
+    """(k, 2) width and height of each island's UV bounding box."""
+    owner = islands[np.repeat(np.arange(len(arrays.polygon_start)), arrays.polygon_total)]
+    loops = np.concatenate([np.arange(s, s + t) for s, t in zip(arrays.polygon_start, arrays.polygon_total)])
+    boxes = np.zeros((islands.max() + 1, 2))
+    for i in range(len(boxes)):
+        xy = uv[loops[owner == i]]
+        boxes[i] = xy.max(axis=0) - xy.min(axis=0)
+    return boxes
 
 
 def triangle_uvs(arrays: MeshArrays, uv: np.ndarray, polygons=None) -> np.ndarray:

@@ -10,6 +10,7 @@ from helpers import (
     RecordingOperator,
     append_object,
     edit_faces,
+    island_boxes,
     isometric_distortion,
     length_ratios,
     loop_uvs,
@@ -20,6 +21,7 @@ from helpers import (
     shared_edges,
     triangle_uvs,
     uv_layer_bytes,
+    uv_islands,
     uv_overlap_fraction,
     symmetric_dirichlet,
     uv_signed_areas,
@@ -108,6 +110,37 @@ def test_cylinder_packed_keeps_one_scale():
     assert unwrap(pack_islands=True) == {"FINISHED"}
     # Blender's packer rotates and scales in float32: a few more roundings.
     check_cylinder(ob, storage_ulps=24)
+
+
+def packed_boxes(ob, islands=None):
+    """Each island's box after the packer, as a fraction of the boxes' summed sides."""
+    arrays = mesh_arrays(ob.data)
+    uv = loop_uvs(ob.data)
+    islands = uv_islands(arrays, uv) if islands is None else islands
+    boxes = island_boxes(arrays, uv, islands)
+    return boxes / boxes.sum(), islands
+
+
+def test_islands_packed_as_blenders_rotating_packer_packs_them():
+    """Before 3.5 the add-on turns the islands as the packer's rotate would and
+    packs without rotating: each island gets the box Blender's packer gives it."""
+    from constrained_uv import mesh_data
+
+    if not mesh_data.PACKER_TURNS_BY_BOX_FIT:
+        pytest.skip("Blender 3.5 and later pack with their own rotation search")
+    ob = open_fixture("demo.blend")
+    edit_faces(ob)
+    assert unwrap(pack_islands=False) == {"FINISHED"}  # rows, islands as solved
+    edit_faces(ob)
+    assert mesh_data.pack_islands(bpy.context, 0.001, rotate=True)
+    object_mode()
+    theirs, islands = packed_boxes(ob)
+    assert islands.max() + 1 == 100
+    edit_faces(ob)
+    assert unwrap(pack_islands=True) == {"FINISHED"}
+    ours, _ = packed_boxes(ob, islands)
+    assert np.abs(ours - theirs).max() < 1e-4 * theirs.max(), np.abs(ours - theirs).max()
+    assert (ours[:, 1] >= ours[:, 0] * (1 - 1e-6)).all()  # upright, as the packer leaves them
 
 
 def test_sphere_cut_pole_to_pole_has_no_flips():
