@@ -46,8 +46,10 @@ def components(n: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
             if np.array_equal(jumped, parent):
                 break
             parent = jumped
-    _, labels = np.unique(parent, return_inverse=True)
-    return labels.astype(np.int64)
+    # Each root is its component's smallest node (roots only ever hang under
+    # smaller ones): numbering the roots in order labels the components.
+    root_label = np.cumsum(parent == np.arange(n, dtype=np.int64)) - 1
+    return root_label[parent]
 
 
 @dataclass
