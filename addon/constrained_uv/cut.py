@@ -82,6 +82,16 @@ class Cut:
         return np.unique(rows, axis=0) if len(rows) else rows
 
 
+def in_sorted(values: np.ndarray, sorted_keys: np.ndarray) -> np.ndarray:
+    """``np.isin(values, sorted_keys)`` for keys already sorted (a binary
+    search each, no sort of both arrays together)."""
+    values = np.asarray(values)
+    if len(sorted_keys) == 0:
+        return np.zeros(values.shape, dtype=bool)
+    position = np.minimum(np.searchsorted(sorted_keys, values), len(sorted_keys) - 1)
+    return sorted_keys[position] == values
+
+
 def edge_keys(vertex_pairs: np.ndarray, n_vertices: int) -> np.ndarray:
     """Keys ``low * n + high`` of (k, 2) vertex pairs."""
     pairs = np.asarray(vertex_pairs, dtype=np.int64).reshape(-1, 2)
@@ -111,7 +121,7 @@ def cut_along_seams(tri_vertices: np.ndarray, n_vertices: int, seam_keys: np.nda
     sorted_key = key[order]
     same = sorted_key[1:] == sorted_key[:-1]
     s1, s2 = order[:-1][same], order[1:][same]
-    joined = ~np.isin(sorted_key[1:][same], np.asarray(seam_keys, dtype=np.int64))
+    joined = ~in_sorted(sorted_key[1:][same], np.sort(np.asarray(seam_keys, dtype=np.int64)))
     s1, s2 = s1[joined], s2[joined]
 
     same_direction = flat[side_start[s1]] == flat[side_start[s2]]

@@ -40,11 +40,15 @@ def island_bounds(uv: np.ndarray, island_of_face: np.ndarray, n_islands: int):
     upper = np.zeros((n_islands, 2))
     if len(island_of_face) == 0:
         return lower, upper
+    # corner by corner: numpy reduces the short middle axis slowly
+    per_face_min = np.minimum(np.minimum(uv[:, 0], uv[:, 1]), uv[:, 2])
+    per_face_max = np.maximum(np.maximum(uv[:, 0], uv[:, 1]), uv[:, 2])
+    if n_islands == 1:
+        return per_face_min.min(axis=0)[None], per_face_max.max(axis=0)[None]
     order = np.argsort(island_of_face, kind="stable")
     islands = island_of_face[order]
     starts = np.flatnonzero(np.r_[True, islands[1:] != islands[:-1]])
-    per_face_min = uv[order].min(axis=1)
-    per_face_max = uv[order].max(axis=1)
+    per_face_min, per_face_max = per_face_min[order], per_face_max[order]
     present = islands[starts]
     lower[present] = np.minimum.reduceat(per_face_min, starts, axis=0)
     upper[present] = np.maximum.reduceat(per_face_max, starts, axis=0)

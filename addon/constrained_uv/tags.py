@@ -155,16 +155,16 @@ def edge_classes(snapshot, options: TagOptions) -> np.ndarray:
     return classes
 
 
-def blender_chains(snapshot, options: TagOptions, edge_mask: np.ndarray | None = None):
+def blender_chains(snapshot, options: TagOptions, keep=None):
     """Tagged chains of Blender edges, split at branch vertices and class changes.
 
-    :arg edge_mask: (E,) edges to consider (None: all).
+    :arg keep: None (every tagged edge), or a function from (k,) tagged edge
+       ids to the (k,) bool mask of those to consider.
     """
     classes = edge_classes(snapshot, options)
-    tagged = classes > 0
-    if edge_mask is not None:
-        tagged &= edge_mask
-    edges = np.flatnonzero(tagged)
+    edges = np.flatnonzero(classes > 0)
+    if keep is not None:
+        edges = edges[keep(edges)]
     chains = []
     for chain in cutting.split_chains(snapshot.edge_vertices[edges], classes[edges]):
         chains.append(
@@ -205,7 +205,10 @@ def build(snapshot, cut: cutting.Cut, options: TagOptions) -> ConstraintSet:
     """
     out = ConstraintSet()
     n = len(snapshot.positions)
-    in_triangles = np.isin(cutting.edge_keys(snapshot.edge_vertices, n), cut.sorted_side_key)
+
+    def in_triangles(edges):  # the tagged edges only: all of them took 0.08 s at 300k faces
+        return cutting.in_sorted(cutting.edge_keys(snapshot.edge_vertices[edges], n), cut.sorted_side_key)
+
     _add_chains(out, snapshot, cut, options, in_triangles)
     _add_regions(out, snapshot, cut, options)
     if options.use_angles:
