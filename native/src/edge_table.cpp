@@ -9,16 +9,30 @@ uint64_t edge_key(int a, int b) {
   return (static_cast<uint64_t>(lo) << 32) | hi;
 }
 
+// The uses bucketed by their smaller vertex (a counting sort, which keeps
+// face order), then each vertex's few uses sorted by the larger one: linear
+// in the faces, where one comparison sort of all the uses took 0.13 s of a
+// 300k-face unwrap.
 EdgeTable::EdgeTable(const MatX3i& F) {
-  uses_.reserve(static_cast<size_t>(3 * F.rows()));
+  const int n = F.size() ? F.maxCoeff() + 1 : 0;
+  std::vector<size_t> start(static_cast<size_t>(n) + 1, 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) ++start[static_cast<size_t>(std::min(F(f, k), F(f, (k + 1) % 3))) + 1];
+  for (size_t v = 0; v < static_cast<size_t>(n); ++v) start[v + 1] += start[v];
+  uses_.resize(static_cast<size_t>(3 * F.rows()));
+  std::vector<size_t> next(start.begin(), start.end() - 1);
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
       const int a = F(f, k), b = F(f, (k + 1) % 3);
-      uses_.push_back({edge_key(a, b), static_cast<int>(f), k, a < b});
+      uses_[next[static_cast<size_t>(std::min(a, b))]++] = {edge_key(a, b), static_cast<int>(f), k, a < b};
     }
-  std::sort(uses_.begin(), uses_.end(), [](const EdgeUse& x, const EdgeUse& y) {
-    return x.key != y.key ? x.key < y.key : x.face < y.face;
-  });
+  for (size_t v = 0; v < static_cast<size_t>(n); ++v)  // insertion sort, stable: by face within a key
+    for (size_t i = start[v] + 1; i < start[v + 1]; ++i) {
+      const EdgeUse use = uses_[i];
+      size_t j = i;
+      for (; j > start[v] && uses_[j - 1].key > use.key; --j) uses_[j] = uses_[j - 1];
+      uses_[j] = use;
+    }
   groups_.reserve(uses_.size() / 2 + 1);
   for (size_t i = 0; i < uses_.size();) {
     size_t j = i;

@@ -152,19 +152,25 @@ void check_seams(const EdgeTable& edges, const MatX2i& seams, int n) {
   }
 }
 
-// Two faces on the same three vertices (same or reversed order).
-void check_duplicates(const MatX3i& F) {
-  std::vector<std::pair<std::array<int, 3>, int>> sorted(static_cast<size_t>(F.rows()));
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    std::array<int, 3> v{F(f, 0), F(f, 1), F(f, 2)};
-    std::sort(v.begin(), v.end());
-    sorted[static_cast<size_t>(f)] = {v, static_cast<int>(f)};
-  }
-  std::sort(sorted.begin(), sorted.end());
+// Two faces on the same three vertices (same or reversed order): both use
+// the edge between their two smallest vertices, so the uses of each edge
+// that is its face's two smallest are compared by the face's third vertex.
+void check_duplicates(const MatX3i& F, const EdgeTable& edges) {
   std::vector<std::string> pairs;
-  for (size_t i = 1; i < sorted.size(); ++i)
-    if (sorted[i].first == sorted[i - 1].first)
-      pairs.push_back(str(sorted[i - 1].second) + " and " + str(sorted[i].second));
+  std::vector<std::pair<int, int>> third_and_face;
+  for (const auto& [begin, end] : edges.groups()) {
+    if (end - begin < 2) continue;
+    third_and_face.clear();
+    for (size_t i = begin; i < end; ++i) {
+      const EdgeUse& use = edges.uses()[i];
+      const int third = F(use.face, (use.corner + 2) % 3);
+      if (third > static_cast<int>(use.key & 0xffffffffu)) third_and_face.push_back({third, use.face});
+    }
+    std::sort(third_and_face.begin(), third_and_face.end());
+    for (size_t i = 1; i < third_and_face.size(); ++i)
+      if (third_and_face[i].first == third_and_face[i - 1].first)
+        pairs.push_back(str(third_and_face[i - 1].second) + " and " + str(third_and_face[i].second));
+  }
   if (pairs.empty()) return;
   std::sort(pairs.begin(), pairs.end());
   if (pairs.size() == 1) throw InputError("faces " + pairs[0] + " use the same three vertices (a duplicate face); delete one");
@@ -264,7 +270,7 @@ EdgeTable validate_input(const MeshInput& input) {
   check_areas(input.vertices, F);
   EdgeTable edges(F);
   check_seams(edges, input.seams, n);
-  check_duplicates(F);
+  check_duplicates(F, edges);
   check_manifold(edges);
   check_orientation(F, edges, seam_keys(input.seams));
   return edges;

@@ -32,6 +32,17 @@ TEST(ValidateBadInput, ListsNameTheFirstTenAndCountTheRest) {
             "face 6 uses vertex -7, face 7 uses vertex -8, face 8 uses vertex -9, face 9 uses vertex -10 and 2 more");
 }
 
+TEST(ValidateBadInput, DuplicateFacesArePairedInFaceOrder) {
+  cuv::MeshInput in = grid(2);  // 8 faces
+  const Eigen::RowVector3i f1 = in.triangles.row(1), f6 = in.triangles.row(6);
+  in.triangles.conservativeResize(11, 3);
+  in.triangles.row(8) << f1(0), f1(2), f1(1);  // reversed
+  in.triangles.row(9) << f1(1), f1(2), f1(0);  // rotated: three faces on one vertex set
+  in.triangles.row(10) = f6;
+  EXPECT_EQ(error_of(in),
+            "3 pairs of faces use the same three vertices (duplicate faces): 1 and 8, 6 and 10, 8 and 9");
+}
+
 TEST(ValidateBadInput, FacesButNoVertices) {
   cuv::MeshInput in;
   in.triangles.resize(1, 3);
