@@ -4,55 +4,16 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include "cuv/cancel.h"
 #include "cuv/linalg/sparse_cholesky.h"
 #include "cuv/metrics.h"
+#include "cuv/untangle_energy.h"
 
 namespace cuv {
 
 namespace {
-
-// The area term's share. The paper's 1/128 is for a fixed boundary; with a
-// free one the map shrinks while eps is large (measured: mushroom took 56
-// Newton steps and lion-head 29 at 1/128, 7 and 18 at 1/2).
-constexpr double kTheta = 0.5;
-
-inline double chi(double D, double eps) {
-  const double s = std::sqrt(eps * eps + D * D);
-  return D >= 0 ? 0.5 * (D + s) : 0.5 * eps * eps / (s - D);
-}
-
-// Garanzha et al.'s face energy of J = [a b; c d] and, if asked, its
-// gradient and PSD-projected Hessian in (a, b, c, d).
-double face_untangle(const Eigen::Matrix2d& J, double eps, Eigen::Vector4d* grad, Eigen::Matrix4d* hess) {
-  const double a = J(0, 0), b = J(0, 1), c = J(1, 0), d = J(1, 1);
-  const double D = a * d - b * c;
-  const double s = std::sqrt(eps * eps + D * D);
-  const double x = D >= 0 ? 0.5 * (D + s) : 0.5 * eps * eps / (s - D);
-  const double F = (1 - kTheta) * (a * a + b * b + c * c + d * d) + kTheta * (1 + D * D);
-  const double E = F / x;
-  if (!grad) return E;
-  const Eigen::Vector4d J4(a, b, c, d), gD(d, -c, -b, a);
-  const Eigen::Vector4d gF = 2 * (1 - kTheta) * J4 + 2 * kTheta * D * gD;
-  const double x1 = x / s, x2 = 0.5 * eps * eps / (s * s * s);
-  const Eigen::Vector4d gx = x1 * gD;
-  *grad = gF / x - F * gx / (x * x);
-  Eigen::Matrix4d HD = Eigen::Matrix4d::Zero();
-  HD(0, 3) = HD(3, 0) = 1;
-  HD(1, 2) = HD(2, 1) = -1;
-  const Eigen::Matrix4d HF =
-      2 * (1 - kTheta) * Eigen::Matrix4d::Identity() + 2 * kTheta * (gD * gD.transpose() + D * HD);
-  const Eigen::Matrix4d Hx = x2 * gD * gD.transpose() + x1 * HD;
-  Eigen::Matrix4d H = HF / x - (gF * gx.transpose() + gx * gF.transpose()) / (x * x) +
-                      2 * F * gx * gx.transpose() / (x * x * x) - F * Hx / (x * x);
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(H);
-  const Eigen::Vector4d l = es.eigenvalues().cwiseMax(0.0);
-  *hess = es.eigenvectors() * l.asDiagonal() * es.eigenvectors().transpose();
-  return E;
-}
 
 struct State {
   const std::vector<FaceGeometry>& faces;
@@ -62,7 +23,7 @@ struct State {
   double energy(const Eigen::VectorXd& x, double eps) const {
     double e = 0;
     for (size_t f = 0; f < faces.size(); ++f)
-      e += weight[f] * face_untangle(jacobian(faces[f], x), eps, nullptr, nullptr);
+      e += weight[f] * untangle_energy(jacobian(faces[f], x), eps, nullptr, nullptr);
     for (Eigen::Index a = 0; a < alpha_weight.size(); ++a) {
       const double v = x(2 * n + a);
       if (!(v > 0)) return std::numeric_limits<double>::infinity();
@@ -175,7 +136,7 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
       Eigen::Vector4d gJ;
       Eigen::Matrix4d HJ;
       const double w = state.weight[f];
-      energy += w * face_untangle(state.jacobian(d, x), eps, &gJ, &HJ);
+      energy += w * untangle_energy(state.jacobian(d, x), eps, &gJ, &HJ);
       Eigen::Matrix<double, 4, 6> Dm = Eigen::Matrix<double, 4, 6>::Zero();
       Dm.block<2, 3>(0, 0) = d.G;
       Dm.block<2, 3>(2, 3) = d.G;
@@ -229,7 +190,7 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
     // Garanzha et al.'s rule for eps
     mindet = state.min_det(x);
     const double sigma = std::max(1 - trial_energy / energy, 0.1);
-    const double mu = (1 - sigma) * chi(mindet, eps);
+    const double mu = (1 - sigma) * untangle_chi(mindet, eps);
     eps = mindet < mu ? 2 * std::sqrt(mu * (mu - mindet)) : 1e-10;
     const int now_flipped = short_faces(x);
     if (now_flipped < best_flipped) {
