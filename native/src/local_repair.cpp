@@ -286,7 +286,7 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
     std::vector<Attempt> attempts(count);
     {
       const int used = thread_count(count, threads);
-      SingleThreadedBlas blas(used > 1);
+      const BlasThreads blas(used > 1 ? 1 : 0);
       parallel_for(order, used, [&](int c) {
         const Patch patch = make_patch(island_faces, clusters, c);
         if (patch.faces.size() > largest) {

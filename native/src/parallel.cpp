@@ -93,8 +93,8 @@ RuntimeSetting::~RuntimeSetting() {
   if (set_) set_(saved_);
 }
 
-SingleThreadedBlas::SingleThreadedBlas(bool active) {
-  if (active) threads_.emplace("openblas_get_num_threads", "openblas_set_num_threads", kBlas, 1);
+BlasThreads::BlasThreads(int threads) {
+  if (threads >= 1) threads_.emplace("openblas_get_num_threads", "openblas_set_num_threads", kBlas, threads);
 }
 
 SerialOpenMp::SerialOpenMp()

@@ -11,7 +11,7 @@ StitchAhead::StitchAhead(const TriMesh& mesh, const LocalFrames& frames,
   ahead_ = constraints.groups.empty() && constraints.pins.empty() && context.threads > 1 && room;
   if (!ahead_) return;
   stitcher_.emplace(mesh, frames, std::vector<double>{}, &constraints, true);
-  blas_.emplace(true);
+  blas_.emplace(1);
   worker_ = std::thread([this, &context] {
     const IslandScope scope(context);
     try {

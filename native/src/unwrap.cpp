@@ -112,7 +112,9 @@ Result unwrap(const MeshInput& input, const Options& options) {
   const int threads = thread_count(n, options.threads);
   const auto solve_start = std::chrono::steady_clock::now();
   {
-    SingleThreadedBlas blas(threads > 1);
+    // One island at a time still factorises two matrices at once where it
+    // can (step 2 beside step 1, repair clusters): half the threads each.
+    const BlasThreads blas(threads > 1 ? 1 : std::max(1, threads_available(options.threads) / 2));
     parallel_for_cancellable(order, options, [&](int i) {
       // Each factorisation's memory check counts the set-up's on top.
       // With one island at a time, its own stages (the local repair) may use the threads.

@@ -45,14 +45,20 @@ class RuntimeSetting {
   int saved_ = 0;
 };
 
-// OpenBLAS runs its own threads under CHOLMOD's supernodal factorisation.
-// While jobs run on several threads at once, each one's BLAS runs on its
-// own thread instead: two levels of threads on the same cores only contend
-// (OpenBLAS's idle threads spin), measured slower on 2 cores. The
-// reference BLAS has no such setting.
-class SingleThreadedBlas {
+// OpenBLAS runs its own threads under CHOLMOD's supernodal factorisation,
+// but the solver itself runs factorisations side by side (islands, step 2
+// beside step 1, the clusters of a repair). While this lives, each BLAS
+// call runs on `threads` threads (fewer than 1: the setting is left as it
+// is): two levels of threads on the same cores only contend, and
+// OpenBLAS's idle threads spin. On 2 cores (so one BLAS thread throughout
+// an unwrap), measured with the CLI, best of 3-4 interleaved: man 0.77 ->
+// 0.72 s (its repair's two clusters beside the spinning BLAS threads),
+// bunny00, a 300k grid with constraints and the 1M grid within 2%; with
+// OPENBLAS_NUM_THREADS=1 (no BLAS threads at all) none was slower either.
+// The reference BLAS has no such setting.
+class BlasThreads {
  public:
-  explicit SingleThreadedBlas(bool active);
+  explicit BlasThreads(int threads);
 
  private:
   std::optional<RuntimeSetting> threads_;

@@ -41,7 +41,7 @@ class StitchAhead {
   const LocalFrames& frames_;
   const IslandConstraints& constraints_;
   std::optional<Stitcher> stitcher_;
-  std::optional<SingleThreadedBlas> blas_;
+  std::optional<BlasThreads> blas_;
   std::exception_ptr error_;
   std::thread worker_;
   bool ahead_ = false;
