@@ -124,8 +124,6 @@ class Outcome:
     seconds: float = 0.0  # wall time of the whole call
     # Some line has an absolute U / V direction: the packer must not rotate.
     axis_aligned: bool = False
-    # The islands were turned as the packer would (_turned_for_packer).
-    turned_for_packer: bool = False
 
     @property
     def ok(self) -> bool:
@@ -417,7 +415,6 @@ def _write(solved: list[_Solved], settings: Settings, notes: list[str]) -> Outco
 
     outcome = Outcome(notes=notes)
     outcome.axis_aligned = axis_aligned
-    outcome.turned_for_packer = turn_here
     for s, uv32, flipped in stored:
         mesh = s.ob.data
         layer = mesh_data.write_corner_uvs(mesh, s.snapshot.tri_loops, uv32, settings.uv_map)
@@ -569,7 +566,8 @@ def _pack(context, outcome: Outcome, settings: Settings) -> None:
             return
         mesh_data.select_only_faces(context, to_pack)
     # Rotating islands would turn U-lines into V-lines (or tilt them).
-    rotate = not outcome.axis_aligned and not outcome.turned_for_packer
+    # (before 3.5 _write turned them as the packer would)
+    rotate = not outcome.axis_aligned and not mesh_data.PACKER_TURNS_BY_BOX_FIT
     layers = {o.mesh: o.uv_layer for o in outcome.objects}
     if not mesh_data.pack_islands(context, settings.margin, rotate=rotate, uv_layers=layers):
         outcome.notes.append("Blender's island packer did not run; islands left in rows")

@@ -7,17 +7,21 @@
 
 namespace cuv {
 
-double untangle_chi(double D, double eps) {
-  const double s = std::sqrt(eps * eps + D * D);
-  return D >= 0 ? 0.5 * (D + s) : 0.5 * eps * eps / (s - D);  // no cancellation for D << 0
-}
+namespace {
+
+// chi with s = sqrt(eps^2 + D^2) given; no cancellation for D << 0
+double chi(double D, double eps, double s) { return D >= 0 ? 0.5 * (D + s) : 0.5 * eps * eps / (s - D); }
+
+}  // namespace
+
+double untangle_chi(double D, double eps) { return chi(D, eps, std::sqrt(eps * eps + D * D)); }
 
 double untangle_energy(const Eigen::Matrix2d& J, double eps, Eigen::Vector4d* grad, Eigen::Matrix4d* hess) {
   constexpr double th = kUntangleTheta;
   const double a = J(0, 0), b = J(0, 1), c = J(1, 0), d = J(1, 1);
   const double D = a * d - b * c;
   const double s = std::sqrt(eps * eps + D * D);
-  const double x = untangle_chi(D, eps);
+  const double x = chi(D, eps, s);
   const double I2 = a * a + b * b + c * c + d * d;
   const double F = (1 - th) * I2 + th * (1 + D * D);
   const double E = F / x;

@@ -282,11 +282,11 @@ def uv_islands(arrays: MeshArrays, uv: np.ndarray) -> np.ndarray:
 
 def island_boxes(arrays: MeshArrays, uv: np.ndarray, islands: np.ndarray) -> np.ndarray:
     """(k, 2) width and height of each island's UV bounding box."""
-    owner = islands[np.repeat(np.arange(len(arrays.polygon_start)), arrays.polygon_total)]
-    loops = np.concatenate([np.arange(s, s + t) for s, t in zip(arrays.polygon_start, arrays.polygon_total)])
+    sides = polygon_sides(arrays)  # each loop starts one side
+    owner = islands[sides.polygon]
     boxes = np.zeros((islands.max() + 1, 2))
     for i in range(len(boxes)):
-        xy = uv[loops[owner == i]]
+        xy = uv[sides.loop_a[owner == i]]
         boxes[i] = xy.max(axis=0) - xy.min(axis=0)
     return boxes
 
