@@ -78,8 +78,7 @@ InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
   take([&] { return stitcher.solve(face_weight, scale_weight); }, false);
   // With the refinement on, stop once the flips are few or stalled (the
   // local repair takes them); without it, re-weighting is all there is.
-  const double few_fraction = stitcher.has_rows() ? kFewFlipsWithRows : kFewFlips;
-  const size_t few = static_cast<size_t>(few_fraction * static_cast<double>(mesh.n_faces()));
+  const size_t few = static_cast<size_t>(kFewFlips * static_cast<double>(mesh.n_faces()));
   std::vector<size_t> counts{out.flipped.size()};
   auto leave_to_repair = [&] {
     if (!options.refine || options.refine_iterations <= 0 || !bad.empty()) return false;

@@ -132,8 +132,8 @@ TEST(Injectivity, ConstrainedReweightingEndsWithTheLineExact) {
   EXPECT_LT(max_corner_gap(in, r, false), 1e-12);
 }
 
-// With constraint rows re-weighting leaves more to the repair (up to 1% of
-// the faces, kFewFlipsWithRows): fewer iterations than re-weighting alone
+// Re-weighting leaves up to 1% of the faces (kFewFlips) to the repair, with
+// constraint rows too: fewer iterations than re-weighting alone
 // needs, and the result is flip-free with the line exact all the same.
 TEST(Injectivity, WithRowsStopsSoonerAndTheRepairKeepsTheLine) {
   std::vector<int> chain;

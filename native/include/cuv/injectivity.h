@@ -69,16 +69,18 @@ constexpr double kMaxFaceWeight = 1000.0;
 // 8 iterations, 3.8 s with the paper's 40, 26.7 s with none; with the
 // benchmark's constraint sets 23-31 s against 43 s (8) and 34 s (40). A
 // fixed count suits one kind of input; the rule is close to the best on both.
-// With constraint rows an iteration refactorises the coupled [u; v; alpha]
-// system (2.5-3x a plain one) and the count falls slowly, so the repair
-// takes over sooner, at kFewFlipsWithRows: once the repair worked cluster
-// by cluster (local_repair.h), step 2 + repair over the 15 benchmark
-// meshes with their constraint sets took 17.8 s at 0.001, 14.6 s at 0.005
-// and 13.8 s at 0.01, the isometric distortion within 2% either way
-// (armadillo 38 -> 20 iterations); without rows 0.005 gained nothing
-// beyond the noise (bunny00: 4 iterations and a larger repair, slower than 7).
-constexpr double kFewFlips = 0.001;
-constexpr double kFewFlipsWithRows = 0.01;
+// The repair takes over at 1% of the faces: with constraint rows an
+// iteration refactorises the coupled [u; v; alpha] system (2.5-3x a plain
+// one) and the count falls slowly (step 2 + repair over the 15 benchmark
+// meshes with their constraint sets: 17.8 s at 0.001, 14.6 s at 0.005,
+// 13.8 s at 0.01; 0.02 sent bunny00 to the whole-island stage, 0.94 ->
+// 3.8 s). Without rows 0.001 measured best before the repair's Hessian
+// was in closed form (untangle_energy.h); since then 1% is: steps 1 + 2 + repair over the 13 real meshes of 10k faces or more,
+// best of 3, 2.94 s at 0.001, 2.70 s at 0.005, 2.60 s at 0.01, 2.64 s at
+// 0.02 (bunny00 0.57 -> 0.43 s, lion 0.071 -> 0.060 s, armadillo 0.52 ->
+// 0.46 s), the isometric distortion within -4% .. +4% (bunny00 0.250 ->
+// 0.260, lion 0.555 -> 0.531), all flip-free.
+constexpr double kFewFlips = 0.01;
 constexpr size_t kStallIterations = 4;
 constexpr double kProgress = 0.9;
 
