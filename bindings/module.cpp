@@ -1,6 +1,7 @@
 // The Python module cuv_native: exceptions and bindings only.
 #include <pybind11/pybind11.h>
 
+#include "bind_cut.h"
 #include "bind_unwrap.h"
 #include "cuv/errors.h"
 
@@ -16,4 +17,5 @@ PYBIND11_MODULE(cuv_native, m) {
       pybind11::make_tuple(m.attr("SolverError"), pybind11::handle(PyExc_MemoryError)));
   pybind11::register_exception<cuv::Cancelled>(m, "Cancelled", PyExc_Exception);
   cuv_py::bind_unwrap(m);
+  cuv_py::bind_cut(m);
 }

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""Cutting the triangles along seams, in the add-on (numpy only, no bpy).
+"""Cutting the triangles along seams, in the add-on (numpy and the native
+module's corner gluing, no bpy).
 
 The add-on hands the solver a mesh that is already cut: every Blender vertex
 becomes one *copy* per fan sector that seams separate (a UV vertex, in
@@ -98,7 +99,7 @@ def edge_keys(vertex_pairs: np.ndarray, n_vertices: int) -> np.ndarray:
     return pairs.min(axis=1) * n_vertices + pairs.max(axis=1)
 
 
-def cut_along_seams(tri_vertices: np.ndarray, n_vertices: int, seam_keys: np.ndarray) -> Cut:
+def cut_along_seams(tri_vertices: np.ndarray, n_vertices: int, seam_pairs: np.ndarray, corner_cut) -> Cut:
     """Split vertices into copies along seams; islands = components.
 
     Triangle sides shared by two triangles join the triangles' corners at
@@ -107,41 +108,31 @@ def cut_along_seams(tri_vertices: np.ndarray, n_vertices: int, seam_keys: np.nda
     and so do inconsistently oriented neighbours (the solver names those too).
 
     :arg tri_vertices: (m, 3) Blender vertex indices.
-    :arg seam_keys: edge keys (:func:`edge_keys`) of the seam edges.
+    :arg seam_pairs: (k, 2) vertex pairs of the seam edges.
+    :arg corner_cut: ``cuv_native.cut_corners``, which glues the corners (an
+       edge table and a union-find in linear time: numpy's sort of the sides
+       and two union-finds took 0.07 s of a 75k-face unwrap, this 0.02 s).
     """
     tri = np.asarray(tri_vertices, dtype=np.int64).reshape(-1, 3)
     m = len(tri)
+    glued = corner_cut(tri, n_vertices, np.asarray(seam_pairs, dtype=np.int64).reshape(-1, 2))
+    copy_of_corner = glued["copy_of_corner"]
+    island_of_triangle = glued["island_of_triangle"]
+    order = glued["side_order"]
+    joined_side = glued["joined_side"]
+
     flat = tri.reshape(-1)
     side_start = np.arange(3 * m, dtype=np.int64)
     side_end = 3 * (side_start // 3) + (side_start % 3 + 1) % 3
     va, vb = flat[side_start], flat[side_end]
     key = np.minimum(va, vb) * n_vertices + np.maximum(va, vb)
 
-    order = np.argsort(key, kind="stable")
-    sorted_key = key[order]
-    same = sorted_key[1:] == sorted_key[:-1]
-    s1, s2 = order[:-1][same], order[1:][same]
-    joined = ~in_sorted(sorted_key[1:][same], np.sort(np.asarray(seam_keys, dtype=np.int64)))
-    s1, s2 = s1[joined], s2[joined]
-
-    same_direction = flat[side_start[s1]] == flat[side_start[s2]]
-    partner_of_start = np.where(same_direction, side_start[s2], side_end[s2])
-    partner_of_end = np.where(same_direction, side_end[s2], side_start[s2])
-    copy_of_corner = components(
-        3 * m,
-        np.concatenate([side_start[s1], side_end[s1]]),
-        np.concatenate([partner_of_start, partner_of_end]),
-    )
     n_copies = int(copy_of_corner.max()) + 1 if m else 0
     copy_vertex = np.zeros(n_copies, dtype=np.int64)
     copy_vertex[copy_of_corner] = flat
-
-    island_of_triangle = components(m, s1 // 3, s2 // 3)
     island_of_copy = np.zeros(n_copies, dtype=np.int64)
     island_of_copy[copy_of_corner] = np.repeat(island_of_triangle, 3)
 
-    joined_side = np.zeros(3 * m, dtype=bool)
-    joined_side[s1] = joined_side[s2] = True
     border_copy = np.zeros(n_copies, dtype=bool)
     border_copy[copy_of_corner[side_start[~joined_side]]] = True
     border_copy[copy_of_corner[side_end[~joined_side]]] = True
@@ -165,7 +156,7 @@ def cut_along_seams(tri_vertices: np.ndarray, n_vertices: int, seam_keys: np.nda
         side_copies=side_copies,
         n_vertices=n_vertices,
         side_order=order,
-        sorted_side_key=sorted_key,
+        sorted_side_key=key[order],
         border_copy=border_copy,
     )
 

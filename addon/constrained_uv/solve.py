@@ -205,16 +205,18 @@ class _Prepared:
     translator: messages.Translator
 
 
-def _prepare_object(ob, settings: Settings, notes: list[str]):
-    """Read one object; returns ``_Prepared``, None (nothing to do) or an error Outcome."""
+def _prepare_object(ob, settings: Settings, notes: list[str], cuv):
+    """Read one object and cut it (``cuv``: the native module); returns
+    ``_Prepared``, None (nothing to do) or an error Outcome."""
     snapshot = mesh_data.read_mesh(ob, settings.only_selected, settings.uv_map)
     if len(snapshot.tri_vertices) == 0:
         return None
     if mesh_data.has_non_uniform_scale(ob):
         notes.append(f"{ob.name}: object has non-uniform scale; unwrapped its unscaled mesh")
     n_vertices = len(snapshot.positions)
-    seam_keys = cutting.edge_keys(snapshot.edge_vertices[snapshot.edge_seam], n_vertices)
-    cut = cutting.cut_along_seams(snapshot.tri_vertices, n_vertices, seam_keys)
+    cut = cutting.cut_along_seams(
+        snapshot.tri_vertices, n_vertices, snapshot.edge_vertices[snapshot.edge_seam], cuv.cut_corners
+    )
     try:
         cset = tags.build(snapshot, cut, settings.tag_options())
     except tags.TagError as error:
@@ -299,7 +301,7 @@ class Plan:
             self.outcome = Outcome(error=str(error))
             return
         for ob in self.objects:
-            item = _prepare_object(ob, settings, self.notes)
+            item = _prepare_object(ob, settings, self.notes, self.cuv)
             if isinstance(item, Outcome):
                 self.outcome = item
                 return

@@ -48,6 +48,13 @@ long EdgeTable::find(uint64_t key) const {
   return it != groups_.end() && uses_[it->first].key == key ? static_cast<long>(it - groups_.begin()) : -1;
 }
 
+std::array<std::pair<int, int>, 2> corners_across(const EdgeUse& x, const EdgeUse& y) {
+  const int xa = 3 * x.face + x.corner, xb = 3 * x.face + (x.corner + 1) % 3;
+  const int ya = 3 * y.face + y.corner, yb = 3 * y.face + (y.corner + 1) % 3;
+  if (x.forward != y.forward) return {{{xa, yb}, {xb, ya}}};
+  return {{{xa, ya}, {xb, yb}}};
+}
+
 std::vector<uint64_t> seam_keys(const MatX2i& seams) {
   std::vector<uint64_t> keys;
   keys.reserve(static_cast<size_t>(seams.rows()));

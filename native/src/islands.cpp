@@ -9,20 +9,7 @@
 #include "cuv/union_find.h"
 
 namespace cuv {
-namespace {
 
-// The two pairs of corners (3 f + k) that meet at the ends of an edge used
-// by x and y: corner k of a face starts its use k -> k+1, so the same vertex
-// starts the other face's use when the two walk the edge in opposite
-// directions (consistent orientation).
-std::array<std::pair<int, int>, 2> corners_across(const EdgeUse& x, const EdgeUse& y) {
-  const int xa = 3 * x.face + x.corner, xb = 3 * x.face + (x.corner + 1) % 3;
-  const int ya = 3 * y.face + y.corner, yb = 3 * y.face + (y.corner + 1) % 3;
-  if (x.forward != y.forward) return {{{xa, yb}, {xb, ya}}};
-  return {{{xa, ya}, {xb, yb}}};
-}
-
-}  // namespace
 
 std::string describe_island(const Island& island) {
   return "island " + std::to_string(island.index) + " (" +

@@ -137,13 +137,15 @@ def test_ngons_and_quads_circle_and_ngon_region():
 
 
 def test_sharp_loops_cut_open_by_a_seam_become_lines():
-    from constrained_uv import cut, mesh_data, tags
+    from constrained_uv import cut, mesh_data, native, tags
 
     ob = open_fixture("cylinder_rings.blend")
     snapshot = mesh_data.read_mesh(ob, only_selected=False)
-    n = len(snapshot.positions)
     cutting = cut.cut_along_seams(
-        snapshot.tri_vertices, n, cut.edge_keys(snapshot.edge_vertices[snapshot.edge_seam], n)
+        snapshot.tri_vertices,
+        len(snapshot.positions),
+        snapshot.edge_vertices[snapshot.edge_seam],
+        native.load().cut_corners,
     )
     built = tags.build(snapshot, cutting, tags.TagOptions())
     assert [c["type"] for c in built.constraints] == ["line"] * 3

@@ -240,6 +240,9 @@ class FlippingSolver:
         self.real, self.triangle = real, triangle
         self.InputError, self.SolverError = real.InputError, real.SolverError
 
+    def __getattr__(self, name):  # the rest (cut_corners, ...) as the real module's
+        return getattr(self.real, name)
+
     def unwrap(self, *args, **kwargs):
         result = self.real.unwrap(*args, **kwargs)
         uv = np.array(result["uv"])
@@ -292,6 +295,9 @@ class UnmetSolver:
     def __init__(self, real):
         self.real = real
         self.InputError, self.SolverError = real.InputError, real.SolverError
+
+    def __getattr__(self, name):  # the rest (cut_corners, ...) as the real module's
+        return getattr(self.real, name)
 
     def unwrap(self, *args, **kwargs):
         result = self.real.unwrap(*args, **kwargs)

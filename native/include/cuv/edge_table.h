@@ -3,6 +3,7 @@
 // it, found by one sort. Built once per unwrap and shared by validation and
 // the seam cutting (a hash map of 3M edges took 1.4 s at 1M faces).
 
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -38,6 +39,12 @@ class EdgeTable {
   std::vector<EdgeUse> uses_;
   std::vector<std::pair<size_t, size_t>> groups_;
 };
+
+// The two pairs of corners (3 f + k) that meet at the ends of an edge used
+// by x and y: corner k of a face starts its use k -> k+1, so the same vertex
+// starts the other face's use when the two walk the edge in opposite
+// directions (consistent orientation).
+std::array<std::pair<int, int>, 2> corners_across(const EdgeUse& x, const EdgeUse& y);
 
 // Sorted keys of the seams (which must be edges of the table's mesh).
 std::vector<uint64_t> seam_keys(const MatX2i& seams);
