@@ -76,6 +76,7 @@ LocalFrames compute_local_frames(const TriMesh& mesh) {
   frames.cot.resize(m);
   frames.area.resize(m);
   frames.halfedge_angle.assign(mesh.n_halfedges(), 0.0);
+  frames.halfedge_corner_angle.assign(mesh.n_halfedges(), 0.0);
   for (auto f : mesh.faces()) {
     std::array<TriMesh::HalfedgeHandle, 3> h;
     std::array<OpenMesh::Vec3d, 3> p;
@@ -95,12 +96,18 @@ LocalFrames compute_local_frames(const TriMesh& mesh) {
     // finite for a sliver whose normal has no direction.
     c[2] = Eigen::Vector2d(OpenMesh::dot(e2, x), twice_area / l0);
     frames.area[f.idx()] = 0.5 * twice_area;
+    auto& angle = frames.angle[f.idx()];
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector2d a = c[(k + 1) % 3] - c[k], b = c[(k + 2) % 3] - c[k];
       // atan2 of cross and dot: accurate for needle triangles, unlike acos.
-      frames.angle[f.idx()][k] = std::atan2(std::abs(a.x() * b.y() - a.y() * b.x()), a.dot(b));
-      frames.halfedge_angle[h[k].idx()] = std::atan2(a.y(), a.x());
+      angle[k] = std::atan2(std::abs(a.x() * b.y() - a.y() * b.x()), a.dot(b));
+      frames.halfedge_corner_angle[h[k].idx()] = angle[k];
     }
+    // The halfedges' directions follow from the angles (halfedge 0 runs
+    // along x, the frame is counter-clockwise): three atan2 fewer per face.
+    frames.halfedge_angle[h[0].idx()] = 0.0;
+    frames.halfedge_angle[h[1].idx()] = M_PI - angle[1];
+    frames.halfedge_angle[h[2].idx()] = angle[0] - M_PI;
     frames.cot[f.idx()] = robust_cotangents(frames.angle[f.idx()], c);
   }
   return frames;

@@ -107,17 +107,26 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
     if (!mesh.is_boundary(e) && !(constraints && constraints->zero_edge[e.idx()]))
       sys.unknown_of_edge[e.idx()] = n_unknowns++;
 
-  std::vector<Row> rows;
+  // Vertex rows straight into the triplets (one per island vertex: no row
+  // object each); the few hole and constraint rows below go through Row.
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(6 * mesh.n_vertices());
+  std::vector<double> rhs;
+  rhs.reserve(mesh.n_vertices());
   for (auto v : mesh.vertices()) {
     if (mesh.is_boundary(v)) continue;
-    Row row;
     const ArcWalk walk = walk_arc(mesh, frames, mesh.halfedge_handle(v), Halfedge());
-    add_crossings(mesh, sys.unknown_of_edge, walk.crossed, row);
-    row.rhs = 2 * M_PI - walk.angle_sum;
-    rows.push_back(std::move(row));
+    const int r = static_cast<int>(rhs.size());
+    for (Halfedge x : walk.crossed) {
+      const int col = sys.unknown_of_edge[mesh.edge_handle(x).idx()];
+      if (col >= 0) triplets.emplace_back(r, col, crossing_sign(mesh, x));
+    }
+    rhs.push_back(2 * M_PI - walk.angle_sum);
     sys.row_names.push_back("vertex " + std::to_string(v.idx()));
     sys.row_owner.push_back(-1);
   }
+
+  std::vector<Row> rows;
   for (size_t l = 0; l < topology.loops.size(); ++l) {
     if (static_cast<int>(l) == topology.outer_loop) continue;
     if (constraints && constraints->hole_replaced[l]) continue;
@@ -151,16 +160,13 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
     }
   }
 
-  std::vector<Eigen::Triplet<double>> triplets;
-  size_t terms = 0;
-  for (const Row& row : rows) terms += row.coeff.size();
-  triplets.reserve(terms);
-  sys.b.resize(static_cast<Eigen::Index>(rows.size()));
+  const size_t first = rhs.size();
   for (size_t r = 0; r < rows.size(); ++r) {
-    for (const auto& [col, c] : rows[r].coeff) triplets.emplace_back(static_cast<int>(r), col, c);
-    sys.b(static_cast<Eigen::Index>(r)) = rows[r].rhs;
+    for (const auto& [col, c] : rows[r].coeff) triplets.emplace_back(static_cast<int>(first + r), col, c);
+    rhs.push_back(rows[r].rhs);
   }
-  sys.A.resize(static_cast<Eigen::Index>(rows.size()), n_unknowns);
+  sys.b = Eigen::Map<const Eigen::VectorXd>(rhs.data(), static_cast<Eigen::Index>(rhs.size()));
+  sys.A.resize(static_cast<Eigen::Index>(rhs.size()), n_unknowns);
   sys.A.setFromTriplets(triplets.begin(), triplets.end());
   sys.A.prune(0.0);  // terms that cancelled (a path crossing an edge both ways)
   return sys;

@@ -23,7 +23,4 @@ struct ArcWalk {
 ArcWalk walk_arc(const TriMesh& mesh, const LocalFrames& frames, TriMesh::HalfedgeHandle from,
                  TriMesh::HalfedgeHandle to);
 
-// Corner index k of from_vertex(h) in face(h) (h = face_halfedge(face, k)).
-int corner_index(const TriMesh& mesh, TriMesh::HalfedgeHandle h);
-
 }  // namespace cuv

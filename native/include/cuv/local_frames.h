@@ -23,6 +23,7 @@ struct LocalFrames {
   std::vector<std::array<double, 3>> cot;
   std::vector<double> area;                  // 3D area of face f
   std::vector<double> halfedge_angle;        // direction of halfedge h in face(h)'s frame
+  std::vector<double> halfedge_corner_angle;  // angle at from_vertex(h) in face(h): a fan walk's step
 };
 
 LocalFrames compute_local_frames(const TriMesh& mesh);
