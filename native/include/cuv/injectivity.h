@@ -65,7 +65,7 @@ constexpr double kMaxFaceWeight = 1000.0;
 // mannequin-devil 2366 -> 1 in 8, then stuck at 1 for 32; man stalls near
 // 2000 from the 6th; with constraints the fall is slower and steadier). On
 // the 13 real meshes of 10k faces or more, step 2 + repair summed over one
-// run each: without constraints 4.3 s with this rule, 2.6-3.4 s with a fixed
+// run each: without constraints 4.3 s with this rule (at 0.1%), 2.6-3.4 s with a fixed
 // 8 iterations, 3.8 s with the paper's 40, 26.7 s with none; with the
 // benchmark's constraint sets 23-31 s against 43 s (8) and 34 s (40). A
 // fixed count suits one kind of input; the rule is close to the best on both.
@@ -74,12 +74,13 @@ constexpr double kMaxFaceWeight = 1000.0;
 // one) and the count falls slowly (step 2 + repair over the 15 benchmark
 // meshes with their constraint sets: 17.8 s at 0.001, 14.6 s at 0.005,
 // 13.8 s at 0.01; 0.02 sent bunny00 to the whole-island stage, 0.94 ->
-// 3.8 s). Without rows 0.001 measured best before the repair's Hessian
-// was in closed form (untangle_energy.h); since then 1% is: steps 1 + 2 + repair over the 13 real meshes of 10k faces or more,
-// best of 3, 2.94 s at 0.001, 2.70 s at 0.005, 2.60 s at 0.01, 2.64 s at
-// 0.02 (bunny00 0.57 -> 0.43 s, lion 0.071 -> 0.060 s, armadillo 0.52 ->
-// 0.46 s), the isometric distortion within -4% .. +4% (bunny00 0.250 ->
-// 0.260, lion 0.555 -> 0.531), all flip-free.
+// 3.8 s, with rows). Without rows 0.001 measured best before the repair's
+// Hessian was in closed form (untangle_energy.h); since then 1% is: steps
+// 1 + 2 + repair over the 13 real meshes of 10k faces or more, best of 3,
+// 2.94 s at 0.001, 2.70 s at 0.005, 2.60 s at 0.01, 2.64 s at 0.02
+// (bunny00 0.57 -> 0.43 s, lion 0.071 -> 0.060 s, armadillo 0.52 -> 0.46
+// s), the isometric distortion within -4% .. +4% (bunny00 0.250 -> 0.260,
+// lion 0.555 -> 0.531), all flip-free.
 constexpr double kFewFlips = 0.01;
 constexpr size_t kStallIterations = 4;
 constexpr double kProgress = 0.9;
