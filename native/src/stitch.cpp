@@ -22,7 +22,7 @@ double since(std::chrono::steady_clock::time_point start) {
 
 Stitcher::Stitcher(const TriMesh& mesh, const LocalFrames& frames, std::vector<double> theta,
                    const IslandConstraints* constraints, bool use_pins)
-    : mesh_(mesh), frames_(frames), theta_(std::move(theta)), cholesky_("step 2") {
+    : mesh_(mesh), frames_(frames), constraints_(constraints), theta_(std::move(theta)), cholesky_("step 2") {
   const auto start = std::chrono::steady_clock::now();
   const int n = static_cast<int>(mesh.n_vertices());
   fixed_uv_ = MatX2d::Zero(n, 2);
@@ -80,7 +80,7 @@ void Stitcher::build_pattern() {
   Eigen::SparseMatrix<double> CtC;
   if (blocks_ == 2) {
     Ct_ = C_.transpose();
-    CtC = Eigen::SparseMatrix<double>(Ct_ * C_).triangularView<Eigen::Lower>();
+    CtC = Eigen::SparseMatrix<double>(Ct_ * C_).triangularView<Eigen::Lower>();  // its pattern only
   }
   std::vector<int> outer(n + 1, 0), inner, column;
   inner.reserve(static_cast<size_t>(n) * 4);
@@ -108,15 +108,21 @@ void Stitcher::build_pattern() {
                                                      outer.data(), inner.data(), zeros.data());
   if (blocks_ == 2) {
     h_values_.assign(inner.size(), 0.0);
-    ctc_values_.assign(inner.size(), 0.0);
-    for (int c = 0; c < n; ++c)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(CtC, c); it; ++it)
-        ctc_values_[slot(static_cast<int>(it.row()), c)] += it.value();
+    fill_ctc_values();
   }
   rhs_ = Eigen::MatrixXd::Zero(n, blocks_ == 1 ? 2 : 1);
   weight_.assign(mesh_.n_faces(), 0.0);
   scale_weight_.assign(n_alpha_, 0.0);
   lambda_ = Eigen::VectorXd::Zero(C_.rows());
+}
+
+void Stitcher::fill_ctc_values() {
+  Ct_ = C_.transpose();
+  const Eigen::SparseMatrix<double> CtC = Eigen::SparseMatrix<double>(Ct_ * C_).triangularView<Eigen::Lower>();
+  ctc_values_.assign(static_cast<size_t>(M_.nonZeros()), 0.0);
+  for (int c = 0; c < CtC.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(CtC, c); it; ++it)
+      ctc_values_[slot(static_cast<int>(it.row()), c)] += it.value();
 }
 
 int Stitcher::slot(int row, int col) const {
@@ -231,9 +237,29 @@ void Stitcher::factorize_ahead(const std::vector<double>& face_weight) {
   cholesky_.factorize(M_);
 }
 
-void Stitcher::set_rotations(std::vector<double> theta) {
-  if (!rhs_pending_) throw SolverError("step 2: set_rotations only after factorize_ahead");
+void Stitcher::analyse_ahead() {
+  if (cholesky_.stats().factorizations > 0)
+    throw SolverError("step 2: analyse_ahead only before the first solve");
+  cholesky_.analyse(M_);  // the pattern's: M_'s values are not read
+}
+
+bool Stitcher::set_rotations(std::vector<double> theta) {
+  if (!rhs_pending_ && cholesky_.stats().factorizations > 0)
+    throw SolverError("step 2: set_rotations only after factorize_ahead or analyse_ahead");
   theta_ = std::move(theta);
+  if (rhs_pending_ || blocks_ == 1) return true;  // the rows alone depend on theta before a solve
+  const auto start = std::chrono::steady_clock::now();
+  const Eigen::SparseMatrix<double> before = C_;
+  build_constraint_rows(*constraints_);
+  const bool same = before.rows() == C_.rows() && before.cols() == C_.cols() &&
+                    before.nonZeros() == C_.nonZeros() &&
+                    std::equal(before.outerIndexPtr(), before.outerIndexPtr() + before.outerSize() + 1,
+                               C_.outerIndexPtr()) &&
+                    std::equal(before.innerIndexPtr(), before.innerIndexPtr() + before.nonZeros(),
+                               C_.innerIndexPtr());
+  if (same) fill_ctc_values();
+  stats_.setup += since(start);
+  return same;
 }
 
 StitchResult Stitcher::solve(const std::vector<double>& face_weight,

@@ -8,7 +8,21 @@ StitchAhead::StitchAhead(const TriMesh& mesh, const LocalFrames& frames,
   const Options& options = *context.options;
   const bool room =
       !(options.memory_limit_mb > 0) || 4 * context.base_bytes < options.memory_limit_mb * 1e6;
-  ahead_ = constraints.groups.empty() && constraints.pins.empty() && context.threads > 1 && room;
+  const bool rows = !constraints.groups.empty() || !constraints.pins.empty();
+  const bool spare = context.threads > 1 && room;
+  ahead_ = !rows && spare;
+  analysed_ = rows && spare;
+  if (analysed_) {  // the rows' pattern (any theta gives it) and its analysis
+    worker_ = std::thread([this, &context] {
+      const IslandScope scope(context);
+      try {
+        stitcher_.emplace(mesh_, frames_, std::vector<double>(mesh_.n_faces(), 0.0), &constraints_, true);
+        stitcher_->analyse_ahead();
+      } catch (...) {
+        error_ = std::current_exception();
+      }
+    });
+  }
   if (!ahead_) return;
   stitcher_.emplace(mesh, frames, std::vector<double>{}, &constraints, true);
   blas_.emplace(1);
@@ -27,12 +41,13 @@ StitchAhead::~StitchAhead() {
 }
 
 Stitcher& StitchAhead::with_rotations(const std::vector<double>& theta) {
-  if (!ahead_) return stitcher_.emplace(mesh_, frames_, theta, &constraints_, true);
-  worker_.join();
-  blas_.reset();
-  if (error_) std::rethrow_exception(error_);
-  stitcher_->set_rotations(theta);
-  return *stitcher_;
+  if (ahead_ || analysed_) {
+    worker_.join();
+    blas_.reset();
+    if (error_) std::rethrow_exception(error_);
+    if (stitcher_->set_rotations(theta)) return *stitcher_;
+  }
+  return stitcher_.emplace(mesh_, frames_, theta, &constraints_, true);
 }
 
 }  // namespace cuv

@@ -183,5 +183,25 @@ TEST(Injectivity, PolishedDraftEqualsTheExactSolve) {
   EXPECT_LT(line_residual(polished.uv, chain), draft_miss);
 }
 
+// Step 2 with rows analysed ahead (stitch_ahead.h): made with placeholder
+// rotations, then given step 1's, it solves as a Stitcher made with them.
+TEST(Injectivity, StitcherAnalysedAheadSolvesAsOneMadeAfterStep1) {
+  std::vector<int> chain;
+  const SteppedIsland p = step1(cap_with_line(&chain));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const auto& frames = p.prepared[0].frames;
+  for (int& v : chain)  // input vertex -> island vertex
+    v = static_cast<int>(std::find(p.islands[0].source_vertex.begin(), p.islands[0].source_vertex.end(), v) -
+                         p.islands[0].source_vertex.begin());
+  cuv::Stitcher ahead(mesh, frames, std::vector<double>(mesh.n_faces(), 0.0), &p.lowered[0], true);
+  ahead.analyse_ahead();
+  ASSERT_TRUE(ahead.set_rotations(p.theta));
+  cuv::Stitcher after(mesh, frames, p.theta, &p.lowered[0], true);
+  const std::vector<double> w(mesh.n_faces(), 1.0), scales(after.scale_unknowns(), 1.0);
+  const cuv::StitchResult a = ahead.solve(w, scales), b = after.solve(w, scales);
+  EXPECT_LT((a.uv - b.uv).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT(line_residual(a.uv, chain), 1e-12);
+}
+
 }  // namespace
 }  // namespace cuv_test

@@ -85,7 +85,16 @@ class Stitcher {
   // set_rotations(), and the first solve() with the same weights only
   // solves. The same sums in the same order as the usual way.
   void factorize_ahead(const std::vector<double>& face_weight);
-  void set_rotations(std::vector<double> theta);
+  // With constraint rows the matrix depends on step 1 (the rows' targets
+  // turn with it) but its pattern does not (nor with pins): a Stitcher made
+  // with any theta can analyse the pattern ahead (on another thread while
+  // step 1 runs), then set_rotations() rebuilds the rows' values for the
+  // real theta.
+  void analyse_ahead();
+  // Step 1's rotations, after factorize_ahead or analyse_ahead and before
+  // the first solve. False (the Stitcher unusable) if the rows' pattern came
+  // out different, which it should not: the caller then makes a new one.
+  bool set_rotations(std::vector<double> theta);
 
   // True when the last solve left the constraint rows at a draft's miss.
   bool needs_polish() const { return draft_; }
@@ -101,6 +110,8 @@ class Stitcher {
  private:
   void build_constraint_rows(const IslandConstraints& constraints);
   void build_pattern();
+  // C^T C's values into ctc_values_ (its entries are in M_'s pattern).
+  void fill_ctc_values();
   // Adds delta times face f's energy terms to the matrix values and the rhs
   // (or to one of them).
   enum class Terms { all, matrix, rhs };
@@ -126,6 +137,7 @@ class Stitcher {
 
   const TriMesh& mesh_;
   const LocalFrames& frames_;
+  const IslandConstraints* constraints_;
   std::vector<double> theta_;
   std::vector<int> free_index_;             // vertex -> unknown, -1 if fixed
   std::vector<int> free_vertex_;            // unknown -> vertex

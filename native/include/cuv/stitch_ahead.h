@@ -10,6 +10,16 @@
 // (1M: peak 0.98 -> 1.22 GB), which each factorisation's memory check does
 // not see: under a memory limit, only with room for four times the set-up
 // (the whole peak was 2.4 times it at 1M).
+// With rows (or pins) the matrix depends on step 1, its pattern does not:
+// the worker builds the Stitcher and analyses the coupled [u; v; alpha]
+// pattern instead, and set_rotations gives it step 1's rows. Solve time
+// with the benchmark's constraint sets, CLI, best of 5 interleaved:
+// bunny00 1.02 -> 0.90 s, armadillo 1.99 -> 1.88 s, fandisk_large 0.20 ->
+// 0.17 s, diplodocus 1.36 -> 1.31 s; lion 0.28 -> 0.27 s and
+// mannequin-devil 0.56 -> 0.53 s with OPENBLAS_NUM_THREADS=1 (without it
+// OpenBLAS's idle thread spins for its first 0.1 s or so beside the two,
+// and a CLI run that short came out 2% slower; in Blender numpy has long
+// loaded OpenBLAS).
 
 #include <exception>
 #include <optional>
@@ -44,7 +54,8 @@ class StitchAhead {
   std::optional<BlasThreads> blas_;
   std::exception_ptr error_;
   std::thread worker_;
-  bool ahead_ = false;
+  bool ahead_ = false;     // factorised ahead (no rows)
+  bool analysed_ = false;  // analysed ahead (rows)
 };
 
 }  // namespace cuv

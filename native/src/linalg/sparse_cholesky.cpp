@@ -89,6 +89,26 @@ void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
                       std::to_string(CHOLMOD_NOT_POSDEF) + ", not positive definite)");
 }
 
+void SparseCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
+  if (impl_->L) return;
+  if (!A.isCompressed()) {
+    Eigen::SparseMatrix<double> copy = A;
+    copy.makeCompressed();
+    analyse(copy);
+    return;
+  }
+  cholmod_sparse s = view(A, kind_ == Kind::Symmetric ? -1 : 0);
+  cholmod_common* cc = &impl_->cc;
+  const auto start = std::chrono::steady_clock::now();
+  impl_->L = cholmod_analyze(&s, cc);
+  stats_.analyse += since(start);
+  if (!impl_->L || cc->status < CHOLMOD_OK)
+    throw SolverError(what_ + ": CHOLMOD's symbolic analysis failed (status " +
+                      std::to_string(cc->status) + ")");
+  stats_.estimated_bytes = factor_bytes(impl_->L, cc);
+  check_memory(stats_.estimated_bytes, factorisation_name(what_));
+}
+
 bool SparseCholesky::try_factorize(const Eigen::SparseMatrix<double>& A) {
   check_finite(A, what_ + " matrix");
   Eigen::SparseMatrix<double> copy;
@@ -100,16 +120,7 @@ bool SparseCholesky::try_factorize(const Eigen::SparseMatrix<double>& A) {
   }
   cholmod_sparse s = view(*M, kind_ == Kind::Symmetric ? -1 : 0);
   cholmod_common* cc = &impl_->cc;
-  if (!impl_->L) {
-    const auto start = std::chrono::steady_clock::now();
-    impl_->L = cholmod_analyze(&s, cc);
-    stats_.analyse += since(start);
-    if (!impl_->L || cc->status < CHOLMOD_OK)
-      throw SolverError(what_ + ": CHOLMOD's symbolic analysis failed (status " +
-                        std::to_string(cc->status) + ")");
-    stats_.estimated_bytes = factor_bytes(impl_->L, cc);
-    check_memory(stats_.estimated_bytes, factorisation_name(what_));
-  }
+  analyse(*M);
   poll_cancel();
   cholmod_free_factor(&impl_->updated, cc);  // a refactorisation supersedes the updates
   const auto start = std::chrono::steady_clock::now();

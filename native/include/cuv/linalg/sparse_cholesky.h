@@ -46,6 +46,9 @@ class SparseCholesky {
   // As factorize, but returns false instead of throwing when the matrix is
   // not (numerically) positive definite; other failures still throw.
   bool try_factorize(const Eigen::SparseMatrix<double>& A);
+  // The symbolic analysis alone, from A's pattern (factorize() does it on
+  // its first call): the same checks, memory limit included.
+  void analyse(const Eigen::SparseMatrix<double>& A);
   // Reciprocal condition estimate of the factorised matrix (CHOLMOD's
   // (min diag L / max diag L)^2): tiny means (nearly) singular.
   double rcond() const;
