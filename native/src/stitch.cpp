@@ -77,11 +77,7 @@ void Stitcher::build_constraint_rows(const IslandConstraints& constraints) {
 // unknowns' diagonals, and C^T C's entries merged in. Values start at 0.
 void Stitcher::build_pattern() {
   const int n = blocks_ == 1 ? n_free_ : 2 * n_free_ + n_alpha_;
-  Eigen::SparseMatrix<double> CtC;
-  if (blocks_ == 2) {
-    Ct_ = C_.transpose();
-    CtC = Eigen::SparseMatrix<double>(Ct_ * C_).triangularView<Eigen::Lower>();  // its pattern only
-  }
+  const Eigen::SparseMatrix<double> CtC = blocks_ == 2 ? lower_ctc() : Eigen::SparseMatrix<double>();
   std::vector<int> outer(n + 1, 0), inner, column;
   inner.reserve(static_cast<size_t>(n) * 4);
   for (int c = 0; c < n; ++c) {
@@ -108,7 +104,7 @@ void Stitcher::build_pattern() {
                                                      outer.data(), inner.data(), zeros.data());
   if (blocks_ == 2) {
     h_values_.assign(inner.size(), 0.0);
-    fill_ctc_values();
+    fill_ctc_values(CtC);
   }
   rhs_ = Eigen::MatrixXd::Zero(n, blocks_ == 1 ? 2 : 1);
   weight_.assign(mesh_.n_faces(), 0.0);
@@ -116,9 +112,12 @@ void Stitcher::build_pattern() {
   lambda_ = Eigen::VectorXd::Zero(C_.rows());
 }
 
-void Stitcher::fill_ctc_values() {
+Eigen::SparseMatrix<double> Stitcher::lower_ctc() {
   Ct_ = C_.transpose();
-  const Eigen::SparseMatrix<double> CtC = Eigen::SparseMatrix<double>(Ct_ * C_).triangularView<Eigen::Lower>();
+  return Eigen::SparseMatrix<double>(Ct_ * C_).triangularView<Eigen::Lower>();
+}
+
+void Stitcher::fill_ctc_values(const Eigen::SparseMatrix<double>& CtC) {
   ctc_values_.assign(static_cast<size_t>(M_.nonZeros()), 0.0);
   for (int c = 0; c < CtC.outerSize(); ++c)
     for (Eigen::SparseMatrix<double>::InnerIterator it(CtC, c); it; ++it)
@@ -257,7 +256,7 @@ bool Stitcher::set_rotations(std::vector<double> theta) {
                                C_.outerIndexPtr()) &&
                     std::equal(before.innerIndexPtr(), before.innerIndexPtr() + before.nonZeros(),
                                C_.innerIndexPtr());
-  if (same) fill_ctc_values();
+  if (same) fill_ctc_values(lower_ctc());
   stats_.setup += since(start);
   return same;
 }

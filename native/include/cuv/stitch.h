@@ -110,8 +110,10 @@ class Stitcher {
  private:
   void build_constraint_rows(const IslandConstraints& constraints);
   void build_pattern();
+  // Ct_ from C_, and C^T C's lower triangle.
+  Eigen::SparseMatrix<double> lower_ctc();
   // C^T C's values into ctc_values_ (its entries are in M_'s pattern).
-  void fill_ctc_values();
+  void fill_ctc_values(const Eigen::SparseMatrix<double>& CtC);
   // Adds delta times face f's energy terms to the matrix values and the rhs
   // (or to one of them).
   enum class Terms { all, matrix, rhs };
