@@ -64,7 +64,9 @@ void bind_cut(py::module_& m) {
         out["copy_of_corner"] = to_array(cut.copy_of_corner);
         out["island_of_triangle"] = to_array(cut.island_of_triangle);
         out["side_order"] = to_array(cut.side_order);
-        out["joined_side"] = to_array(cut.joined_side).attr("astype")("bool");
+        py::array_t<bool> joined(static_cast<py::ssize_t>(cut.joined_side.size()));
+        std::copy(cut.joined_side.begin(), cut.joined_side.end(), joined.mutable_data());
+        out["joined_side"] = joined;
         return out;
       },
       py::arg("triangles"), py::arg("n_vertices"), py::arg("seams"),

@@ -108,7 +108,7 @@ LocalFrames compute_local_frames(const TriMesh& mesh) {
     frames.halfedge_angle[h[0].idx()] = 0.0;
     frames.halfedge_angle[h[1].idx()] = M_PI - angle[1];
     frames.halfedge_angle[h[2].idx()] = angle[0] - M_PI;
-    frames.cot[f.idx()] = robust_cotangents(frames.angle[f.idx()], c);
+    frames.cot[f.idx()] = robust_cotangents(angle, c);
   }
   return frames;
 }

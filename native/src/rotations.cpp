@@ -22,12 +22,19 @@ struct Row {
   double rhs = 0;
 };
 
-void add_crossings(const TriMesh& mesh, const std::vector<int>& unknown,
-                   const std::vector<Halfedge>& crossed, Row& row) {
+// add(column, sign) for each crossed edge that has an unknown.
+template <typename Add>
+void for_each_crossing(const TriMesh& mesh, const std::vector<int>& unknown,
+                       const std::vector<Halfedge>& crossed, Add add) {
   for (Halfedge x : crossed) {
     const int col = unknown[mesh.edge_handle(x).idx()];
-    if (col >= 0) row.coeff.emplace_back(col, crossing_sign(mesh, x));
+    if (col >= 0) add(col, crossing_sign(mesh, x));
   }
+}
+
+void add_crossings(const TriMesh& mesh, const std::vector<int>& unknown,
+                   const std::vector<Halfedge>& crossed, Row& row) {
+  for_each_crossing(mesh, unknown, crossed, [&](int col, double sign) { row.coeff.emplace_back(col, sign); });
 }
 
 // Whether the row's terms cancel out (a path crossing an edge both ways).
@@ -117,10 +124,8 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
     if (mesh.is_boundary(v)) continue;
     const ArcWalk walk = walk_arc(mesh, frames, mesh.halfedge_handle(v), Halfedge());
     const int r = static_cast<int>(rhs.size());
-    for (Halfedge x : walk.crossed) {
-      const int col = sys.unknown_of_edge[mesh.edge_handle(x).idx()];
-      if (col >= 0) triplets.emplace_back(r, col, crossing_sign(mesh, x));
-    }
+    for_each_crossing(mesh, sys.unknown_of_edge, walk.crossed,
+                      [&](int col, double sign) { triplets.emplace_back(r, col, sign); });
     rhs.push_back(2 * M_PI - walk.angle_sum);
     sys.row_names.push_back("vertex " + std::to_string(v.idx()));
     sys.row_owner.push_back(-1);

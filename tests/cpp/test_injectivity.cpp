@@ -146,16 +146,22 @@ TEST(Injectivity, WithRowsStopsSoonerAndTheRepairKeepsTheLine) {
   EXPECT_LT(max_corner_gap(in, repaired, false), 1e-12);
 }
 
+// The cap after step 1, its line's vertices as island vertices.
+SteppedIsland stepped_cap(std::vector<int>& chain) {
+  SteppedIsland p = step1(cap_with_line(&chain));
+  const std::vector<int>& source = p.islands[0].source_vertex;
+  for (int& v : chain)  // input vertex -> island vertex
+    v = static_cast<int>(std::find(source.begin(), source.end(), v) - source.begin());
+  return p;
+}
+
 // A polished draft is the exact solve with the same weights; the draft
 // itself misses the line by no more than the draft tolerance.
 TEST(Injectivity, PolishedDraftEqualsTheExactSolve) {
   std::vector<int> chain;
-  const SteppedIsland p = step1(cap_with_line(&chain));
+  const SteppedIsland p = stepped_cap(chain);
   const cuv::TriMesh& mesh = p.islands[0].mesh;
   const auto& frames = p.prepared[0].frames;
-  for (int& v : chain)  // input vertex -> island vertex
-    v = static_cast<int>(std::find(p.islands[0].source_vertex.begin(), p.islands[0].source_vertex.end(), v) -
-                         p.islands[0].source_vertex.begin());
   std::vector<double> w(mesh.n_faces(), 1.0);
   cuv::Stitcher drafted(mesh, frames, p.theta, &p.lowered[0], true);
   const std::vector<double> scales(drafted.scale_unknowns(), 1.0);
@@ -187,12 +193,9 @@ TEST(Injectivity, PolishedDraftEqualsTheExactSolve) {
 // rotations, then given step 1's, it solves as a Stitcher made with them.
 TEST(Injectivity, StitcherAnalysedAheadSolvesAsOneMadeAfterStep1) {
   std::vector<int> chain;
-  const SteppedIsland p = step1(cap_with_line(&chain));
+  const SteppedIsland p = stepped_cap(chain);
   const cuv::TriMesh& mesh = p.islands[0].mesh;
   const auto& frames = p.prepared[0].frames;
-  for (int& v : chain)  // input vertex -> island vertex
-    v = static_cast<int>(std::find(p.islands[0].source_vertex.begin(), p.islands[0].source_vertex.end(), v) -
-                         p.islands[0].source_vertex.begin());
   cuv::Stitcher ahead(mesh, frames, std::vector<double>(mesh.n_faces(), 0.0), &p.lowered[0], true);
   ahead.analyse_ahead();
   ASSERT_TRUE(ahead.set_rotations(p.theta));
