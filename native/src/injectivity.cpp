@@ -52,43 +52,49 @@ std::vector<int> faces_to_raise(const TriMesh& mesh, const std::vector<int>& fli
 
 }  // namespace
 
-InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
-                                        const Options& options) {
-  std::vector<double> face_weight(mesh.n_faces(), 1.0);
-  std::vector<double> scale_weight(stitcher.scale_unknowns(), 1.0);
-  std::vector<char> mark(mesh.n_faces(), 0);
-  InjectivityOutcome out;
-  std::vector<int> bad;
-  // Runs one step-2 solve and records its UVs, flipped faces, bad scales
-  // and time (a polish's time is its solve's: added to the last entry).
-  auto take = [&](auto step, bool polish) {
-    const auto start = std::chrono::steady_clock::now();
-    StitchResult r = step();
-    out.flipped = flipped_faces(mesh, r.uv);
-    out.uv = std::move(r.uv);
-    bad.clear();
-    for (Eigen::Index a = 0; a < r.alpha.size(); ++a)
-      if (!(r.alpha(a) > 0)) bad.push_back(static_cast<int>(a));
-    out.bad_scales = static_cast<int>(bad.size());
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (polish) out.seconds.back() += seconds;
-    else out.seconds.push_back(seconds);
-  };
-  const bool additive = options.reweighting == Options::Reweighting::additive;
-  take([&] { return stitcher.solve(face_weight, scale_weight); }, false);
+Reweighting::Reweighting(Stitcher& stitcher, const TriMesh& mesh, const Options& options)
+    : stitcher_(stitcher),
+      mesh_(mesh),
+      options_(options),
+      face_weight_(mesh.n_faces(), 1.0),
+      scale_weight_(stitcher.scale_unknowns(), 1.0),
+      mark_(mesh.n_faces(), 0) {}
+
+// One step-2 solve: records its UVs, flipped faces, bad scales and time (a
+// polish's time is its solve's: added to the last entry).
+template <class Step>
+void Reweighting::take(Step step, bool polish) {
+  const auto start = std::chrono::steady_clock::now();
+  StitchResult r = step();
+  out_.flipped = flipped_faces(mesh_, r.uv);
+  out_.uv = std::move(r.uv);
+  bad_.clear();
+  for (Eigen::Index a = 0; a < r.alpha.size(); ++a)
+    if (!(r.alpha(a) > 0)) bad_.push_back(static_cast<int>(a));
+  out_.bad_scales = static_cast<int>(bad_.size());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (polish) out_.seconds.back() += seconds;
+  else out_.seconds.push_back(seconds);
+}
+
+const InjectivityOutcome& Reweighting::run(double few_fraction) {
+  const bool additive = options_.reweighting == Options::Reweighting::additive;
+  if (counts_.empty()) {
+    take([&] { return stitcher_.solve(face_weight_, scale_weight_); }, false);
+    counts_.push_back(out_.flipped.size());
+  }
   // With the refinement on, stop once the flips are few or stalled (the
   // local repair takes them); without it, re-weighting is all there is.
-  const size_t few = static_cast<size_t>(kFewFlips * static_cast<double>(mesh.n_faces()));
-  std::vector<size_t> counts{out.flipped.size()};
+  const size_t few = static_cast<size_t>(few_fraction * static_cast<double>(mesh_.n_faces()));
   auto leave_to_repair = [&] {
-    if (!options.refine || options.refine_iterations <= 0 || !bad.empty()) return false;
-    const size_t now = out.flipped.size();
-    const bool stalled = counts.size() > kStallIterations &&
-                         now > kProgress * static_cast<double>(counts[counts.size() - 1 - kStallIterations]);
+    if (!options_.refine || options_.refine_iterations <= 0 || !bad_.empty()) return false;
+    const size_t now = out_.flipped.size();
+    const bool stalled = counts_.size() > kStallIterations &&
+                         now > kProgress * static_cast<double>(counts_[counts_.size() - 1 - kStallIterations]);
     return now <= few || stalled;
   };
   auto go_on = [&] {
-    return (!out.flipped.empty() || !bad.empty()) && out.iterations < options.max_iterations &&
+    return (!out_.flipped.empty() || !bad_.empty()) && out_.iterations < options_.max_iterations &&
            !leave_to_repair();
   };
   // Intermediate solves are drafts (stitch.h); the one re-weighting stops
@@ -96,22 +102,28 @@ InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
   // its verdict.
   while (true) {
     while (go_on()) {
-      throw_if_cancelled(options);
-      for (int f : faces_to_raise(mesh, out.flipped, options.reweighting, mark)) {
-        const double raised = additive ? face_weight[f] + options.flip_weight_increment
-                                       : face_weight[f] * kReweightingFactor;
-        face_weight[f] = std::min(raised, kMaxFaceWeight);
+      throw_if_cancelled(options_);
+      for (int f : faces_to_raise(mesh_, out_.flipped, options_.reweighting, mark_)) {
+        const double raised = additive ? face_weight_[f] + options_.flip_weight_increment
+                                       : face_weight_[f] * kReweightingFactor;
+        face_weight_[f] = std::min(raised, kMaxFaceWeight);
       }
-      for (int a : bad) scale_weight[a] *= 10;
-      take([&] { return stitcher.solve(face_weight, scale_weight, Stitcher::Accuracy::draft); }, false);
-      ++out.iterations;
-      counts.push_back(out.flipped.size());
+      for (int a : bad_) scale_weight_[a] *= 10;
+      take([&] { return stitcher_.solve(face_weight_, scale_weight_, Stitcher::Accuracy::draft); }, false);
+      ++out_.iterations;
+      counts_.push_back(out_.flipped.size());
     }
-    if (!stitcher.needs_polish()) break;
-    take([&] { return stitcher.polish(); }, true);
-    counts.back() = out.flipped.size();
+    if (!stitcher_.needs_polish()) break;
+    take([&] { return stitcher_.polish(); }, true);
+    counts_.back() = out_.flipped.size();
   }
-  return out;
+  return out_;
+}
+
+InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
+                                        const Options& options) {
+  Reweighting reweighting(stitcher, mesh, options);
+  return reweighting.run(kFewFlips);
 }
 
 }  // namespace cuv

@@ -236,7 +236,8 @@ MatX2d scaled_tutte(const TriMesh& mesh, const LocalFrames& frames, const Topolo
 
 StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology,
                          const std::vector<double>& theta, const IslandConstraints& constraints,
-                         const Options& options, MatX2d& uv, std::vector<int>& flipped) {
+                         const Options& options, MatX2d& uv, std::vector<int>& flipped,
+                         RepairScope scope) {
   StageReport report;
   const std::vector<FaceGeometry> faces = face_geometry(mesh, frames);  // once for every stage
   const int n = static_cast<int>(mesh.n_vertices());
@@ -247,8 +248,16 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
   const EdgeRows rows = build_edge_rows(mesh, frames, theta, constraints, true);
   // Flipped faces left: first where they are (local_repair.h).
   LocalRepair local;
-  if (!flipped.empty()) {
+  if (!flipped.empty() && scope != RepairScope::whole_island) {
+    const MatX2d uv_before = scope == RepairScope::local ? uv : MatX2d();
+    const std::vector<int> flipped_before = scope == RepairScope::local ? flipped : std::vector<int>();
     local = repair_flips_locally(mesh, faces, rows, options, uv, flipped);
+    if (!local.success && scope == RepairScope::local) {  // as it came: the caller goes on another way
+      uv = uv_before;
+      flipped = flipped_before;
+      report.refine_iterations = local.iterations;
+      return report;
+    }
     if (local.success) {
       report.stage = "local untangle";
       report.refine_iterations = local.iterations;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <optional>
 
 #include "cuv/cancel.h"
 #include "cuv/errors.h"
@@ -132,7 +133,36 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
     detail.lap("step2_free");
   }
   Stitcher& stitcher = step2.with_rotations(theta);
-  InjectivityOutcome stitched = stitch_without_flips(stitcher, mesh, options);
+  // With rows the local repair is tried early (kEarlyFewFlips, injectivity.h);
+  // if it fails, re-weighting goes on from there to kFewFlips.
+  Reweighting reweighting(stitcher, mesh, options);
+  const size_t few = static_cast<size_t>(kFewFlips * static_cast<double>(mesh.n_faces()));
+  const size_t early_few = static_cast<size_t>(kEarlyFewFlips * static_cast<double>(mesh.n_faces()));
+  const bool early = stitcher.has_rows() && options.refine;
+  InjectivityOutcome stitched = reweighting.run(early ? kEarlyFewFlips : kFewFlips);
+  std::optional<StageReport> repaired;
+  RepairScope repair_scope = RepairScope::local_then_whole_island;
+  int early_iterations = 0;
+  if (early && stitched.flipped.size() > few && stitched.flipped.size() <= early_few &&
+      stitched.iterations < options.max_iterations) {
+    MatX2d uv = stitched.uv;
+    std::vector<int> flipped = stitched.flipped;
+    timer.lap("step2");
+    const StageReport local = refine_stage(mesh, frames, prepared.topology, theta, constraints, options,
+                                           uv, flipped, RepairScope::local);
+    timer.lap("refine");
+    if (flipped.empty()) {
+      stitched.uv = std::move(uv);
+      stitched.flipped.clear();
+      repaired = local;
+    } else {
+      early_iterations = local.refine_iterations;
+      const int before = stitched.iterations;
+      stitched = reweighting.run(kFewFlips);
+      // no further iteration: the same map, whose local repair just failed
+      if (stitched.iterations == before) repair_scope = RepairScope::whole_island;
+    }
+  }
   add_stats(stitcher.stats());
   detail.skip();
   if (!stitched.seconds.empty()) profile["step2_first"] += stitched.seconds.front();
@@ -142,8 +172,12 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   }
   timer.lap("step2");
   throw_if_cancelled(options);
-  out.stage = refine_stage(mesh, frames, prepared.topology, theta, constraints, options, stitched.uv,
-                           stitched.flipped);
+  if (!repaired) {
+    repaired = refine_stage(mesh, frames, prepared.topology, theta, constraints, options, stitched.uv,
+                            stitched.flipped, repair_scope);
+    repaired->refine_iterations += early_iterations;
+  }
+  out.stage = *repaired;
   timer.lap("refine");
   throw_if_cancelled(options);
 

@@ -189,6 +189,38 @@ TEST(Injectivity, PolishedDraftEqualsTheExactSolve) {
   EXPECT_LT(line_residual(polished.uv, chain), draft_miss);
 }
 
+// Re-weighting stopped at a higher flip count and resumed (Reweighting::run,
+// as solve_island does when the early local repair fails) ends where one
+// run to the lower count ends: the same iterations, flips and, both
+// polished, the same map to round-off.
+TEST(Injectivity, ResumedReweightingEndsWhereOneRunEnds) {
+  std::vector<int> chain;
+  const SteppedIsland p = stepped_cap(chain);
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const auto& frames = p.prepared[0].frames;
+  const cuv::Options options;
+  const double faces = static_cast<double>(mesh.n_faces());
+  cuv::Stitcher one(mesh, frames, p.theta, &p.lowered[0], true);
+  const cuv::InjectivityOutcome direct = cuv::Reweighting(one, mesh, options).run(0.0);
+  ASSERT_GT(direct.iterations, 2);
+
+  cuv::Options one_iteration = options;  // the count after the first re-weighting solve
+  one_iteration.max_iterations = 1;
+  cuv::Stitcher probe(mesh, frames, p.theta, &p.lowered[0], true);
+  const size_t after_one = cuv::Reweighting(probe, mesh, one_iteration).run(0.0).flipped.size();
+  ASSERT_GT(after_one, 0u);
+
+  cuv::Stitcher two(mesh, frames, p.theta, &p.lowered[0], true);
+  cuv::Reweighting resumable(two, mesh, options);
+  const int stopped = resumable.run((static_cast<double>(after_one) + 0.5) / faces).iterations;
+  ASSERT_LE(stopped, 1);
+  const cuv::InjectivityOutcome resumed = resumable.run(0.0);
+  EXPECT_EQ(resumed.iterations, direct.iterations);
+  EXPECT_EQ(resumed.flipped, direct.flipped);
+  EXPECT_LT((resumed.uv - direct.uv).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(line_residual(resumed.uv, chain), 1e-12);
+}
+
 // Step 2 with rows analysed ahead (stitch_ahead.h): made with placeholder
 // rotations, then given step 1's, it solves as a Stitcher made with them.
 TEST(Injectivity, StitcherAnalysedAheadSolvesAsOneMadeAfterStep1) {

@@ -6,6 +6,7 @@
 #include "cuv/edge_rows.h"
 #include "cuv/injectivity.h"
 #include "cuv/local_repair.h"
+#include "cuv/refine.h"
 #include "cuv/solve_island.h"
 #include "geometry_checks.h"
 #include "island_steps.h"
@@ -135,6 +136,38 @@ TEST(LocalRepair, RepairsSeparateClustersEachWhereItIs) {
     ++kept;
   }
   EXPECT_GT(kept, 0);
+}
+
+// The refinement stage limited to the local repair (RepairScope::local,
+// tried early with rows, solve_island.cpp): where the repair fails, the map
+// comes back as it went in, even where some cluster was repaired, so that
+// re-weighting can go on from it; the full stage goes on to the whole island.
+TEST(LocalRepair, LocalScopeLeavesTheMapAsItCameWhereTheRepairFails) {
+  const FirstSolve p = first_solve(sphere_with_hole(16, 32, 0.2));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const std::vector<int> ring = flipped_here(mesh, p.stitched.uv);
+  ASSERT_GT(ring.size(), 10u);
+  const std::vector<int> from_ring = rings_from(mesh, ring);
+  const int far = static_cast<int>(std::max_element(from_ring.begin(), from_ring.end()) - from_ring.begin());
+  const int next = mesh.cvv_begin(mesh.vertex_handle(far))->idx();
+  cuv::MatX2d start = p.stitched.uv;  // a second cluster, pushed far across its fan
+  start.row(far) += 8.0 * (start.row(next) - start.row(far));
+  const std::vector<int> before = flipped_here(mesh, start);
+  ASSERT_GT(before.size(), ring.size());
+
+  cuv::Options options;
+  options.untangle_iterations = 1;  // too few for the far cluster
+  const cuv::LocalFrames& frames = p.prepared[0].frames;
+  cuv::MatX2d uv = start;
+  std::vector<int> flipped = before;
+  cuv::refine_stage(mesh, frames, p.prepared[0].topology, p.theta, p.lowered[0], options, uv, flipped,
+                    cuv::RepairScope::local);
+  EXPECT_EQ((uv - start).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(flipped, before);
+
+  cuv::refine_stage(mesh, frames, p.prepared[0].topology, p.theta, p.lowered[0], options, uv, flipped);
+  EXPECT_TRUE(flipped.empty());
+  EXPECT_TRUE(flipped_here(mesh, uv).empty());
 }
 
 TEST(LocalRepair, KeepsALineThroughTheClusterStraight) {

@@ -82,6 +82,19 @@ constexpr double kMaxFaceWeight = 1000.0;
 // s), the isometric distortion within -4% .. +4% (bunny00 0.250 -> 0.260,
 // lion 0.555 -> 0.531), all flip-free.
 constexpr double kFewFlips = 0.01;
+// With constraint rows the repair is tried first at 2% (solve_island.cpp):
+// it leaves the map as it came if it fails, and re-weighting then goes on
+// to kFewFlips (Reweighting::run resumes). The 12 real constrained
+// benchmark meshes of 10k faces or more, step 2 + repair, best of 2
+// interleaved: 7.00 s at 1% alone, 6.15 s at 2%, 6.73 s at 3% (cylinder
+// 0.73 -> 0.48 s, bear 0.35 -> 0.23 s, diplodocus 1.40 -> 1.16 s; bunny00
+// 0.76 -> 0.87 s, whose early try meets a cluster the rows hold and fails;
+// bear_bis 0.30 -> 0.38 s, a larger cluster to untangle), and the
+// isometric distortion is lower or the same on 10 of them (fewer
+// re-weighting solves stiffen less: cylinder 0.219 -> 0.207). Without rows
+// a re-weighting solve costs less than a larger repair: 2% and 3% were no
+// faster on the 8 meshes that flip.
+constexpr double kEarlyFewFlips = 0.02;
 constexpr size_t kStallIterations = 4;
 constexpr double kProgress = 0.9;
 
@@ -90,6 +103,30 @@ constexpr double kProgress = 0.9;
 const char* reweighting_name(Options::Reweighting schedule);
 bool parse_reweighting(const std::string& name, Options::Reweighting& schedule);
 
+// The re-weighting loop, resumable: run() solves and re-weights until at
+// most `few_fraction` of the faces are flipped (or stalled, or the limit,
+// or none); a later run() with a smaller fraction goes on from the same
+// weights and the same Stitcher, as if it had been asked for that at once.
+class Reweighting {
+ public:
+  Reweighting(Stitcher& stitcher, const TriMesh& mesh, const Options& options);
+  const InjectivityOutcome& run(double few_fraction);
+
+ private:
+  template <class Step>
+  void take(Step step, bool polish);
+
+  Stitcher& stitcher_;
+  const TriMesh& mesh_;
+  const Options& options_;
+  std::vector<double> face_weight_, scale_weight_;
+  std::vector<char> mark_;
+  std::vector<size_t> counts_;  // flipped faces after each solve
+  std::vector<int> bad_;        // scale multipliers <= 0 after the last solve
+  InjectivityOutcome out_;
+};
+
+// Re-weighting down to kFewFlips in one go.
 InjectivityOutcome stitch_without_flips(Stitcher& stitcher, const TriMesh& mesh,
                                         const Options& options);
 
