@@ -1,6 +1,8 @@
 #include "cuv/local_repair.h"
 
 #include <algorithm>
+#include <atomic>
+#include <optional>
 #include <unordered_map>
 
 #include "cuv/cancel.h"
@@ -249,6 +251,100 @@ Attempt repair_patch(const TriMesh& mesh, const Patch& patch, const EdgeRows& ro
   return out;
 }
 
+// What every attempt of one repair shares.
+struct RepairInputs {
+  const TriMesh& mesh;
+  const std::vector<FaceGeometry>& faces;
+  const EdgeRows& rows;
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> C_by_row;  // rows.C in row-major order
+  const Eigen::VectorXd alpha;
+  const double diagonal;
+  const Options& options;
+  const size_t largest;  // faces a patch may have: half the island's
+};
+
+Attempt attempt_cluster(const RepairInputs& in, const Clusters& clusters, int c, MatX2d& uv) {
+  const Patch patch = make_patch(in.faces, clusters, c);
+  Attempt a;
+  if (patch.faces.size() > in.largest) {
+    a.too_large = true;
+    return a;
+  }
+  a = repair_patch(in.mesh, patch, in.rows, in.C_by_row, in.alpha, in.diagonal, in.options, uv);
+  a.faces = static_cast<int>(patch.faces.size());
+  return a;
+}
+
+// One round: every cluster of the pending flipped faces at `rings`.
+struct Round {
+  int rings = 0;
+  Clusters clusters;
+  std::vector<Attempt> attempts;
+  std::optional<MatX2d> uv;  // the map its attempts wrote into, if not the repair's own
+};
+
+Round make_round(const RepairInputs& in, const std::vector<int>& pending, int rings) {
+  Round r;
+  r.rings = rings;
+  r.clusters = split_clusters(in.faces, free_vertices(in.mesh, pending, rings), pending);
+  r.attempts.resize(r.clusters.faces.size());
+  return r;
+}
+
+// Clusters in parallel where the island has the threads (cancel.h): their
+// patches share no face and no free vertex, so each writes only its own
+// rows of uv and reads none that another writes.
+void run_round(const RepairInputs& in, Round& round, int threads, MatX2d& uv) {
+  const int count = static_cast<int>(round.attempts.size());
+  const std::vector<int> order = largest_first(count, [&](int c) { return round.clusters.faces[c].size(); });
+  const int used = thread_count(count, threads);
+  const BlasThreads blas(used > 1 ? 1 : 0);
+  parallel_for(order, used, [&](int c) { round.attempts[c] = attempt_cluster(in, round.clusters, c, uv); });
+}
+
+bool failed_but_may_grow(const Attempt& a) { return !a.repaired && !a.hopeless && !a.too_large; }
+
+// A round of one cluster leaves a thread idle, and when it fails the next
+// round is that cluster at twice the rings (bunny00: 616 flipped faces
+// fail at 2 rings after 48 Newton steps, then succeed at 4). So the next
+// round runs beside it, on a copy of the map, and is abandoned as soon as
+// this one no longer needs it. The result is the one the rounds give in
+// turn; only the wall time differs. Returns the next round if it is needed.
+std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
+                                        const std::vector<int>& pending, MatX2d& uv) {
+  Round next = make_round(in, pending, 2 * round.rings);
+  if (next.attempts.size() != 1) {
+    run_round(in, round, 1, uv);
+    return std::nullopt;
+  }
+  next.uv = uv;
+  std::atomic<bool> abandon{false};
+  bool next_done = false;
+  const BlasThreads blas(1);
+  parallel_for({0, 1}, 2, [&](int job) {
+    if (job == 0) {
+      try {
+        round.attempts[0] = attempt_cluster(in, round.clusters, 0, uv);
+      } catch (...) {
+        abandon = true;
+        throw;
+      }
+      if (!failed_but_may_grow(round.attempts[0])) abandon = true;
+      return;
+    }
+    IslandContext beside = *current_island();
+    beside.abandon = &abandon;
+    const IslandScope scope(beside);
+    try {
+      next.attempts[0] = attempt_cluster(in, next.clusters, 0, *next.uv);
+      next_done = true;
+    } catch (const Abandoned&) {
+    }
+  });
+  if (!failed_but_may_grow(round.attempts[0]) || !next_done) return std::nullopt;
+  return next;
+}
+
 }  // namespace
 
 LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeometry>& island_faces,
@@ -265,41 +361,31 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
     // a constrained edge turned back is not a local defect
     if (!(projector.violation(x) < 1e-9) || !(alpha.array() > 0).all()) return out;
   }
-  const double diagonal = (uv.colwise().maxCoeff() - uv.colwise().minCoeff()).norm();
-  const size_t largest = island_faces.size() / 2;
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> C_by_row = rows.C;
+  const RepairInputs in{mesh, island_faces, rows, rows.C, alpha,
+                        (uv.colwise().maxCoeff() - uv.colwise().minCoeff()).norm(), options,
+                        island_faces.size() / 2};
   std::vector<int> pending = flipped;  // flipped faces of the clusters not yet repaired
   bool hopeless = false;
   auto give_up = [&] {  // the clusters repaired so far stay
     flipped = flipped_faces(mesh, uv);
     return out;
   };
-  // Clusters in parallel where the island has the threads (cancel.h): their
-  // patches share no face and no free vertex, so each writes only its own
-  // rows of uv and reads none that another writes.
   const int threads = current_island() ? current_island()->threads : 1;
+  std::optional<Round> ahead;  // the next round, already run
   for (int rings = 2; !pending.empty(); rings *= 2) {
-    const Clusters clusters = split_clusters(island_faces, free_vertices(mesh, pending, rings), pending);
-    const int count = static_cast<int>(clusters.faces.size());
-    const std::vector<int> order =
-        largest_first(count, [&](int c) { return clusters.faces[c].size(); });
-    std::vector<Attempt> attempts(count);
-    {
-      const int used = thread_count(count, threads);
-      const BlasThreads blas(used > 1 ? 1 : 0);
-      parallel_for(order, used, [&](int c) {
-        const Patch patch = make_patch(island_faces, clusters, c);
-        if (patch.faces.size() > largest) {
-          attempts[c].too_large = true;
-          return;
-        }
-        attempts[c] = repair_patch(mesh, patch, rows, C_by_row, alpha, diagonal, options, uv);
-        attempts[c].faces = static_cast<int>(patch.faces.size());
-      });
+    Round round;
+    if (ahead) {
+      round = std::move(*ahead);
+      ahead.reset();
+    } else {
+      round = make_round(in, pending, rings);
+      if (round.attempts.size() == 1 && threads >= 2) ahead = run_round_and_next(in, round, pending, uv);
+      else run_round(in, round, threads, uv);
     }
+    if (round.uv && round.attempts[0].repaired) uv = std::move(*round.uv);
     std::vector<int> failed;
-    for (int c = 0; c < count; ++c) {
-      const Attempt& a = attempts[c];
+    for (size_t c = 0; c < round.attempts.size(); ++c) {
+      const Attempt& a = round.attempts[c];
       if (a.too_large) return give_up();  // the whole-island stage does better
       out.rings = std::max(out.rings, rings);
       out.faces = std::max(out.faces, a.faces);
@@ -308,7 +394,8 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
       // reaching (constrained man: 0 of 988 in 40 iterations at 2, 4, 8 and 16
       // rings), and a larger patch would only cost more; the others go on
       hopeless = hopeless || a.hopeless;
-      if (!a.repaired && !a.hopeless) failed.insert(failed.end(), clusters.flipped[c].begin(), clusters.flipped[c].end());
+      if (failed_but_may_grow(a))
+        failed.insert(failed.end(), round.clusters.flipped[c].begin(), round.clusters.flipped[c].end());
     }
     pending.swap(failed);
   }

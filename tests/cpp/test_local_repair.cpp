@@ -6,6 +6,7 @@
 #include "cuv/edge_rows.h"
 #include "cuv/injectivity.h"
 #include "cuv/local_repair.h"
+#include "cuv/parallel.h"
 #include "cuv/refine.h"
 #include "cuv/solve_island.h"
 #include "geometry_checks.h"
@@ -168,6 +169,53 @@ TEST(LocalRepair, LocalScopeLeavesTheMapAsItCameWhereTheRepairFails) {
   cuv::refine_stage(mesh, frames, p.prepared[0].topology, p.theta, p.lowered[0], options, uv, flipped);
   EXPECT_TRUE(flipped.empty());
   EXPECT_TRUE(flipped_here(mesh, uv).empty());
+}
+
+// A cluster alone in its round leaves the second thread to the round after
+// it, the same faces at twice the rings, run ahead on a copy of the map
+// (local_repair.cpp): taken when this round fails, abandoned when it
+// succeeds. Either way the map is the one the rounds give in turn on one
+// thread (with the BLAS on one thread, as it is meanwhile). Below: a
+// cap with a line whose one cluster, with few Newton steps allowed, fails
+// at 4 rings and is repaired at 8; and the plain cap, repaired at 2.
+TEST(LocalRepair, RoundRunAheadGivesTheMapOfRoundsInTurn) {
+  cuv::MeshInput lined = sphere_with_hole(32, 64, 0.2);
+  cuv::Constraint line;
+  line.type = cuv::ConstraintType::Line;
+  for (int r = 0; r < 16; ++r) line.vertices.push_back(r * 64 + 7);
+  lined.constraints = {line};
+  struct Case {
+    cuv::MeshInput in;
+    int untangle_iterations, rings;
+  };
+  for (const Case& c : {Case{lined, 20, 8}, Case{sphere_with_hole(32, 64, 0.2), 200, 2}}) {
+    const FirstSolve p = first_solve(c.in);
+    const cuv::TriMesh& mesh = p.islands[0].mesh;
+    const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
+    const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, p.prepared[0].frames);
+    cuv::Options options;
+    options.untangle_iterations = c.untangle_iterations;
+    cuv::MatX2d uv_two = p.stitched.uv, uv_one = p.stitched.uv;
+    std::vector<int> flipped_two = p.stitched.flipped, flipped_one = p.stitched.flipped;
+    cuv::LocalRepair two;
+    {
+      const cuv::IslandContext two_threads{&options, "island 0", 0.0, 2};
+      const cuv::IslandScope scope(two_threads);
+      two = cuv::repair_flips_locally(mesh, faces, rows, options, uv_two, flipped_two);
+    }
+    cuv::LocalRepair one;
+    {
+      const cuv::BlasThreads blas(1);  // as beside the round run ahead
+      one = cuv::repair_flips_locally(mesh, faces, rows, options, uv_one, flipped_one);
+    }
+    ASSERT_TRUE(one.success);
+    EXPECT_EQ(one.rings, c.rings);
+    ASSERT_TRUE(two.success);
+    EXPECT_EQ(two.rings, one.rings);
+    EXPECT_EQ(two.iterations, one.iterations);
+    EXPECT_EQ((uv_two - uv_one).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_TRUE(flipped_here(mesh, uv_two).empty());
+  }
 }
 
 TEST(LocalRepair, KeepsALineThroughTheClusterStraight) {

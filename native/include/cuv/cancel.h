@@ -13,6 +13,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 
 #include "cuv/errors.h"
@@ -40,6 +41,16 @@ struct IslandContext {
   std::string island;  // describe_island(): "island 0 (1000 faces, e.g. face 0)"
   double base_bytes = 0;  // held by the rest of the solve meanwhile (the set-up estimate)
   int threads = 1;        // threads the island's own stages may use (1 while islands run side by side)
+  // Set when work run ahead on a spare thread is no longer wanted
+  // (local_repair.cpp): poll_cancel() then throws Abandoned.
+  const std::atomic<bool>* abandon = nullptr;
+};
+
+// Thrown by poll_cancel() on a thread whose work was abandoned; caught by
+// whoever started that work, never out of the library.
+class Abandoned : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 namespace detail {
@@ -61,11 +72,13 @@ class IslandScope {
 
 inline const IslandContext* current_island() { return detail::current_island; }
 
-// Throws Cancelled when the solve on this thread was cancelled (a no-op
-// outside an island's solve).
+// Throws Cancelled when the solve on this thread was cancelled, Abandoned
+// when its work was (a no-op outside an island's solve).
 inline void poll_cancel() {
   const IslandContext* c = current_island();
   if (c != nullptr && c->options != nullptr) throw_if_cancelled(*c->options);
+  if (c != nullptr && c->abandon != nullptr && c->abandon->load(std::memory_order_relaxed))
+    throw Abandoned("abandoned");
 }
 
 // "3.1 GB", "12.0 MB", "512 kB".
