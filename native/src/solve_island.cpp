@@ -15,6 +15,7 @@
 #include "cuv/stitch.h"
 #include "cuv/stitch_ahead.h"
 #include "cuv/timer.h"
+#include "cuv/validate.h"
 
 namespace cuv {
 namespace {
@@ -69,6 +70,7 @@ PreparedIsland prepare_island(Island& island) {
   p.topology = analyse_topology(island);
   p.scale = normalise(island.mesh);
   p.frames = compute_local_frames(island.mesh);
+  check_island_areas(island, p.frames, p.scale);
   return p;
 }
 

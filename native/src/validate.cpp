@@ -260,6 +260,22 @@ void check_orientation(const MatX3i& F, const EdgeTable& edges, const std::vecto
 
 }  // namespace
 
+void check_island_areas(const Island& island, const LocalFrames& frames, double extent) {
+  std::vector<int> lost;
+  for (size_t f = 0; f < frames.corner.size(); ++f) {
+    const auto& c = frames.corner[f];
+    const double longest2 = std::max({(c[1] - c[0]).squaredNorm(), (c[2] - c[0]).squaredNorm(),
+                                      (c[2] - c[1]).squaredNorm()});
+    if (!(2 * frames.area[f] > kMinRelativeArea * longest2)) lost.push_back(island.triangles[f]);
+  }
+  if (lost.empty()) return;
+  char across[32];
+  std::snprintf(across, sizeof across, "%g", extent);
+  throw InputError(str(static_cast<long long>(lost.size())) + " face(s) are too small for their island (" +
+                   std::string(across) + " units across) to keep an area in double precision: " +
+                   name_list(lost) + "; merge their vertices, or cut the island smaller with seams");
+}
+
 EdgeTable validate_input(const MeshInput& input) {
   const MatX3i& F = input.triangles;
   const int n = static_cast<int>(input.vertices.rows());

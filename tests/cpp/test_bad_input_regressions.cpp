@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "cuv/errors.h"
 #include "cuv/unwrap.h"
@@ -55,6 +58,42 @@ TEST(BadInputRegression, OneVertexPinnedToTwoPlaces) {
   b.uv = Eigen::Vector2d(1, 0);
   in.constraints = {a, b};
   EXPECT_EQ(error_of(in), "constraints 0, 1: vertex 0 is pinned to two different places");
+}
+
+// fuzz_files: a face 0.06 across in an island 1e12 across passed
+// validation (its own corners, relative to its own size, are fine), but the
+// island's coordinates, relative to its extent, put its corners on one
+// line: zero area in step 1's frames and a NaN distortion in the result.
+// Fixed in prepare_island(): check_island_areas() names the face. Here a
+// fan in 19 hexagonal rings growing tenfold each (every face well shaped
+// by itself), off-centre in its bounding box: the inner fan's faces are
+// 1e-18 of the island, under double precision's resolution.
+TEST(BadInputRegression, FaceTooSmallForItsIslandIsNamed) {
+  cuv::MeshInput in;
+  const int rings = 19, sides = 6;
+  in.vertices.resize(1 + rings * sides, 3);
+  in.vertices.row(0) << 0, 0, 0;
+  for (int r = 0; r < rings; ++r)
+    for (int k = 0; k < sides; ++k) {
+      const double radius = std::pow(10.0, r), angle = 2 * M_PI * (k + 0.5 * r) / sides;
+      in.vertices.row(1 + r * sides + k) << radius * std::cos(angle), radius * std::sin(angle), 0;
+    }
+  in.vertices.row(rings * sides) << 3e18, 0, 0;  // the outer ring pulled off-centre
+  std::vector<std::array<int, 3>> faces;
+  for (int k = 0; k < sides; ++k) faces.push_back({0, 1 + k, 1 + (k + 1) % sides});
+  for (int r = 0; r + 1 < rings; ++r)
+    for (int k = 0; k < sides; ++k) {
+      const int a = 1 + r * sides + k, b = 1 + r * sides + (k + 1) % sides;
+      const int c = a + sides, d = b + sides;
+      faces.push_back({a, c, d});
+      faces.push_back({a, d, b});
+    }
+  in.triangles.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f)
+    in.triangles.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
+  const std::string error = error_of(in);
+  EXPECT_NE(error.find("too small for their island"), std::string::npos) << error;
+  EXPECT_NE(error.find(": 0, 1, 2"), std::string::npos) << error;  // the inner fan first
 }
 
 }  // namespace
