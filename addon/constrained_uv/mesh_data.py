@@ -32,6 +32,13 @@ Version switches (the add-on runs on Blender 3.4 up to the newest ``bpy``):
 - Internal boolean face attributes that are not face groups: names starting
   with ``.``, ``sharp_face`` (4.1+ flat shading) and this add-on's own
   ``cuv_flipped``.
+- Bulk copies: where Blender keeps a flag or the UVs in a generic attribute
+  (hidden and selected faces and edges from 3.4, sharp edges from 4.0,
+  seams from 5.0, UV layers from 3.5), it is read and written through the
+  attribute, whose ``foreach_get`` is a plain copy; the element property
+  goes value by value (on bear, 27k faces: 1 ms a flag on 3.4, 5-18 ms on
+  5.0; the UVs 4.5 ms against 0.03 ms on 5.0). See :func:`_flags` and
+  :func:`_uv_values`.
 """
 
 from __future__ import annotations
@@ -109,6 +116,53 @@ def _get(collection, attribute: str, count: int, dtype, stored=None) -> np.ndarr
     if count:
         collection.foreach_get(attribute, buffer)
     return buffer if stored is None else buffer.astype(dtype)
+
+
+# Element flags and the generic attribute Blender keeps each in, from the
+# version on which an absent attribute means no element has the flag.
+FLAG_ATTRIBUTES = {
+    ("polygons", "hide"): (".hide_poly", (3, 4, 0)),
+    ("polygons", "select"): (".select_poly", (3, 4, 0)),
+    ("edges", "select"): (".select_edge", (3, 4, 0)),
+    ("edges", "use_edge_sharp"): ("sharp_edge", (4, 0, 0)),
+    ("edges", "use_seam"): ("uv_seam", (5, 0, 0)),
+}
+FLAG_DOMAINS = {"polygons": "FACE", "edges": "EDGE"}
+
+
+def _flags(mesh: bpy.types.Mesh, elements: str, flag: str) -> np.ndarray:
+    """One bool per element of ``mesh.<elements>``: the flag's attribute where
+    this Blender keeps it in one (see FLAG_ATTRIBUTES), else the property."""
+    collection = getattr(mesh, elements)
+    name, since = FLAG_ATTRIBUTES[(elements, flag)]
+    if bpy.app.version >= since:
+        attribute = _attribute(mesh, name, FLAG_DOMAINS[elements], "BOOLEAN")
+        if attribute is None:
+            return np.zeros(len(collection), dtype=bool)
+        return _get(attribute.data, "value", len(collection), bool)
+    return _get(collection, flag, len(collection), bool)
+
+
+def _uv_attribute(mesh: bpy.types.Mesh, layer):
+    """The FLOAT2 corner attribute behind a UV layer (3.5+), else None."""
+    return _attribute(mesh, layer.name, "CORNER", "FLOAT2")
+
+
+def _uv_values(mesh: bpy.types.Mesh, layer) -> np.ndarray:
+    """(L, 2) float32: the layer's UVs."""
+    attribute = _uv_attribute(mesh, layer)
+    n = 2 * len(mesh.loops)
+    if attribute is not None:
+        return _get(attribute.data, "vector", n, np.float32).reshape(-1, 2)
+    return _get(layer.data, "uv", n, np.float32).reshape(-1, 2)
+
+
+def _set_uv_values(mesh: bpy.types.Mesh, layer, uv: np.ndarray) -> None:
+    attribute = _uv_attribute(mesh, layer)
+    if attribute is not None:
+        attribute.data.foreach_set("vector", uv.reshape(-1))
+    else:
+        layer.data.foreach_set("uv", uv.reshape(-1))
 
 
 def _attribute(mesh: bpy.types.Mesh, name: str, domain: str, data_type: str):
@@ -225,13 +279,13 @@ def read_mesh(ob: bpy.types.Object, only_selected: bool = True, uv_layer: str = 
     n_edges = len(mesh.edges)
     n_loops = len(mesh.loops)
 
-    include = ~_get(mesh.polygons, "hide", n_polygons, bool)
+    include = ~_flags(mesh, "polygons", "hide")
     if only_selected:
-        include &= _get(mesh.polygons, "select", n_polygons, bool)
+        include &= _flags(mesh, "polygons", "select")
 
     mesh.calc_loop_triangles()
     n_triangles = len(mesh.loop_triangles)
-    tri_polygons = _get(mesh.loop_triangles, "polygon_index", n_triangles, np.int64)
+    tri_polygons = _get(mesh.loop_triangles, "polygon_index", n_triangles, np.int64, np.uint32)
     keep = include[tri_polygons]
     tri_vertices = _get(mesh.loop_triangles, "vertices", 3 * n_triangles, np.int64, np.uint32)
     tri_loops = _get(mesh.loop_triangles, "loops", 3 * n_triangles, np.int64, np.uint32)
@@ -242,14 +296,14 @@ def read_mesh(ob: bpy.types.Object, only_selected: bool = True, uv_layer: str = 
     # layers read as empty: tags only, no UVs or pins.
     uvs_readable = layer is not None and not mesh.is_editmode
     if uvs_readable:
-        loop_uv = _get(layer.data, "uv", 2 * n_loops, np.float32).reshape(-1, 2)
+        loop_uv = _uv_values(mesh, layer)
 
     return MeshSnapshot(
         name=ob.name,
         positions=_get(mesh.vertices, "co", 3 * n_vertices, np.float64, np.float32).reshape(-1, 3),
         edge_vertices=_get(mesh.edges, "vertices", 2 * n_edges, np.int64, np.uint32).reshape(-1, 2),
-        edge_seam=_get(mesh.edges, "use_seam", n_edges, bool),
-        edge_sharp=_get(mesh.edges, "use_edge_sharp", n_edges, bool),
+        edge_seam=_flags(mesh, "edges", "use_seam"),
+        edge_sharp=_flags(mesh, "edges", "use_edge_sharp"),
         edge_constraint=_int_attribute(mesh, EDGE_CONSTRAINT_ATTRIBUTE, "EDGE", n_edges),
         face_region=_int_attribute(mesh, FACE_REGION_ATTRIBUTE, "FACE", n_polygons),
         face_groups=read_face_groups(ob),
@@ -267,7 +321,7 @@ def read_mesh(ob: bpy.types.Object, only_selected: bool = True, uv_layer: str = 
 
 def read_edge_selection(mesh: bpy.types.Mesh) -> np.ndarray:
     """(E,) bool: the selected edges (Object Mode)."""
-    return _get(mesh.edges, "select", len(mesh.edges), bool)
+    return _flags(mesh, "edges", "select")
 
 
 def read_loop_uvs(mesh: bpy.types.Mesh, name: str = "") -> np.ndarray | None:
@@ -275,7 +329,7 @@ def read_loop_uvs(mesh: bpy.types.Mesh, name: str = "") -> np.ndarray | None:
     layer = target_uv_layer(mesh, name)
     if layer is None:
         return None
-    return _get(layer.data, "uv", 2 * len(mesh.loops), np.float32).reshape(-1, 2)
+    return _uv_values(mesh, layer)
 
 
 def write_corner_uvs(
@@ -301,9 +355,9 @@ def write_corner_uvs(
             raise RuntimeError(f"mesh {mesh.name!r}: cannot add a UV layer (8 at most)")
         if mesh.uv_layers.active is None or not name:
             mesh.uv_layers.active = layer
-    loop_uvs = _get(layer.data, "uv", 2 * len(mesh.loops), np.float32).reshape(-1, 2)
+    loop_uvs = _uv_values(mesh, layer)
     loop_uvs[corner_loops.reshape(-1)] = uv.reshape(-1, 2)
-    layer.data.foreach_set("uv", loop_uvs.reshape(-1))
+    _set_uv_values(mesh, layer, loop_uvs)
     mesh.update()
     return layer.name
 

@@ -199,6 +199,30 @@ def test_only_selected_faces_are_unwrapped():
     assert np.abs(ratios / np.median(ratios) - 1.0).max() < 0.05
 
 
+def test_hidden_faces_are_not_unwrapped():
+    """All visible faces (the batch's Object Mode unwrap): hidden ones keep their UVs."""
+    from constrained_uv import solve
+
+    ob = open_fixture("grid.blend")
+    object_mode()
+    centers = np.empty(3 * len(ob.data.polygons))
+    ob.data.polygons.foreach_get("center", centers)
+    hidden = centers.reshape(-1, 3)[:, 0] >= 0.0
+    assert 0 < hidden.sum() < len(hidden)
+    ob.data.polygons.foreach_set("hide", hidden)
+    arrays = mesh_arrays(ob.data)
+    before = loop_uvs(ob.data).astype(np.float32)
+    outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False))
+    assert outcome.ok, outcome.error
+
+    after = loop_uvs(ob.data).astype(np.float32)
+    in_hidden = np.zeros(len(after), dtype=bool)
+    in_hidden[polygon_sides(arrays, np.flatnonzero(hidden)).loop_a] = True
+    assert after[in_hidden].tobytes() == before[in_hidden].tobytes()
+    assert not np.array_equal(after[~in_hidden], before[~in_hidden])
+    assert_valid_layout(ob.data, np.flatnonzero(~hidden))
+
+
 def test_every_object_in_edit_mode_is_unwrapped_into_one_square():
     grid = open_fixture("grid.blend")
     cylinder = append_object("cylinder_seam.blend", "Cylinder")
