@@ -338,7 +338,11 @@ std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
     try {
       next.attempts[0] = attempt_cluster(in, next.clusters, 0, *next.uv);
       next_done = true;
-    } catch (const Abandoned&) {
+    } catch (const Cancelled&) {
+      throw;  // the caller's cancel
+    } catch (...) {
+      // abandoned, or failed (the memory limit, say): if the next round is
+      // needed it runs again in turn, and its error then counts
     }
   });
   if (!failed_but_may_grow(round.attempts[0]) || !next_done) return std::nullopt;

@@ -106,7 +106,8 @@ bool parse_reweighting(const std::string& name, Options::Reweighting& schedule);
 // The re-weighting loop, resumable: run() solves and re-weights until at
 // most `few_fraction` of the faces are flipped (or stalled, or the limit,
 // or none); a later run() with a smaller fraction goes on from the same
-// weights and the same Stitcher, as if it had been asked for that at once.
+// weights and the same Stitcher, and ends where one run to that fraction
+// ends (the same iterations and flips, the map to round-off).
 class Reweighting {
  public:
   Reweighting(Stitcher& stitcher, const TriMesh& mesh, const Options& options);

@@ -11,6 +11,9 @@
 // faces in one 12k-face patch took 54 Newton steps on the whole of it).
 // A cluster's patch grows (2, 4, 8, ... rings) while it fails, up to half
 // the island; past that the whole-island stage (refine_stage) takes over.
+// A cluster alone in its round has the next round (its patch at twice the
+// rings) run beside it on the island's second thread, kept if this round
+// fails: the result is the same, sooner.
 // Faces outside the patches do not move, so the result is flip-free when
 // the patches' faces are; a patch is taken only if each of its faces is
 // positive by a margin that float32 storage keeps.
