@@ -29,8 +29,12 @@
 // last draft to round-off on the same factorisation. Measured with the
 // benchmark's constraint sets: multiplier solves 38 -> 22 (bunny00),
 // 205 -> 83 (armadillo), the same iterations and flips on 6 real meshes;
-// a draft tolerance of 1e-6 saved a little more but changed armadillo's
-// re-weighting path (38 -> 40 iterations).
+// a draft tolerance of 1e-6 then saved a little more but changed
+// armadillo's re-weighting path (38 -> 40 iterations). Since the repair is
+// tried early with rows (injectivity.h), 1e-5 (one solve per draft) keeps
+// the iterations and the flips on all 12 constrained real meshes of 10k
+// faces or more, the distortion within 0.6%: multiplier solves 36 -> 23
+// (armadillo), 29 -> 18 (diplodocus); step 2 + repair 5.68 -> 5.54 s.
 
 #include <array>
 #include <vector>
@@ -52,7 +56,7 @@ struct StitchResult {
 
 // The constraint rows' largest miss a draft solve accepts, relative to
 // the island (whose bounding-box diagonal is 1, solve_island.cpp).
-constexpr double kDraftTolerance = 1e-7;
+constexpr double kDraftTolerance = 1e-5;
 
 // Where step 2's time goes, accumulated over a Stitcher's solves (seconds).
 struct StitchStats {
