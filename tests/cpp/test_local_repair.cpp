@@ -56,12 +56,26 @@ FirstSolve first_solve(const cuv::MeshInput& in) {
   return p;
 }
 
-cuv::MeshInput cap_with_meridian(cuv::Constraint* line) {
-  cuv::MeshInput in = sphere_with_hole(16, 32, 0.2);
+// A cap of `rings` x 2 rings faces with a line along a meridian, from the
+// hole outwards over half the rings.
+cuv::MeshInput cap_with_meridian(cuv::Constraint* line, int rings = 16, double hole = 0.2) {
+  cuv::MeshInput in = sphere_with_hole(rings, 2 * rings, hole);
   line->type = cuv::ConstraintType::Line;
-  for (int r = 0; r < 8; ++r) line->vertices.push_back(r * 32 + 7);  // from the hole outwards
+  for (int r = 0; r < rings / 2; ++r) line->vertices.push_back(r * 2 * rings + 7);
   in.constraints = {*line};
   return in;
+}
+
+// The vertex farthest (in rings) from the flipped faces `ring`, moved
+// `factor` times its distance to a neighbour towards and past it: a second
+// cluster, its fan folded. Returns that vertex.
+int push_far_vertex(const cuv::TriMesh& mesh, const std::vector<int>& ring, double factor, cuv::MatX2d& uv) {
+  const std::vector<int> from_ring = rings_from(mesh, ring);
+  const int far = static_cast<int>(std::max_element(from_ring.begin(), from_ring.end()) - from_ring.begin());
+  EXPECT_GT(from_ring[far], 6);
+  const int next = mesh.cvv_begin(mesh.vertex_handle(far))->idx();
+  uv.row(far) += factor * (uv.row(next) - uv.row(far));
+  return far;
 }
 
 TEST(LocalRepair, UnflipsTheClusterAndLeavesTheRestWhereStep2PutIt) {
@@ -101,13 +115,8 @@ TEST(LocalRepair, RepairsSeparateClustersEachWhereItIs) {
   const cuv::TriMesh& mesh = p.islands[0].mesh;
   const std::vector<int> ring = flipped_here(mesh, p.stitched.uv);
   ASSERT_GT(ring.size(), 10u);
-  // the vertex farthest (in rings) from the flipped faces, moved onto a neighbour's far side
-  const std::vector<int> from_ring = rings_from(mesh, ring);
-  const int far = static_cast<int>(std::max_element(from_ring.begin(), from_ring.end()) - from_ring.begin());
-  ASSERT_GT(from_ring[far], 6);
-  const int next = mesh.cvv_begin(mesh.vertex_handle(far))->idx();
-  cuv::MatX2d uv = p.stitched.uv;
-  uv.row(far) += 1.5 * (uv.row(next) - uv.row(far));
+  cuv::MatX2d uv = p.stitched.uv;  // its farthest vertex just past a neighbour
+  const int far = push_far_vertex(mesh, ring, 1.5, uv);
   const std::vector<int> before = flipped_here(mesh, uv);
   ASSERT_GT(before.size(), ring.size());
 
@@ -148,11 +157,8 @@ TEST(LocalRepair, LocalScopeLeavesTheMapAsItCameWhereTheRepairFails) {
   const cuv::TriMesh& mesh = p.islands[0].mesh;
   const std::vector<int> ring = flipped_here(mesh, p.stitched.uv);
   ASSERT_GT(ring.size(), 10u);
-  const std::vector<int> from_ring = rings_from(mesh, ring);
-  const int far = static_cast<int>(std::max_element(from_ring.begin(), from_ring.end()) - from_ring.begin());
-  const int next = mesh.cvv_begin(mesh.vertex_handle(far))->idx();
   cuv::MatX2d start = p.stitched.uv;  // a second cluster, pushed far across its fan
-  start.row(far) += 8.0 * (start.row(next) - start.row(far));
+  push_far_vertex(mesh, ring, 8.0, start);
   const std::vector<int> before = flipped_here(mesh, start);
   ASSERT_GT(before.size(), ring.size());
 
@@ -179,11 +185,8 @@ TEST(LocalRepair, LocalScopeLeavesTheMapAsItCameWhereTheRepairFails) {
 // cap with a line whose one cluster, with few Newton steps allowed, fails
 // at 4 rings and is repaired at 8; and the plain cap, repaired at 2.
 TEST(LocalRepair, RoundRunAheadGivesTheMapOfRoundsInTurn) {
-  cuv::MeshInput lined = sphere_with_hole(32, 64, 0.2);
   cuv::Constraint line;
-  line.type = cuv::ConstraintType::Line;
-  for (int r = 0; r < 16; ++r) line.vertices.push_back(r * 64 + 7);
-  lined.constraints = {line};
+  const cuv::MeshInput lined = cap_with_meridian(&line, 32);
   struct Case {
     cuv::MeshInput in;
     int untangle_iterations, rings;
