@@ -147,15 +147,12 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   int early_iterations = 0;
   if (early && stitched.flipped.size() > few && stitched.flipped.size() <= early_few &&
       stitched.iterations < options.max_iterations) {
-    MatX2d uv = stitched.uv;
-    std::vector<int> flipped = stitched.flipped;
     timer.lap("step2");
+    // (on failure the local scope leaves stitched's map and flips as they were)
     const StageReport local = refine_stage(mesh, frames, prepared.topology, theta, constraints, options,
-                                           uv, flipped, RepairScope::local);
+                                           stitched.uv, stitched.flipped, RepairScope::local);
     timer.lap("refine");
-    if (flipped.empty()) {
-      stitched.uv = std::move(uv);
-      stitched.flipped.clear();
+    if (stitched.flipped.empty()) {
       repaired = local;
     } else {
       early_iterations = local.refine_iterations;
