@@ -59,7 +59,16 @@ struct SparseCholesky::Impl {
   const cholmod_factor* current() const { return updated ? updated : L; }
   Impl() {
     cholmod_start(&cc);
-    cc.supernodal = CHOLMOD_SUPERNODAL;  // dense BLAS on the supernodes
+    // CHOLMOD's own choice: supernodal (dense BLAS on the supernodes) where
+    // the factor is dense enough to pay for it, else simplicial. The local
+    // repair factorises many patches of a few hundred to a few thousand
+    // unknowns, where supernodes are tiny and every BLAS call takes
+    // OpenBLAS's allocation lock (contended by the repair's two threads).
+    // Against always supernodal, CLI best of 3: repair 0.170 -> 0.103 s on
+    // bunny00, 0.106 -> 0.064 s on armadillo; constrained lion-head 0.078
+    // -> 0.035 s, bear 0.134 -> 0.090 s; steps 1 and 2 unchanged.
+    cc.supernodal = CHOLMOD_AUTO;
+    cc.final_ll = 1;  // a simplicial factor as LL^T too: LDL^T would accept an indefinite matrix
     cc.final_asis = 1;                   // keep L as CHOLMOD computed it
     cc.print = 0;                        // failures come back as exceptions, not stderr
     // AMD only. CHOLMOD's default also tries METIS when AMD's fill is

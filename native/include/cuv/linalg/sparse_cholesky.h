@@ -1,5 +1,6 @@
 #pragma once
-// Sparse Cholesky by CHOLMOD (supernodal, threaded BLAS): the symbolic
+// Sparse Cholesky by CHOLMOD (supernodal with threaded BLAS where the
+// factor is large, simplicial where it is small: CHOLMOD decides): the symbolic
 // analysis is done once for a pattern; every re-weighting iteration is a
 // numeric factorisation only. CHOLMOD headers stay in the .cpp.
 //
@@ -56,7 +57,7 @@ class SparseCholesky {
   Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const;
 
   // The factorisation of A + U U^T from that of A (CHOLMOD's rank-k
-  // update, on a simplicial LDL^T copy of the factor; the supernodal factor
+  // update, on a simplicial LDL^T copy of the factor; the factor itself
   // stays for the next factorize()). U: n x k in A's own row order. Much
   // cheaper than a refactorisation when k is small; returns false (factor
   // unchanged unless it was a copy, which is dropped) when CHOLMOD fails,
