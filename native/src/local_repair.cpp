@@ -209,7 +209,7 @@ std::vector<double> least_determinants(const TriMesh& mesh, const Patch& patch, 
 
 struct Attempt {
   bool repaired = false;  // uv holds the repaired patch
-  bool hopeless = false;  // the untangling unflipped no face at all
+  bool stuck = false;     // the untangling unflipped no face at all (StuckCluster)
   bool too_large = false;  // the patch is over half the island: not tried
   int faces = 0;           // in the patch
   int iterations = 0;
@@ -228,7 +228,7 @@ Attempt repair_patch(const TriMesh& mesh, const Patch& patch, const EdgeRows& ro
   const UntangleResult u =
       untangle(patch.faces, nl, local_rows, start, options.untangle_iterations, &min_det);
   out.iterations += u.iterations;
-  out.hopeless = !u.success && u.flipped_best >= u.flipped_start;
+  out.stuck = !u.success && u.flipped_best >= u.flipped_start;
   if (!u.success) return out;
   const RefineResult r = refine_flip_free(
       patch.faces, nl, local_rows, u.uv,
@@ -261,6 +261,7 @@ struct RepairInputs {
   const double diagonal;
   const Options& options;
   const size_t largest;  // faces a patch may have: half the island's
+  const StuckCluster on_stuck;
 };
 
 Attempt attempt_cluster(const RepairInputs& in, const Clusters& clusters, int c, MatX2d& uv) {
@@ -302,7 +303,9 @@ void run_round(const RepairInputs& in, Round& round, int threads, MatX2d& uv) {
   parallel_for(order, used, [&](int c) { round.attempts[c] = attempt_cluster(in, round.clusters, c, uv); });
 }
 
-bool failed_but_may_grow(const Attempt& a) { return !a.repaired && !a.hopeless && !a.too_large; }
+bool failed_but_may_grow(const RepairInputs& in, const Attempt& a) {
+  return !a.repaired && !a.too_large && (!a.stuck || in.on_stuck == StuckCluster::grow);
+}
 
 // A round of one cluster leaves a thread idle, and when it fails the next
 // round is that cluster at twice the rings (bunny00: 616 flipped faces
@@ -329,7 +332,7 @@ std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
         abandon = true;
         throw;
       }
-      if (!failed_but_may_grow(round.attempts[0])) abandon = true;
+      if (!failed_but_may_grow(in, round.attempts[0])) abandon = true;
       return;
     }
     IslandContext beside = *current_island();
@@ -345,7 +348,7 @@ std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
       // needed it runs again in turn, and its error then counts
     }
   });
-  if (!failed_but_may_grow(round.attempts[0]) || !next_done) return std::nullopt;
+  if (!failed_but_may_grow(in, round.attempts[0]) || !next_done) return std::nullopt;
   return next;
 }
 
@@ -353,7 +356,7 @@ std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
 
 LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeometry>& island_faces,
                                  const EdgeRows& rows, const Options& options, MatX2d& uv,
-                                 std::vector<int>& flipped) {
+                                 std::vector<int>& flipped, StuckCluster on_stuck) {
   LocalRepair out;
   if (flipped.empty() || options.untangle_iterations <= 0) return out;
   Eigen::VectorXd alpha;
@@ -367,9 +370,9 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
   }
   const RepairInputs in{mesh, island_faces, rows, rows.C, alpha,
                         (uv.colwise().maxCoeff() - uv.colwise().minCoeff()).norm(), options,
-                        island_faces.size() / 2};
+                        island_faces.size() / 2, on_stuck};
   std::vector<int> pending = flipped;  // flipped faces of the clusters not yet repaired
-  bool hopeless = false;
+  bool given_up = false;  // on a stuck cluster
   auto give_up = [&] {  // the clusters repaired so far stay
     flipped = flipped_faces(mesh, uv);
     return out;
@@ -394,16 +397,15 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
       out.rings = std::max(out.rings, rings);
       out.faces = std::max(out.faces, a.faces);
       out.iterations += a.iterations;
-      // no face came right: the flips are held by the constraint rows or far
-      // reaching (constrained man: 0 of 988 in 40 iterations at 2, 4, 8 and 16
-      // rings), and a larger patch would only cost more; the others go on
-      hopeless = hopeless || a.hopeless;
-      if (failed_but_may_grow(a))
+      // no face came right: the rows hold the cluster at this size, and the
+      // caller may rather go on another way (StuckCluster); the others go on
+      given_up = given_up || (a.stuck && on_stuck == StuckCluster::give_up);
+      if (failed_but_may_grow(in, a))
         failed.insert(failed.end(), round.clusters.flipped[c].begin(), round.clusters.flipped[c].end());
     }
     pending.swap(failed);
   }
-  if (hopeless) return give_up();
+  if (given_up) return give_up();
   flipped.clear();
   out.success = true;
   return out;

@@ -251,7 +251,9 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
   if (!flipped.empty() && scope != RepairScope::whole_island) {
     const MatX2d uv_before = scope == RepairScope::local ? uv : MatX2d();
     const std::vector<int> flipped_before = scope == RepairScope::local ? flipped : std::vector<int>();
-    local = repair_flips_locally(mesh, faces, rows, options, uv, flipped);
+    // (the local scope's caller resumes re-weighting where a cluster is stuck)
+    local = repair_flips_locally(mesh, faces, rows, options, uv, flipped,
+                                 scope == RepairScope::local ? StuckCluster::give_up : StuckCluster::grow);
     if (!local.success && scope == RepairScope::local) {  // as it came: the caller goes on another way
       uv = uv_before;
       flipped = flipped_before;

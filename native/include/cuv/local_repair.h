@@ -11,6 +11,7 @@
 // faces in one 12k-face patch took 54 Newton steps on the whole of it).
 // A cluster's patch grows (2, 4, 8, ... rings) while it fails, up to half
 // the island; past that the whole-island stage (refine_stage) takes over.
+// (A stuck cluster, see StuckCluster, may stop sooner.)
 // A cluster alone in its round has the next round (its patch at twice the
 // rings) run beside it on the island's second thread, kept if this round
 // fails: the result is the same, sooner.
@@ -34,12 +35,20 @@ struct LocalRepair {
   int iterations = 0;  // untangling and refinement iterations, every attempt
 };
 
+// A cluster whose untangling unflips no face at all is stuck: the rows
+// hold it at that size. Where the caller can go on another way (the early
+// try, before re-weighting resumes) the repair gives up on it; else its
+// patch grows like any other that failed (constrained man: two clusters of
+// 490 faces, one stuck at 2 and 4 rings, both repaired at 8, where the
+// whole-island stage failed after 4 s).
+enum class StuckCluster { give_up, grow };
+
 // faces: face_geometry(mesh, frames). rows: the island's step-2 rows with
 // its pins (build_edge_rows(..., true)), which uv satisfies. On success uv
 // is repaired and flipped cleared; on failure uv keeps the clusters that
 // were repaired and flipped lists the faces still flipped.
 LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeometry>& faces,
                                  const EdgeRows& rows, const Options& options, MatX2d& uv,
-                                 std::vector<int>& flipped);
+                                 std::vector<int>& flipped, StuckCluster on_stuck = StuckCluster::grow);
 
 }  // namespace cuv

@@ -1,0 +1,73 @@
+"""Real meshes that no one here wrote (Debian's libcgal-demo, installed by
+scripts/setup.sh), unwrapped through the module and checked from the UVs.
+
+man.off with one line over the foot's sole: the faces the line leaves
+flipped form a cluster that the local repair's untangling cannot move at 2
+or 4 rings, and that it repairs at 8. A solver that gives up on such a
+cluster leaves 1133 faces flipped (the whole-island untangling fails too).
+"""
+
+import json
+import os
+import tarfile
+
+import cuv_native
+import numpy as np
+import pytest
+
+TARBALL = "/usr/share/doc/libcgal-dev/data.tar.gz"
+FIXTURES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fixtures")
+
+
+def read_off_from_tarball(member: str):
+    if not os.path.exists(TARBALL):
+        pytest.skip(TARBALL + " is missing: scripts/setup.sh installs libcgal-demo")
+    with tarfile.open(TARBALL) as tar:
+        words = tar.extractfile(member).read().decode().split()
+    assert words[0] == "OFF"
+    n_vertices, n_faces = int(words[1]), int(words[2])
+    at = 4
+    verts = np.array(words[at : at + 3 * n_vertices], dtype=np.float64).reshape(-1, 3)
+    at += 3 * n_vertices
+    faces = np.array(words[at : at + 4 * n_faces], dtype=np.int64).reshape(-1, 4)
+    assert (faces[:, 0] == 3).all(), "a triangle mesh"
+    return verts, faces[:, 1:].astype(np.int32)
+
+
+def signed_areas(uv):
+    """Per face, from its three corner UVs (m, 3, 2)."""
+    e1, e2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
+    return 0.5 * (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+
+
+def vertex_uvs(tris, uv, vertices):
+    """The UV of each listed vertex (from any corner of it: a line stays off the seams)."""
+    corner = {}
+    for f, tri in enumerate(tris):
+        for k, v in enumerate(tri):
+            corner.setdefault(int(v), uv[f, k])
+    return np.array([corner[v] for v in vertices])
+
+
+def line_residual(points):
+    """Largest distance from the best-fit line, over the chain's length."""
+    centred = points - points.mean(axis=0)
+    direction = np.linalg.svd(centred, full_matrices=False)[2][0]
+    normal = np.array([-direction[1], direction[0]])
+    length = np.linalg.norm(points[-1] - points[0])
+    return np.abs(centred @ normal).max() / length
+
+
+def test_man_with_a_line_over_the_foot_is_flip_free():
+    verts, tris = read_off_from_tarball("data/meshes/man.off")
+    with open(os.path.join(FIXTURES, "man_foot_line.json")) as f:
+        case = json.load(f)
+    seams = np.array(case["seams"], dtype=np.int32)
+    result = cuv_native.unwrap(verts, tris, seams, case["constraints"])
+    uv = result["uv"]
+    assert np.isfinite(uv).all()
+    areas = signed_areas(uv)
+    assert (areas > 0).sum() == len(tris), "%d faces flipped or degenerate" % (areas <= 0).sum()
+    assert result["islands"][0]["stage"] == "local untangle"  # not the whole-island stage
+    line = case["constraints"][0]["vertices"]
+    assert line_residual(vertex_uvs(tris, uv, line)) < 1e-9
