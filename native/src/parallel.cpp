@@ -58,6 +58,7 @@ void parallel_for(const std::vector<int>& order, int threads_wanted,
   std::atomic<int> next{0};
   const IslandContext* island = current_island();
   auto worker = [&] {
+    const SerialOpenMp serial_openmp;  // per thread (parallel.h)
     std::optional<IslandScope> scope;
     if (island) scope.emplace(*island);
     for (int k = next++; k < n; k = next++) {

@@ -1,5 +1,7 @@
 #include "cuv/stitch_ahead.h"
 
+#include "cuv/parallel.h"
+
 namespace cuv {
 
 StitchAhead::StitchAhead(const TriMesh& mesh, const LocalFrames& frames,
@@ -14,7 +16,8 @@ StitchAhead::StitchAhead(const TriMesh& mesh, const LocalFrames& frames,
   analysed_ = rows && spare;
   if (analysed_) {  // the rows' pattern (any theta gives it) and its analysis
     worker_ = std::thread([this, &context] {
-      const IslandScope scope(context);
+      const SerialOpenMp serial_openmp;  // per thread (parallel.h)
+    const IslandScope scope(context);
       try {
         stitcher_.emplace(mesh_, frames_, std::vector<double>(mesh_.n_faces(), 0.0), &constraints_, true);
         stitcher_->analyse_ahead();
@@ -27,6 +30,7 @@ StitchAhead::StitchAhead(const TriMesh& mesh, const LocalFrames& frames,
   stitcher_.emplace(mesh, frames, std::vector<double>{}, &constraints, true);
   blas_.emplace(1);
   worker_ = std::thread([this, &context] {
+    const SerialOpenMp serial_openmp;  // per thread (parallel.h)
     const IslandScope scope(context);
     try {
       stitcher_->factorize_ahead(std::vector<double>(mesh_.n_faces(), 1.0));

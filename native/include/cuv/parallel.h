@@ -67,9 +67,14 @@ class BlasThreads {
 // CHOLMOD (Debian's build) runs small loops of its supernodal factorisation
 // and its updates as OpenMP regions of 4 threads, whatever the machine; on
 // 2 cores, beside OpenBLAS's threads, those only contend. While this lives,
-// every OpenMP region runs on its calling thread alone (max-active-levels
-// 0, a process-wide setting of the OpenMP runtime, restored after).
-// (CHOLMOD's regions are not nested in ours, so nothing else changes.)
+// every OpenMP region its thread opens runs on that thread alone
+// (max-active-levels 0, restored after). libgomp keeps the setting per
+// thread, so unwrap() sets it, and so does every thread the solve starts
+// (parallel_for's, StitchAhead's): without that, the local repair's second
+// thread opened regions of 4 whose idle threads spun (man: 15% of the
+// samples in libgomp; repair 0.465 -> 0.399 s with it, bunny00 solve 0.344
+// -> 0.323 s). (CHOLMOD's regions are not nested in ours, so nothing else
+// changes.)
 // Measured with the CLI, the solve without file input and output, best of
 // 5 interleaved: armadillo 0.78 -> 0.68 s, diplodocus 0.60 -> 0.54 s,
 // lion 0.098 -> 0.090 s, bunny00 0.84 -> 0.81 s, the same as with
