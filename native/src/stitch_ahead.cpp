@@ -17,7 +17,7 @@ StitchAhead::StitchAhead(const TriMesh& mesh, const LocalFrames& frames,
   if (analysed_) {  // the rows' pattern (any theta gives it) and its analysis
     worker_ = std::thread([this, &context] {
       const SerialOpenMp serial_openmp;  // per thread (parallel.h)
-    const IslandScope scope(context);
+      const IslandScope scope(context);
       try {
         stitcher_.emplace(mesh_, frames_, std::vector<double>(mesh_.n_faces(), 0.0), &constraints_, true);
         stitcher_->analyse_ahead();

@@ -72,9 +72,9 @@ class BlasThreads {
 // thread, so unwrap() sets it, and so does every thread the solve starts
 // (parallel_for's, StitchAhead's): without that, the local repair's second
 // thread opened regions of 4 whose idle threads spun (man: 15% of the
-// samples in libgomp; repair 0.465 -> 0.399 s with it, bunny00 solve 0.344
-// -> 0.323 s). (CHOLMOD's regions are not nested in ours, so nothing else
-// changes.)
+// samples in libgomp; with the setting there too, man's repair 0.506 ->
+// 0.319 s, bunny00's solve 0.341 -> 0.311 s). (CHOLMOD's regions are not
+// nested in ours, so nothing else changes.)
 // Measured with the CLI, the solve without file input and output, best of
 // 5 interleaved: armadillo 0.78 -> 0.68 s, diplodocus 0.60 -> 0.54 s,
 // lion 0.098 -> 0.090 s, bunny00 0.84 -> 0.81 s, the same as with

@@ -69,15 +69,6 @@ struct SparseCholesky::Impl {
     // -> 0.035 s, bear 0.134 -> 0.090 s; steps 1 and 2 unchanged.
     cc.supernodal = CHOLMOD_AUTO;
     cc.final_ll = 1;  // a simplicial factor as LL^T too: LDL^T would accept an indefinite matrix
-    // Supernodes amalgamated 3x as far as CHOLMOD's default (4, 16, 48
-    // columns): a few more zeros stored, fewer and larger BLAS calls. CLI
-    // best of 3 interleaved: the coupled step-2 factorisations with the
-    // constraint sets 12-20% faster (diplodocus 0.60 -> 0.47 s, bunny00
-    // 0.38 -> 0.31 s, lion 0.133 -> 0.110 s), step 1 10-20%; unconstrained
-    // solves unchanged within noise (grid 100k 0.229 / 0.227 s).
-    cc.nrelax[0] = 12;
-    cc.nrelax[1] = 48;
-    cc.nrelax[2] = 144;
     cc.final_asis = 1;                   // keep L as CHOLMOD computed it
     cc.print = 0;                        // failures come back as exceptions, not stderr
     // AMD only. CHOLMOD's default also tries METIS when AMD's fill is
@@ -117,6 +108,18 @@ void SparseCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
   }
   cholmod_sparse s = view(A, kind_ == Kind::Symmetric ? -1 : 0);
   cholmod_common* cc = &impl_->cc;
+  // Below kRelaxedBelow rows, supernodes amalgamated 3x as far as CHOLMOD's
+  // default (4, 16, 48 columns): a few more zeros stored, fewer and larger
+  // BLAS calls. CLI best of 3 interleaved: the coupled step-2
+  // factorisations with the constraint sets 12-20% faster (diplodocus 0.60
+  // -> 0.47 s, bunny00 0.38 -> 0.31 s, lion 0.133 -> 0.110 s), step 1
+  // 10-20%, the 300k grid's solve 0.77 -> 0.72 s for 383 -> 469 MB. At 1M
+  // triangles (500k rows and more) it was no faster and took 270 MB more.
+  constexpr Eigen::Index kRelaxedBelow = 400000;
+  const bool relaxed = A.rows() < kRelaxedBelow;
+  cc->nrelax[0] = relaxed ? 12 : 4;
+  cc->nrelax[1] = relaxed ? 48 : 16;
+  cc->nrelax[2] = relaxed ? 144 : 48;
   const auto start = std::chrono::steady_clock::now();
   impl_->L = cholmod_analyze(&s, cc);
   stats_.analyse += since(start);
