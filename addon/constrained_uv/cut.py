@@ -78,9 +78,21 @@ class Cut:
 
     def copy_edges(self, key: int) -> np.ndarray:
         """(s, 2) the distinct copy pairs (at low, at high vertex) of one Blender edge."""
-        lo, hi = np.searchsorted(self.sorted_side_key, [key, key + 1])
-        rows = self.side_copies[self.side_order[lo:hi]]
-        return np.unique(rows, axis=0) if len(rows) else rows
+        return self.copy_edges_of(np.array([key]))[0]
+
+    def copy_edges_of(self, keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``copy_edges`` of many Blender edges in one go (a Python loop of
+        them took 0.05 s of lion's 28 chains): the (s, 2) pairs, each key's
+        in turn and sorted, and (s,) the index into ``keys`` of each pair."""
+        keys = np.asarray(keys, dtype=np.int64)
+        lo = np.searchsorted(self.sorted_side_key, keys, side="left")
+        counts = np.searchsorted(self.sorted_side_key, keys, side="right") - lo
+        owner = np.repeat(np.arange(len(keys)), counts)
+        first = np.repeat(np.cumsum(counts) - counts, counts)  # each pair's key's first slot
+        position = np.repeat(lo, counts) + np.arange(int(counts.sum())) - first
+        rows = self.side_copies[self.side_order[position]]
+        table = np.unique(np.column_stack([owner, rows]), axis=0)  # by key, then copies
+        return table[:, 1:].astype(self.side_copies.dtype), table[:, 0]
 
 
 def in_sorted(values: np.ndarray, sorted_keys: np.ndarray) -> np.ndarray:
@@ -235,15 +247,11 @@ def chain_sides(cut: Cut, vertex_pairs: np.ndarray) -> list[Chain]:
     :arg vertex_pairs: (k, 2) Blender vertex pairs of the chain's edges.
     :return: chains over copies; ``edges`` are row indices into ``vertex_pairs``.
     """
-    keys = edge_keys(vertex_pairs, cut.n_vertices)
-    pairs, owners = [], []
-    for row, key in enumerate(keys.tolist()):
-        for copies in cut.copy_edges(key).tolist():
-            pairs.append(copies)
-            owners.append(row)
-    if not pairs:
+    pairs, owners = cut.copy_edges_of(edge_keys(vertex_pairs, cut.n_vertices))
+    if not len(pairs):
         return []
-    sides = split_chains(np.array(pairs, dtype=np.int64))
+    sides = split_chains(pairs)
+    owners = owners.tolist()
     for side in sides:
         side.edges = [owners[e] for e in side.edges]
     return sides
