@@ -195,10 +195,11 @@ def split_chains(pairs: np.ndarray, kinds: np.ndarray | None = None) -> list[Cha
     :arg pairs: (k, 2) vertex pairs of the edges (edge id = row).
     :arg kinds: (k,) class of each edge (None: all one class).
     """
-    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
-    kinds = np.zeros(len(pairs), dtype=np.int64) if kinds is None else np.asarray(kinds)
+    # plain lists: the walk below reads them one element at a time
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2).tolist()
+    kinds = [0] * len(pairs) if kinds is None else np.asarray(kinds).tolist()
     incident: dict[int, list[int]] = {}
-    for edge, (a, b) in enumerate(pairs.tolist()):
+    for edge, (a, b) in enumerate(pairs):
         incident.setdefault(a, []).append(edge)
         incident.setdefault(b, []).append(edge)
 
@@ -206,7 +207,7 @@ def split_chains(pairs: np.ndarray, kinds: np.ndarray | None = None) -> list[Cha
         edges = incident[vertex]
         return len(edges) == 2 and kinds[edges[0]] == kinds[edges[1]]
 
-    used = np.zeros(len(pairs), dtype=bool)
+    used = [False] * len(pairs)
     chains: list[Chain] = []
 
     def walk(start: int, edge: int) -> Chain:
@@ -216,12 +217,12 @@ def split_chains(pairs: np.ndarray, kinds: np.ndarray | None = None) -> list[Cha
             used[edge] = True
             edges.append(edge)
             a, b = pairs[edge]
-            at = int(b if a == at else a)
+            at = b if a == at else a
             if at == start:
-                return Chain(nodes, edges, True, int(kinds[edge]))
+                return Chain(nodes, edges, True, kinds[edge])
             nodes.append(at)
             if not passes_through(at):
-                return Chain(nodes, edges, False, int(kinds[edge]))
+                return Chain(nodes, edges, False, kinds[edge])
             edge = next(e for e in incident[at] if not used[e])
 
     for vertex in sorted(incident):
@@ -232,8 +233,7 @@ def split_chains(pairs: np.ndarray, kinds: np.ndarray | None = None) -> list[Cha
                 chains.append(walk(vertex, edge))
     for edge in range(len(pairs)):
         if not used[edge]:
-            start = int(pairs[edge].min())
-            chains.append(walk(start, edge))
+            chains.append(walk(min(pairs[edge]), edge))
     return chains
 
 
