@@ -1,19 +1,31 @@
 #include "cuv/chains.h"
 
+#include <algorithm>
 #include <unordered_set>
 
 #include "cuv/errors.h"
 
 namespace cuv {
 
-EdgeIndex index_island_edges(const std::vector<Island>& islands) {
+EdgeIndex index_constraint_edges(const std::vector<Island>& islands,
+                                 const std::vector<Constraint>& constraints, int n_vertices) {
   EdgeIndex index;
+  if (constraints.empty()) return index;
+  std::vector<char> named(static_cast<size_t>(std::max(n_vertices, 0)), 0);
+  auto name = [&](int v) {  // (an index out of range is reported where it is looked up)
+    if (v >= 0 && v < n_vertices) named[v] = 1;
+  };
+  for (const Constraint& c : constraints) {
+    for (int v : c.vertices) name(v);
+    if (c.type == ConstraintType::Angle)
+      for (const auto& e : c.edges) name(e[0]), name(e[1]);
+  }
   for (const Island& island : islands) {
     const TriMesh& mesh = island.mesh;
     for (auto h : mesh.halfedges()) {
       const int a = island.source_vertex[mesh.from_vertex_handle(h).idx()];
       const int b = island.source_vertex[mesh.to_vertex_handle(h).idx()];
-      index[EdgeKey(a, b)].push_back({island.index, h});
+      if (named[a] && named[b]) index[EdgeKey(a, b)].push_back({island.index, h});
     }
   }
   return index;

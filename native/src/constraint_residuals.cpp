@@ -135,7 +135,7 @@ std::vector<ConstraintReport> measure_constraints(const MeshInput& in,
                                                   const std::vector<MatX2d>& uv) {
   std::vector<ConstraintReport> out;
   if (in.constraints.empty()) return out;
-  const EdgeIndex index = index_island_edges(islands);
+  const EdgeIndex index = index_constraint_edges(islands, in.constraints, static_cast<int>(in.vertices.rows()));
   for (size_t ci = 0; ci < in.constraints.size(); ++ci) {
     const Constraint& c = in.constraints[ci];
     double r = 0;

@@ -33,8 +33,7 @@ class Lowering {
   Lowering(const MeshInput& input, const std::vector<Island>& islands,
            const std::vector<PreparedIsland>& prepared)
       : input_(input), islands_(islands), prepared_(prepared),
-        // the edge index only serves constraints (0.75 s at 1M faces without any)
-        index_(input.constraints.empty() ? EdgeIndex() : index_island_edges(islands)) {
+        index_(index_constraint_edges(islands, input.constraints, static_cast<int>(input.vertices.rows()))) {
     out_.resize(islands.size());
     for (size_t i = 0; i < islands.size(); ++i) {
       out_[i].zero_edge.assign(islands[i].mesh.n_edges(), 0);

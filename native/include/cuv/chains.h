@@ -8,15 +8,21 @@
 #include <utility>
 #include <vector>
 
+#include "cuv/constraints.h"
 #include "cuv/edge_key.h"
 #include "cuv/islands.h"
 
 namespace cuv {
 
-// Input edge -> every island halfedge lying on it: (island, halfedge).
+// Input edge -> every island halfedge lying on it: (island, halfedge), for
+// the edges between two vertices the constraints name (their chains' and
+// angles' vertices): all that the lookups below need. (Indexing every edge
+// took 0.03 s of a 75k-face mesh, twice per unwrap: lowering the
+// constraints, then measuring them.)
 using EdgeIndex =
     std::unordered_map<EdgeKey, std::vector<std::pair<int, TriMesh::HalfedgeHandle>>, EdgeKeyHash>;
-EdgeIndex index_island_edges(const std::vector<Island>& islands);
+EdgeIndex index_constraint_edges(const std::vector<Island>& islands,
+                                 const std::vector<Constraint>& constraints, int n_vertices);
 
 struct ChainSide {
   int island = -1;
