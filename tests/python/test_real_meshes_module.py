@@ -1,10 +1,11 @@
 """Real meshes that no one here wrote (Debian's libcgal-demo, installed by
 scripts/setup.sh), unwrapped through the module and checked from the UVs.
 
-man.off with one line over the foot's sole: the faces the line leaves
-flipped form a cluster that the local repair's untangling cannot move at 2
-or 4 rings, and that it repairs at 8. A solver that gives up on such a
-cluster leaves 1133 faces flipped (the whole-island untangling fails too).
+man.off with one line over the foot's sole: of the faces the line leaves
+flipped, a cluster of 1133 is one the local repair's untangling cannot move
+at 2 rings (no face unflipped in 40 Newton steps) and repairs at 4. A solver
+that gives up on such a cluster leaves those 1133 faces flipped (the
+whole-island untangling fails too).
 """
 
 import json
