@@ -248,7 +248,7 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
   const EdgeRows rows = build_edge_rows(mesh, frames, theta, constraints, true);
   // Flipped faces left: first where they are (local_repair.h).
   LocalRepair local;
-  if (!flipped.empty() && scope != RepairScope::whole_island) {
+  if (!flipped.empty()) {
     const MatX2d uv_before = scope == RepairScope::local ? uv : MatX2d();
     const std::vector<int> flipped_before = scope == RepairScope::local ? flipped : std::vector<int>();
     // (the local scope's caller resumes re-weighting where a cluster is stuck)

@@ -143,7 +143,6 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   const bool early = stitcher.has_rows() && options.refine;
   InjectivityOutcome stitched = reweighting.run(early ? kEarlyFewFlips : kFewFlips);
   std::optional<StageReport> repaired;
-  RepairScope repair_scope = RepairScope::local_then_whole_island;
   int early_iterations = 0;
   if (early && stitched.flipped.size() > few && stitched.flipped.size() <= early_few &&
       stitched.iterations < options.max_iterations) {
@@ -155,11 +154,10 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
     if (stitched.flipped.empty()) {
       repaired = local;
     } else {
+      // (even with no further iteration the full stage is no repeat: it
+      // grows the clusters the early try gives up on, StuckCluster)
       early_iterations = local.refine_iterations;
-      const int before = stitched.iterations;
       stitched = reweighting.run(kFewFlips);
-      // no further iteration: the same map, whose local repair just failed
-      if (stitched.iterations == before) repair_scope = RepairScope::whole_island;
     }
   }
   add_stats(stitcher.stats());
@@ -173,7 +171,7 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   throw_if_cancelled(options);
   if (!repaired) {
     repaired = refine_stage(mesh, frames, prepared.topology, theta, constraints, options, stitched.uv,
-                            stitched.flipped, repair_scope);
+                            stitched.flipped);
     repaired->refine_iterations += early_iterations;
   }
   out.stage = *repaired;

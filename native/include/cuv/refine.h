@@ -54,11 +54,10 @@ struct StageReport {
 // failing that, the whole island starts over from the re-weighted map
 // untangled with the rows hard (untangle.h), failing that from a Tutte map
 // projected onto the rows and untangled; without rows, from a Tutte map.
-// uv and flipped are replaced only on success. `scope` limits the attempts:
-// the local repair alone (on its failure uv and flipped are left as they
-// came; the report counts its iterations), or the whole island alone (the
-// local repair already failed on this map).
-enum class RepairScope { local_then_whole_island, local, whole_island };
+// uv and flipped are replaced only on success. `scope` may limit the
+// attempts to the local repair alone: on its failure uv and flipped are
+// left as they came, and the report counts its iterations.
+enum class RepairScope { local_then_whole_island, local };
 StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology,
                          const std::vector<double>& theta, const IslandConstraints& constraints,
                          const Options& options, MatX2d& uv, std::vector<int>& flipped,
