@@ -372,7 +372,6 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
                         (uv.colwise().maxCoeff() - uv.colwise().minCoeff()).norm(), options,
                         island_faces.size() / 2, on_stuck};
   std::vector<int> pending = flipped;  // flipped faces of the clusters not yet repaired
-  bool given_up = false;  // on a stuck cluster
   auto give_up = [&] {  // the clusters repaired so far stay
     flipped = flipped_faces(mesh, uv);
     return out;
@@ -391,21 +390,23 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
     }
     if (round.uv && round.attempts[0].repaired) uv = std::move(*round.uv);
     std::vector<int> failed;
+    bool stuck = false;
     for (size_t c = 0; c < round.attempts.size(); ++c) {
       const Attempt& a = round.attempts[c];
       if (a.too_large) return give_up();  // the whole-island stage does better
       out.rings = std::max(out.rings, rings);
       out.faces = std::max(out.faces, a.faces);
       out.iterations += a.iterations;
-      // no face came right: the rows hold the cluster at this size, and the
-      // caller may rather go on another way (StuckCluster); the others go on
-      given_up = given_up || (a.stuck && on_stuck == StuckCluster::give_up);
+      stuck = stuck || a.stuck;
       if (failed_but_may_grow(in, a))
         failed.insert(failed.end(), round.clusters.flipped[c].begin(), round.clusters.flipped[c].end());
     }
+    // no face came right: the rows hold a cluster at this size, and the
+    // caller would rather go on another way (StuckCluster) than have the
+    // other clusters grown for a repair that fails anyway
+    if (stuck && on_stuck == StuckCluster::give_up) return give_up();
     pending.swap(failed);
   }
-  if (given_up) return give_up();
   flipped.clear();
   out.success = true;
   return out;
