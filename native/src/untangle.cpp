@@ -164,7 +164,9 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
                                               : Eigen::VectorXd::Zero(x.size())));
       if (rows.C.rows() == 0) break;
       const Eigen::VectorXd r = rows.C * dx;
-      if (r.cwiseAbs().maxCoeff() < 1e-13 * std::max(1e-300, dx.cwiseAbs().maxCoeff())) break;
+      // (loose: the exact projection below takes dx onto C dx = 0; at 1e-13
+      // constrained armadillo's largest patch took 119 solves, here 53)
+      if (r.cwiseAbs().maxCoeff() < 1e-6 * std::max(1e-300, dx.cwiseAbs().maxCoeff())) break;
       lambda += rho * r;
     }
     dx = projector.project(dx, zero_target);
