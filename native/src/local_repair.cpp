@@ -5,6 +5,8 @@
 #include <optional>
 #include <unordered_map>
 
+#include <Eigen/LU>
+
 #include "cuv/cancel.h"
 #include "cuv/face_system.h"
 #include "cuv/metrics.h"
@@ -207,10 +209,131 @@ std::vector<double> least_determinants(const TriMesh& mesh, const Patch& patch, 
   return out;
 }
 
+// The faces of `patch` that touch a free vertex within `rings` edge rings of
+// the corners of `faces`, as a patch of it (its vertex and face: indices
+// into `patch`; a vertex is free if it is that near and free in `patch`).
+Patch sub_patch(const Patch& patch, const std::vector<int>& faces, int rings) {
+  const int nl = static_cast<int>(patch.vertex.size());
+  std::vector<std::vector<int>> faces_of(nl);
+  for (size_t f = 0; f < patch.faces.size(); ++f)
+    for (int v : patch.faces[f].v) faces_of[v].push_back(static_cast<int>(f));
+  std::vector<char> near(nl, 0);
+  std::vector<int> frontier, next;
+  for (int f : faces)
+    for (int v : patch.faces[f].v)
+      if (!near[v]) near[v] = 1, frontier.push_back(v);
+  for (int r = 0; r < rings; ++r) {
+    next.clear();
+    for (int v : frontier)
+      for (int f : faces_of[v])
+        for (int w : patch.faces[f].v)
+          if (!near[w]) near[w] = 1, next.push_back(w);
+    frontier.swap(next);
+  }
+  std::vector<char> taken(patch.faces.size(), 0);
+  for (int v = 0; v < nl; ++v)
+    if (near[v] && patch.free[v])
+      for (int f : faces_of[v]) taken[f] = 1;
+  Patch sub;
+  for (size_t f = 0; f < patch.faces.size(); ++f) {
+    if (!taken[f]) continue;
+    FaceGeometry local = patch.faces[f];
+    for (int& v : local.v) {
+      const auto [it, added] = sub.local.emplace(v, static_cast<int>(sub.vertex.size()));
+      if (added) {
+        sub.vertex.push_back(v);
+        sub.free.push_back(near[v] && patch.free[v]);
+      }
+      v = it->second;
+    }
+    sub.faces.push_back(local);
+    sub.face.push_back(static_cast<int>(f));
+  }
+  return sub;
+}
+
+// The tail of a patch's untangling: once a full Newton step leaves at most
+// a tenth of the faces it started with short (and at least kTailFloor), the
+// rest of the patch hardly moves while eps shrinks by 6-10% an iteration
+// until the last face comes right (constrained armadillo's largest patch:
+// 749 short faces, 30 left after 8 of 40 iterations). Those iterations run
+// on the faces within kTailRings of the short ones, from the same eps, for
+// up to kTailPatience iterations without progress; if that fails, the
+// whole patch goes on from there. CLI, best of 2 over the 16 real meshes:
+// step 2 + repair with the constraint sets 8.23 -> 7.82 s (armadillo 0.375
+// -> 0.172 s of repair, diplodocus 0.246 -> 0.131 s), without them 2.20 ->
+// 2.13 s (man 0.327 -> 0.285 s), isometric distortion within 0.01.
+constexpr int kTailFraction = 10;
+constexpr int kTailFloor = 4;
+constexpr int kTailRings = 4;
+constexpr int kTailPatience = 20;
+
+// Untangles a patch (as untangle() does), its tail on a sub-patch. The
+// result's alpha is the scales' where the tail began: the refinement and
+// the caller take the scales from the UVs.
+UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const MatX2d& start,
+                              const std::vector<double>& min_det, int iterations, bool& tail_done) {
+  tail_done = false;
+  const int nl = static_cast<int>(patch.vertex.size());
+  int short_start = 0;
+  for (size_t f = 0; f < patch.faces.size(); ++f) {
+    Eigen::Matrix<double, 3, 2> X;
+    for (int k = 0; k < 3; ++k) X.row(k) = start.row(patch.faces[f].v[k]);
+    short_start += !((patch.faces[f].G * X).determinant() > min_det[f]);
+  }
+  UntangleSchedule plan;
+  plan.stop_at = std::max(kTailFloor, short_start / kTailFraction);
+  UntangleResult u = untangle(patch.faces, nl, rows, start, iterations, &min_det, &plan);
+  if (!plan.stopped) return u;
+  UntangleResult whole = u;  // counts over every stage
+  const Patch sub = sub_patch(patch, plan.short_faces, kTailRings);
+  if (2 * sub.faces.size() <= patch.faces.size()) {
+    const Eigen::SparseMatrix<double, Eigen::RowMajor> C_by_row = rows.C;
+    const EdgeRows sub_rows = patch_rows(rows, C_by_row, sub, u.alpha, u.uv);
+    const int ns = static_cast<int>(sub.vertex.size());
+    MatX2d sub_start(ns, 2);
+    for (int l = 0; l < ns; ++l) sub_start.row(l) = u.uv.row(sub.vertex[l]);
+    std::vector<double> sub_min_det(sub.face.size());
+    for (size_t k = 0; k < sub.face.size(); ++k) sub_min_det[k] = min_det[sub.face[k]];
+    UntangleSchedule tail;
+    tail.eps = plan.eps;
+    tail.patience = kTailPatience;
+    const UntangleResult t =
+        untangle(sub.faces, ns, sub_rows, sub_start, iterations - whole.iterations, &sub_min_det, &tail);
+    whole.iterations += t.iterations;
+    // (on success or not, the whole patch goes on from where the tail got to)
+    for (int l = 0; l < ns; ++l)
+      if (sub.free[l]) whole.uv.row(sub.vertex[l]) = t.uv.row(l);
+    std::vector<char> in_sub(patch.faces.size(), 0);
+    for (int f : sub.face) in_sub[f] = 1;
+    bool all_in = true;
+    for (int f : plan.short_faces) all_in = all_in && in_sub[f];
+    if (t.success && all_in) {  // the faces outside the sub-patch did not move and were not short
+      whole.success = true;
+      whole.flipped_best = 0;
+      tail_done = true;
+      whole.violation = std::max(u.violation, t.violation);
+      return whole;
+    }
+    plan.eps = tail.eps;
+  }
+  plan.stop_at = 0;
+  const UntangleResult rest =
+      untangle(patch.faces, nl, rows, whole.uv, iterations - whole.iterations, &min_det, &plan);
+  whole.uv = rest.uv;
+  whole.alpha = rest.alpha;
+  whole.success = rest.success;
+  whole.iterations += rest.iterations;
+  whole.flipped_best = std::min(whole.flipped_best, rest.flipped_best);
+  whole.violation = rest.violation;
+  return whole;
+}
+
 struct Attempt {
   bool repaired = false;  // uv holds the repaired patch
   bool stuck = false;     // the untangling unflipped no face at all (StuckCluster)
   bool too_large = false;  // the patch is over half the island: not tried
+  bool tail = false;       // its last short faces came right on a sub-patch
   int faces = 0;           // in the patch
   int iterations = 0;
 };
@@ -226,7 +349,7 @@ Attempt repair_patch(const TriMesh& mesh, const Patch& patch, const EdgeRows& ro
   for (int l = 0; l < nl; ++l) start.row(l) = uv.row(patch.vertex[l]);
   const std::vector<double> min_det = least_determinants(mesh, patch, diagonal);
   const UntangleResult u =
-      untangle(patch.faces, nl, local_rows, start, options.untangle_iterations, &min_det);
+      untangle_patch(patch, local_rows, start, min_det, options.untangle_iterations, out.tail);
   out.iterations += u.iterations;
   out.stuck = !u.success && u.flipped_best >= u.flipped_start;
   if (!u.success) return out;
@@ -397,6 +520,7 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
       out.rings = std::max(out.rings, rings);
       out.faces = std::max(out.faces, a.faces);
       out.iterations += a.iterations;
+      out.tails += a.tail;
       stuck = stuck || a.stuck;
       if (failed_but_may_grow(in, a))
         failed.insert(failed.end(), round.clusters.flipped[c].begin(), round.clusters.flipped[c].end());

@@ -74,18 +74,24 @@ UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const Ed
 }
 
 UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const EdgeRows& rows,
-                        const MatX2d& start, int max_iterations, const std::vector<double>* min_det) {
+                        const MatX2d& start, int max_iterations, const std::vector<double>* min_det,
+                        UntangleSchedule* schedule) {
   // faces below their least Jacobian determinant (0: inverted faces)
+  auto is_short = [&](const Eigen::VectorXd& xx, size_t f) {
+    Eigen::Matrix<double, 3, 2> X;
+    for (int k = 0; k < 3; ++k) X.row(k) << xx(faces[f].v[k]), xx(n + faces[f].v[k]);
+    return !((faces[f].G * X).determinant() > (min_det ? (*min_det)[f] : 0.0));
+  };
   auto short_faces = [&](const Eigen::VectorXd& xx) {
     if (!min_det) return inverted_faces(faces, to_uv(xx, n));
     int count = 0;
-    for (size_t f = 0; f < faces.size(); ++f) {
-      Eigen::Matrix<double, 3, 2> X;
-      for (int k = 0; k < 3; ++k) X.row(k) << xx(faces[f].v[k]), xx(n + faces[f].v[k]);
-      count += !((faces[f].G * X).determinant() > (*min_det)[f]);
-    }
+    for (size_t f = 0; f < faces.size(); ++f) count += is_short(xx, f);
     return count;
   };
+  UntangleSchedule defaults;
+  UntangleSchedule& plan = schedule ? *schedule : defaults;
+  plan.stopped = false;
+  plan.short_faces.clear();
   const int s = rows.scales;
   UntangleResult out;
   RowProjector projector(rows);
@@ -119,13 +125,12 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
   FaceSystem system(faces, n, rows);
   SparseCholesky cholesky("untangling");
   double mindet = state.min_det(x);
-  double eps = std::sqrt(1e-20 + 0.04 * std::pow(std::min(mindet, 0.0), 2));
+  double eps = plan.eps > 0 ? plan.eps : std::sqrt(1e-20 + 0.04 * std::pow(std::min(mindet, 0.0), 2));
   const Eigen::VectorXd zero_target = Eigen::VectorXd::Zero(rows.C.rows());
-  // stalled: the count of inverted faces has not beaten its best for this long
-  constexpr int kPatience = 40;
+  // stalled: the count of inverted faces has not beaten its best for plan.patience iterations
   int best_flipped = out.flipped_start;
   int since_best = 0;
-  for (int it = 0; it < max_iterations && !done(x) && since_best < kPatience; ++it) {
+  for (int it = 0; it < max_iterations && !done(x) && since_best < plan.patience; ++it) {
     poll_cancel();  // between iterations: the solve may be cancelled
     // gradient and PSD Hessian
     Eigen::VectorXd g = Eigen::VectorXd::Zero(x.size());
@@ -201,7 +206,14 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
     } else {
       ++since_best;
     }
+    if (now_flipped > 0 && now_flipped <= plan.stop_at && t == 1) {
+      plan.stopped = true;
+      for (size_t f = 0; f < faces.size(); ++f)
+        if (is_short(x, f)) plan.short_faces.push_back(static_cast<int>(f));
+      break;
+    }
   }
+  plan.eps = eps;
   out.flipped_best = best_flipped;
   out.uv = to_uv(x, n);
   out.alpha = x.tail(s);

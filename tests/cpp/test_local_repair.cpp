@@ -191,7 +191,7 @@ TEST(LocalRepair, RoundRunAheadGivesTheMapOfRoundsInTurn) {
     cuv::MeshInput in;
     int untangle_iterations, rings;
   };
-  for (const Case& c : {Case{lined, 20, 8}, Case{sphere_with_hole(32, 64, 0.2), 200, 2}}) {
+  for (const Case& c : {Case{lined, 16, 8}, Case{sphere_with_hole(32, 64, 0.2), 200, 2}}) {
     const FirstSolve p = first_solve(c.in);
     const cuv::TriMesh& mesh = p.islands[0].mesh;
     const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
@@ -249,5 +249,30 @@ TEST(LocalRepair, DoesNothingWithoutFlips) {
   EXPECT_EQ((uv - p.stitched.uv).cwiseAbs().maxCoeff(), 0.0);
 }
 
+
+// A large patch's last few short faces come right on the faces around them
+// (local_repair.cpp, kTailFraction): on this cap with a line (335 flipped
+// faces in one cluster) the sub-patch finishes the untangling; the map is
+// flip-free and the line straight, measured here from the UVs.
+TEST(LocalRepair, TheLastShortFacesOfALargePatchComeRightOnASubPatch) {
+  cuv::Constraint line;
+  const cuv::MeshInput in = cap_with_meridian(&line, 24);
+  const FirstSolve p = first_solve(in);
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  ASSERT_GT(flipped_here(mesh, p.stitched.uv).size(), 300u);
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
+  cuv::MatX2d uv = p.stitched.uv;
+  std::vector<int> flipped = p.stitched.flipped;
+  const cuv::LocalRepair r = cuv::repair_flips_locally(mesh, cuv::face_geometry(mesh, p.prepared[0].frames),
+                                                       rows, cuv::Options{}, uv, flipped);
+  ASSERT_TRUE(r.success);
+  EXPECT_GE(r.tails, 1);
+  EXPECT_TRUE(flipped.empty());
+  EXPECT_TRUE(flipped_here(mesh, uv).empty());
+  Eigen::MatrixXd by_input(in.vertices.rows(), 2);
+  const auto& island = p.islands[0];
+  for (size_t v = 0; v < island.source_vertex.size(); ++v) by_input.row(island.source_vertex[v]) = uv.row(v);
+  EXPECT_LT(line_residual(by_input, line.vertices), 1e-9);
+}
 }  // namespace
 }  // namespace cuv_test

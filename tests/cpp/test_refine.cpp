@@ -178,6 +178,47 @@ TEST(Refine, UntangleKeepsRowsExactWhereReweightingStalls) {
   EXPECT_LT(line_residual(uv, line1.vertices), 1e-9);
 }
 
+// An untangling stopped at its tail (UntangleSchedule) and resumed from
+// where it stopped, with the eps it stopped at, is the run that never
+// stopped: local_repair.cpp relies on it when the tail's sub-patch fails.
+TEST(Refine, UntangleStoppedAndResumedGoesOnAsOneRun) {
+  cuv::Constraint circle, line1, line2;
+  const cuv::MeshInput in = constrained_nearly_closed_sphere(&circle, &line1, &line2);
+  Prepared p = step1(in);
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const auto& frames = p.prepared[0].frames;
+  const cuv::InjectivityOutcome reweighted = reweight(p);
+  const int before = flipped(mesh, reweighted.uv);
+  ASSERT_GT(before, 2);
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, frames, p.theta, p.lowered[0], true);
+  const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, frames);
+  const int n = static_cast<int>(mesh.n_vertices());
+
+  const cuv::UntangleResult whole = cuv::untangle(faces, n, rows, reweighted.uv, 200);
+  ASSERT_TRUE(whole.success);
+  cuv::UntangleSchedule plan;
+  plan.stop_at = before - 1;
+  const cuv::UntangleResult first = cuv::untangle(faces, n, rows, reweighted.uv, 200, nullptr, &plan);
+  ASSERT_TRUE(plan.stopped);
+  EXPECT_FALSE(first.success);
+  ASSERT_FALSE(plan.short_faces.empty());
+  EXPECT_LE(static_cast<int>(plan.short_faces.size()), plan.stop_at);
+  EXPECT_EQ(static_cast<int>(plan.short_faces.size()), flipped(mesh, first.uv));
+  EXPECT_GT(plan.eps, 0.0);
+
+  plan.stop_at = 0;
+  const cuv::UntangleResult rest =
+      cuv::untangle(faces, n, rows, first.uv, 200 - first.iterations, nullptr, &plan);
+  EXPECT_FALSE(plan.stopped);
+  EXPECT_TRUE(rest.success);
+  EXPECT_EQ(flipped(mesh, rest.uv), 0);
+  EXPECT_EQ(first.iterations + rest.iterations, whole.iterations);
+  // (the same steps from a re-projected start: equal to round-off, grown
+  // over the steps that follow)
+  const double diagonal = (whole.uv.colwise().maxCoeff() - whole.uv.colwise().minCoeff()).norm();
+  EXPECT_LT((rest.uv - whole.uv).cwiseAbs().maxCoeff(), 1e-6 * diagonal);
+}
+
 TEST(Refine, UnwrapWithConstraintsIsFlipFreeWhereReweightingStalls) {
   cuv::Constraint circle, line1, line2;
   const cuv::MeshInput in = constrained_nearly_closed_sphere(&circle, &line1, &line2);

@@ -33,6 +33,7 @@ struct LocalRepair {
   int rings = 0;       // the most any cluster's patch took (or was tried with)
   int faces = 0;       // the largest patch tried
   int iterations = 0;  // untangling and refinement iterations, every attempt
+  int tails = 0;       // patches whose last short faces came right on a sub-patch
 };
 
 // A cluster whose untangling unflips no face at all is stuck: the rows

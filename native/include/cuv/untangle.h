@@ -15,6 +15,8 @@
 // on CHOLMOD, then an exact projection with C C^T), so the rows stay exact;
 // the scale multipliers alpha stay positive (the step is capped).
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "cuv/edge_rows.h"
@@ -35,13 +37,25 @@ struct UntangleResult {
   double violation = 0;   // max |C x - d|
 };
 
+// Stopping and resuming an untangling (local_repair.cpp finishes the last
+// few short faces on a smaller patch, then goes on where it stopped).
+struct UntangleSchedule {
+  double eps = 0;      // in: eps to start from (0: the paper's start); out: eps to go on with
+  int patience = 40;   // iterations without a new fewest count of short faces before giving up
+  int stop_at = 0;     // stop once a full Newton step leaves 1..stop_at faces short (0: never)
+  bool stopped = false;          // out: it stopped there
+  std::vector<int> short_faces;  // out, when stopped: the faces short of min_det
+};
+
 UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
                         const MatX2d& start, int max_iterations);
 // The same on a list of faces over n vertices (a patch of an island:
 // local_repair.h); with min_det, done only once each face's Jacobian
-// determinant exceeds its entry (instead of 0).
+// determinant exceeds its entry (instead of 0); with schedule, started,
+// stopped and resumed as it says.
 UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const EdgeRows& rows,
                         const MatX2d& start, int max_iterations,
-                        const std::vector<double>* min_det = nullptr);
+                        const std::vector<double>* min_det = nullptr,
+                        UntangleSchedule* schedule = nullptr);
 
 }  // namespace cuv
