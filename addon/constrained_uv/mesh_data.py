@@ -393,6 +393,40 @@ def has_non_uniform_scale(ob: bpy.types.Object) -> bool:
     return max(scale) > (1.0 + 1e-6) * min(scale)
 
 
+def call_operator(idname: str, **properties) -> set:
+    """Run a Blender operator (``"object.mode_set"``) from inside this add-on's.
+
+    ``bpy.ops`` re-evaluates the view layer before and after every call
+    (``bpy/ops.py``), and the unwrap's own call is wrapped the same way (or,
+    from the UI, followed by Blender's own update): the evaluations in
+    between are redone after it. Without them the unwrap took 3% less on
+    bear (27k faces) and 5% less on bunny00 (75k). So the operator is called
+    as the wrapper calls it (:func:`call_operator_directly`), else through
+    the wrapper.
+    """
+    result = call_operator_directly(idname, properties)
+    if result is not None:
+        return result
+    module, name = idname.split(".")
+    return getattr(getattr(bpy.ops, module), name)(**properties)
+
+
+def call_operator_directly(idname: str, properties: dict) -> set | None:
+    """``_bpy.ops.call``, the call inside ``bpy.ops``, with the arguments of
+    this Blender (4.0 dropped the context dictionary); None where that call
+    is missing or takes other arguments."""
+    try:
+        from _bpy import ops as blender_ops
+    except ImportError:
+        return None
+    try:
+        if bpy.app.version >= (4, 0, 0):
+            return blender_ops.call(idname, properties)
+        return blender_ops.call(idname, None, properties)
+    except TypeError:
+        return None
+
+
 @contextlib.contextmanager
 def object_mode(context: bpy.types.Context):
     """Leave Edit Mode (every object in it, in one switch) and come back after.
@@ -407,7 +441,7 @@ def object_mode(context: bpy.types.Context):
         return
     in_mode = list(context.objects_in_mode)
     active = context.view_layer.objects.active
-    bpy.ops.object.mode_set(mode="OBJECT", toggle=False)
+    call_operator("object.mode_set", mode="OBJECT", toggle=False)
     try:
         yield
     finally:
@@ -417,7 +451,7 @@ def object_mode(context: bpy.types.Context):
         for ob in context.view_layer.objects:
             ob.select_set(ob in in_mode)
         context.view_layer.objects.active = active
-        bpy.ops.object.mode_set(mode="EDIT", toggle=False)
+        call_operator("object.mode_set", mode="EDIT", toggle=False)
         for ob in context.view_layer.objects:
             ob.select_set(ob in selected)
 
@@ -466,7 +500,7 @@ def pack_islands(
             active[mesh] = mesh.uv_layers.active.name
             mesh.uv_layers.active = layer
     try:
-        result = bpy.ops.uv.pack_islands(rotate=rotate, margin=margin)
+        result = call_operator("uv.pack_islands", rotate=rotate, margin=margin)
     finally:
         tool_settings.use_uv_select_sync = sync
         for mesh, name in active.items():

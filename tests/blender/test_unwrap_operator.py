@@ -253,6 +253,22 @@ def test_undo_restores_the_uvs():
     assert uv_layer_bytes(ob.data) == before
 
 
+def test_operators_inside_the_unwrap_run_as_bpy_ops_runs_them():
+    """The unwrap switches mode and packs through ``_bpy.ops.call``, without
+    the view-layer updates of ``bpy.ops`` (mesh_data.call_operator): its
+    arguments must fit this Blender, or the unwrap falls back to bpy.ops."""
+    from constrained_uv import mesh_data
+
+    ob = open_fixture("cylinder_seam.blend")
+    edit_faces(ob)
+    switch = mesh_data.call_operator_directly
+    assert switch("object.mode_set", {"mode": "OBJECT", "toggle": False}) == {"FINISHED"}
+    assert bpy.context.mode == "OBJECT"
+    assert switch("object.mode_set", {"mode": "EDIT", "toggle": False}) == {"FINISHED"}
+    assert bpy.context.mode == "EDIT_MESH"
+    object_mode()
+
+
 class FlippingSolver:
     """The real module, except that one triangle comes back mirrored.
 
