@@ -268,11 +268,18 @@ constexpr int kTailFloor = 4;
 constexpr int kTailRings = 4;
 constexpr int kTailPatience = 20;
 
+// Where a stuck cluster makes the repair give up (StuckCluster::give_up),
+// its untangling gives up once this many iterations have unflipped no face
+// (instead of the patience's 40). Constrained bunny00's early try: a
+// cluster of 964 faces ran 40 iterations for nothing (0.10 s).
+constexpr int kStuckPatience = 10;
+
 // Untangles a patch (as untangle() does), its tail on a sub-patch. The
 // result's alpha is the scales' where the tail began: the refinement and
 // the caller take the scales from the UVs.
 UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const MatX2d& start,
-                              const std::vector<double>& min_det, int iterations, bool& tail_done) {
+                              const std::vector<double>& min_det, int iterations, StuckCluster on_stuck,
+                              bool& tail_done) {
   tail_done = false;
   const int nl = static_cast<int>(patch.vertex.size());
   int short_start = 0;
@@ -283,6 +290,7 @@ UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const Ma
   }
   UntangleSchedule plan;
   plan.stop_at = std::max(kTailFloor, short_start / kTailFraction);
+  if (on_stuck == StuckCluster::give_up) plan.stuck_patience = kStuckPatience;
   UntangleResult u = untangle(patch.faces, nl, rows, start, iterations, &min_det, &plan);
   if (!plan.stopped) return u;
   UntangleResult whole = u;  // counts over every stage
@@ -318,6 +326,7 @@ UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const Ma
     plan.eps = tail.eps;
   }
   plan.stop_at = 0;
+  plan.stuck_patience = UntangleSchedule{}.stuck_patience;  // (faces came right before the stop)
   const UntangleResult rest =
       untangle(patch.faces, nl, rows, whole.uv, iterations - whole.iterations, &min_det, &plan);
   whole.uv = rest.uv;
@@ -341,7 +350,8 @@ struct Attempt {
 // Untangles and refines one patch; on success writes its free vertices into uv.
 Attempt repair_patch(const TriMesh& mesh, const Patch& patch, const EdgeRows& rows,
                      const Eigen::SparseMatrix<double, Eigen::RowMajor>& C_by_row,
-                     const Eigen::VectorXd& alpha, double diagonal, const Options& options, MatX2d& uv) {
+                     const Eigen::VectorXd& alpha, double diagonal, const Options& options,
+                     StuckCluster on_stuck, MatX2d& uv) {
   Attempt out;
   const EdgeRows local_rows = patch_rows(rows, C_by_row, patch, alpha, uv);
   const int nl = static_cast<int>(patch.vertex.size());
@@ -349,7 +359,7 @@ Attempt repair_patch(const TriMesh& mesh, const Patch& patch, const EdgeRows& ro
   for (int l = 0; l < nl; ++l) start.row(l) = uv.row(patch.vertex[l]);
   const std::vector<double> min_det = least_determinants(mesh, patch, diagonal);
   const UntangleResult u =
-      untangle_patch(patch, local_rows, start, min_det, options.untangle_iterations, out.tail);
+      untangle_patch(patch, local_rows, start, min_det, options.untangle_iterations, on_stuck, out.tail);
   out.iterations += u.iterations;
   out.stuck = !u.success && u.flipped_best >= u.flipped_start;
   if (!u.success) return out;
@@ -394,7 +404,7 @@ Attempt attempt_cluster(const RepairInputs& in, const Clusters& clusters, int c,
     a.too_large = true;
     return a;
   }
-  a = repair_patch(in.mesh, patch, in.rows, in.C_by_row, in.alpha, in.diagonal, in.options, uv);
+  a = repair_patch(in.mesh, patch, in.rows, in.C_by_row, in.alpha, in.diagonal, in.options, in.on_stuck, uv);
   a.faces = static_cast<int>(patch.faces.size());
   return a;
 }

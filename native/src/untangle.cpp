@@ -130,7 +130,10 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
   // stalled: the count of inverted faces has not beaten its best for plan.patience iterations
   int best_flipped = out.flipped_start;
   int since_best = 0;
-  for (int it = 0; it < max_iterations && !done(x) && since_best < plan.patience; ++it) {
+  auto stalled = [&] {
+    return since_best >= plan.patience || (best_flipped >= out.flipped_start && since_best >= plan.stuck_patience);
+  };
+  for (int it = 0; it < max_iterations && !done(x) && !stalled(); ++it) {
     poll_cancel();  // between iterations: the solve may be cancelled
     // gradient and PSD Hessian
     Eigen::VectorXd g = Eigen::VectorXd::Zero(x.size());

@@ -219,6 +219,46 @@ TEST(Refine, UntangleStoppedAndResumedGoesOnAsOneRun) {
   EXPECT_LT((rest.uv - whole.uv).cwiseAbs().maxCoeff(), 1e-6 * diagonal);
 }
 
+// With every vertex pinned nothing can come right: the untangling gives up
+// after its patience (40 iterations), or after stuck_patience where a stuck
+// cluster need not be tried for long (local_repair.cpp, StuckCluster::give_up).
+TEST(Refine, UntangleThatUnflipsNothingGivesUpAfterTheStuckPatience) {
+  Prepared p = step1(sphere_with_hole(12, 24, 0.3));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const cuv::InjectivityOutcome first = [&] {
+    cuv::Stitcher stitcher(mesh, p.prepared[0].frames, p.theta, &p.lowered[0], true);
+    cuv::Options once;
+    once.max_iterations = 0;
+    return cuv::stitch_without_flips(stitcher, mesh, once);
+  }();
+  const int before = flipped(mesh, first.uv);
+  ASSERT_GT(before, 0);
+  const int n = static_cast<int>(mesh.n_vertices());
+  cuv::EdgeRows pins;
+  std::vector<Eigen::Triplet<double>> entries;
+  pins.d.resize(2 * n);
+  for (int axis = 0; axis < 2; ++axis)
+    for (int v = 0; v < n; ++v) {
+      entries.emplace_back(axis * n + v, axis * n + v, 1.0);
+      pins.d(axis * n + v) = first.uv(v, axis);
+      pins.owner.push_back(-1);
+    }
+  pins.C.resize(2 * n, 2 * n);
+  pins.C.setFromTriplets(entries.begin(), entries.end());
+  const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, p.prepared[0].frames);
+
+  const cuv::UntangleResult patient = cuv::untangle(faces, n, pins, first.uv, 200);
+  EXPECT_FALSE(patient.success);
+  EXPECT_EQ(patient.iterations, 40);
+  cuv::UntangleSchedule plan;
+  plan.stuck_patience = 10;
+  const cuv::UntangleResult quick = cuv::untangle(faces, n, pins, first.uv, 200, nullptr, &plan);
+  EXPECT_FALSE(quick.success);
+  EXPECT_EQ(quick.iterations, 10);
+  EXPECT_EQ(quick.flipped_best, quick.flipped_start);
+  EXPECT_EQ(flipped(mesh, quick.uv), before);  // nothing moved
+}
+
 TEST(Refine, UnwrapWithConstraintsIsFlipFreeWhereReweightingStalls) {
   cuv::Constraint circle, line1, line2;
   const cuv::MeshInput in = constrained_nearly_closed_sphere(&circle, &line1, &line2);
