@@ -260,9 +260,9 @@ Patch sub_patch(const Patch& patch, const std::vector<int>& faces, int rings) {
 // on the faces within kTailRings of the short ones, from the same eps, for
 // up to kTailPatience iterations without progress; if that fails, the
 // whole patch goes on from there. CLI, best of 2 over the 16 real meshes:
-// step 2 + repair with the constraint sets 8.23 -> 7.82 s (armadillo 0.375
-// -> 0.172 s of repair, diplodocus 0.246 -> 0.131 s), without them 2.20 ->
-// 2.13 s (man 0.327 -> 0.285 s), isometric distortion within 0.01.
+// step 2 + repair with the constraint sets 8.90 -> 8.51 s (armadillo's
+// repair 0.440 -> 0.186 s, diplodocus 0.259 -> 0.145 s), without them 2.24
+// -> 2.15 s (man 0.322 -> 0.269 s), isometric distortion within 0.008.
 constexpr int kTailFraction = 10;
 constexpr int kTailFloor = 4;
 constexpr int kTailRings = 4;

@@ -131,7 +131,8 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
   int best_flipped = out.flipped_start;
   int since_best = 0;
   auto stalled = [&] {
-    return since_best >= plan.patience || (best_flipped >= out.flipped_start && since_best >= plan.stuck_patience);
+    const bool none_right = best_flipped >= out.flipped_start;
+    return since_best >= plan.patience || (none_right && since_best >= plan.stuck_patience);
   };
   for (int it = 0; it < max_iterations && !done(x) && !stalled(); ++it) {
     poll_cancel();  // between iterations: the solve may be cancelled
