@@ -142,13 +142,26 @@ cuv::MeshInput constrained_nearly_closed_sphere(cuv::Constraint* circle, cuv::Co
   return in;
 }
 
-TEST(Refine, UntangleKeepsRowsExactWhereReweightingStalls) {
+// The sphere above after step 1 and the default re-weighting, which leaves
+// faces flipped.
+struct StalledSphere {
   cuv::Constraint circle, line1, line2;
-  const cuv::MeshInput in = constrained_nearly_closed_sphere(&circle, &line1, &line2);
-  Prepared p = step1(in);
+  cuv::MeshInput in;
+  Prepared p;
+  cuv::InjectivityOutcome reweighted;
+  StalledSphere() : in(constrained_nearly_closed_sphere(&circle, &line1, &line2)), p(step1(in)) {
+    reweighted = reweight(p);
+  }
+};
+
+TEST(Refine, UntangleKeepsRowsExactWhereReweightingStalls) {
+  const StalledSphere s;
+  const cuv::Constraint &circle = s.circle, &line1 = s.line1, &line2 = s.line2;
+  const cuv::MeshInput& in = s.in;
+  const Prepared& p = s.p;
   const cuv::TriMesh& mesh = p.islands[0].mesh;
   const auto& frames = p.prepared[0].frames;
-  const cuv::InjectivityOutcome reweighted = reweight(p);
+  const cuv::InjectivityOutcome& reweighted = s.reweighted;
   ASSERT_GT(flipped(mesh, reweighted.uv), 0);
 
   const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, frames, p.theta, p.lowered[0], true);
@@ -182,12 +195,11 @@ TEST(Refine, UntangleKeepsRowsExactWhereReweightingStalls) {
 // where it stopped, with the eps it stopped at, is the run that never
 // stopped: local_repair.cpp relies on it when the tail's sub-patch fails.
 TEST(Refine, UntangleStoppedAndResumedGoesOnAsOneRun) {
-  cuv::Constraint circle, line1, line2;
-  const cuv::MeshInput in = constrained_nearly_closed_sphere(&circle, &line1, &line2);
-  Prepared p = step1(in);
+  const StalledSphere s;
+  const Prepared& p = s.p;
   const cuv::TriMesh& mesh = p.islands[0].mesh;
   const auto& frames = p.prepared[0].frames;
-  const cuv::InjectivityOutcome reweighted = reweight(p);
+  const cuv::InjectivityOutcome& reweighted = s.reweighted;
   const int before = flipped(mesh, reweighted.uv);
   ASSERT_GT(before, 2);
   const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, frames, p.theta, p.lowered[0], true);
