@@ -259,10 +259,11 @@ Patch sub_patch(const Patch& patch, const std::vector<int>& faces, int rings) {
 // 749 short faces, 30 left after 8 of 40 iterations). Those iterations run
 // on the faces within kTailRings of the short ones, from the same eps, for
 // up to kTailPatience iterations without progress (kTailIterations in all);
-// if that fails, the whole patch goes on from there. CLI, best of 2 over the 16 real meshes:
-// step 2 + repair with the constraint sets 8.90 -> 8.51 s (armadillo's
-// repair 0.440 -> 0.186 s, diplodocus 0.259 -> 0.145 s), without them 2.24
-// -> 2.15 s (man 0.322 -> 0.269 s), isometric distortion within 0.008.
+// if that fails, the whole patch goes on from there. CLI, best of 2 over
+// the 16 real meshes: step 2 + repair with the constraint sets 8.90 ->
+// 8.51 s (armadillo's repair 0.440 -> 0.186 s, diplodocus 0.259 -> 0.145
+// s), without them 2.24 -> 2.15 s (man 0.322 -> 0.269 s), isometric
+// distortion within 0.008.
 constexpr int kTailFraction = 10;
 constexpr int kTailFloor = 4;
 constexpr int kTailRings = 4;
@@ -270,7 +271,7 @@ constexpr int kTailPatience = 20;
 // ... and at most this many iterations in all: the add-on's numbering of
 // constrained armadillo left 71 short faces whose sub-patch crept for 69
 // iterations and failed; stopped at 40, the whole patch resumed from there
-// and finished in 18 (repair 0.42 -> 0.27 s). No benchmark CLI case's
+// and finished in 18 (repair 0.41 -> 0.26 s). No benchmark CLI case's
 // sub-patch took more than 35.
 constexpr int kTailIterations = 40;
 
@@ -313,7 +314,8 @@ UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const Ma
     tail.eps = plan.eps;
     tail.patience = kTailPatience;
     const int tail_iterations = std::min(kTailIterations, iterations - whole.iterations);
-    const UntangleResult t = untangle(sub.faces, ns, sub_rows, sub_start, tail_iterations, &sub_min_det, &tail);
+    const UntangleResult t =
+        untangle(sub.faces, ns, sub_rows, sub_start, tail_iterations, &sub_min_det, &tail);
     whole.iterations += t.iterations;
     // (on success or not, the whole patch goes on from where the tail got to)
     for (int l = 0; l < ns; ++l)
