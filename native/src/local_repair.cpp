@@ -5,8 +5,6 @@
 #include <optional>
 #include <unordered_map>
 
-#include <Eigen/LU>
-
 #include "cuv/cancel.h"
 #include "cuv/face_system.h"
 #include "cuv/metrics.h"
@@ -289,14 +287,9 @@ UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const Ma
                               bool& tail_done) {
   tail_done = false;
   const int nl = static_cast<int>(patch.vertex.size());
-  int short_start = 0;
-  for (size_t f = 0; f < patch.faces.size(); ++f) {
-    Eigen::Matrix<double, 3, 2> X;
-    for (int k = 0; k < 3; ++k) X.row(k) = start.row(patch.faces[f].v[k]);
-    short_start += !((patch.faces[f].G * X).determinant() > min_det[f]);
-  }
   UntangleSchedule plan;
-  plan.stop_at = std::max(kTailFloor, short_start / kTailFraction);
+  plan.stop_at = kTailFloor;
+  plan.stop_share = kTailFraction;
   if (on_stuck == StuckCluster::give_up) plan.stuck_patience = kStuckPatience;
   UntangleResult u = untangle(patch.faces, nl, rows, start, iterations, &min_det, &plan);
   if (!plan.stopped) return u;
@@ -333,7 +326,7 @@ UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const Ma
     }
     plan.eps = tail.eps;
   }
-  plan.stop_at = 0;
+  plan.stop_at = plan.stop_share = 0;
   plan.stuck_patience = UntangleSchedule{}.stuck_patience;  // (faces came right before the stop)
   const UntangleResult rest =
       untangle(patch.faces, nl, rows, whole.uv, iterations - whole.iterations, &min_det, &plan);
@@ -355,19 +348,32 @@ struct Attempt {
   int iterations = 0;
 };
 
+// What every attempt of one repair shares.
+struct RepairInputs {
+  const TriMesh& mesh;
+  const std::vector<FaceGeometry>& faces;
+  const EdgeRows& rows;
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> C_by_row;  // rows.C in row-major order
+  const Eigen::VectorXd alpha;
+  const double diagonal;
+  const Options& options;
+  const size_t largest;  // faces a patch may have: half the island's
+  const StuckCluster on_stuck;
+};
+
 // Untangles and refines one patch; on success writes its free vertices into uv.
-Attempt repair_patch(const TriMesh& mesh, const Patch& patch, const EdgeRows& rows,
-                     const Eigen::SparseMatrix<double, Eigen::RowMajor>& C_by_row,
-                     const Eigen::VectorXd& alpha, double diagonal, const Options& options,
-                     StuckCluster on_stuck, MatX2d& uv) {
+Attempt repair_patch(const RepairInputs& in, const Patch& patch, MatX2d& uv) {
+  const TriMesh& mesh = in.mesh;
+  const Options& options = in.options;
+  const double diagonal = in.diagonal;
   Attempt out;
-  const EdgeRows local_rows = patch_rows(rows, C_by_row, patch, alpha, uv);
+  const EdgeRows local_rows = patch_rows(in.rows, in.C_by_row, patch, in.alpha, uv);
   const int nl = static_cast<int>(patch.vertex.size());
   MatX2d start(nl, 2);
   for (int l = 0; l < nl; ++l) start.row(l) = uv.row(patch.vertex[l]);
   const std::vector<double> min_det = least_determinants(mesh, patch, diagonal);
   const UntangleResult u =
-      untangle_patch(patch, local_rows, start, min_det, options.untangle_iterations, on_stuck, out.tail);
+      untangle_patch(patch, local_rows, start, min_det, options.untangle_iterations, in.on_stuck, out.tail);
   out.iterations += u.iterations;
   out.stuck = !u.success && u.flipped_best >= u.flipped_start;
   if (!u.success) return out;
@@ -392,18 +398,6 @@ Attempt repair_patch(const TriMesh& mesh, const Patch& patch, const EdgeRows& ro
   return out;
 }
 
-// What every attempt of one repair shares.
-struct RepairInputs {
-  const TriMesh& mesh;
-  const std::vector<FaceGeometry>& faces;
-  const EdgeRows& rows;
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> C_by_row;  // rows.C in row-major order
-  const Eigen::VectorXd alpha;
-  const double diagonal;
-  const Options& options;
-  const size_t largest;  // faces a patch may have: half the island's
-  const StuckCluster on_stuck;
-};
 
 Attempt attempt_cluster(const RepairInputs& in, const Clusters& clusters, int c, MatX2d& uv) {
   const Patch patch = make_patch(in.faces, clusters, c);
@@ -412,7 +406,7 @@ Attempt attempt_cluster(const RepairInputs& in, const Clusters& clusters, int c,
     a.too_large = true;
     return a;
   }
-  a = repair_patch(in.mesh, patch, in.rows, in.C_by_row, in.alpha, in.diagonal, in.options, in.on_stuck, uv);
+  a = repair_patch(in, patch, uv);
   a.faces = static_cast<int>(patch.faces.size());
   return a;
 }

@@ -130,6 +130,7 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
   // stalled: the count of inverted faces has not beaten its best for plan.patience iterations
   int best_flipped = out.flipped_start;
   int since_best = 0;
+  const int stop_at = std::max(plan.stop_at, plan.stop_share > 0 ? out.flipped_start / plan.stop_share : 0);
   auto stalled = [&] {
     const bool none_right = best_flipped >= out.flipped_start;
     return since_best >= plan.patience || (none_right && since_best >= plan.stuck_patience);
@@ -210,7 +211,7 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
     } else {
       ++since_best;
     }
-    if (now_flipped > 0 && now_flipped <= plan.stop_at && t == 1) {
+    if (now_flipped > 0 && now_flipped <= stop_at && t == 1) {
       plan.stopped = true;
       for (size_t f = 0; f < faces.size(); ++f)
         if (is_short(x, f)) plan.short_faces.push_back(static_cast<int>(f));
