@@ -94,6 +94,64 @@ TEST(Linalg, ContradictoryRowsAreStillReported) {
   EXPECT_THROW(cuv::solve_rotations(system_of(A, b), "test"), cuv::SolverError);
 }
 
+// A grid's Laplacian plus a small diagonal, g x g unknowns numbered row by
+// row (AMD reorders them); `upper_too` stores both triangles.
+Eigen::SparseMatrix<double> grid_laplacian(int g, bool upper_too) {
+  std::vector<Eigen::Triplet<double>> t;
+  auto spring = [&](int a, int b, double w) {
+    t.emplace_back(a, a, w);
+    t.emplace_back(b, b, w);
+    t.emplace_back(std::max(a, b), std::min(a, b), -w);
+    if (upper_too) t.emplace_back(std::min(a, b), std::max(a, b), -w);
+  };
+  for (int i = 0; i < g; ++i)
+    for (int j = 0; j < g; ++j) {
+      const int v = i * g + j;
+      t.emplace_back(v, v, 1e-2);
+      if (j + 1 < g) spring(v, v + 1, 1.0 + 0.1 * ((v * 7) % 5));
+      if (i + 1 < g) spring(v, v + g, 1.0 + 0.1 * ((v * 3) % 7));
+    }
+  Eigen::SparseMatrix<double> A(g * g, g * g);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+// CHOLMOD is handed the matrix already permuted (sparse_cholesky.cpp): the
+// solves, the refactorisations and the low-rank updates still answer in
+// the caller's order, for a simplicial factor (small) and a supernodal one
+// (large), and only the lower triangle is read.
+TEST(Linalg, CholeskySolvesInTheCallersOrder) {
+  for (int g : {12, 120}) {
+    const Eigen::SparseMatrix<double> lower = grid_laplacian(g, false);
+    Eigen::SparseMatrix<double> full = grid_laplacian(g, true);
+    const Eigen::SparseMatrix<double> symmetric = lower.selfadjointView<Eigen::Lower>();
+    Eigen::MatrixXd b(lower.rows(), 2);
+    for (Eigen::Index k = 0; k < b.rows(); ++k) b.row(k) << std::sin(0.3 * k), std::cos(0.7 * k);
+    cuv::SparseCholesky from_lower("test"), from_full("test");
+    from_lower.factorize(lower);
+    from_full.factorize(full);
+    const Eigen::MatrixXd x = from_lower.solve(b);
+    EXPECT_LT((symmetric * x - b).cwiseAbs().maxCoeff(), 1e-9) << g;
+    EXPECT_LT((from_full.solve(b) - x).cwiseAbs().maxCoeff(), 1e-12) << g;
+
+    // the same pattern with other values: a refactorisation
+    Eigen::SparseMatrix<double> doubled = 2.0 * lower;
+    from_lower.factorize(doubled);
+    EXPECT_LT((from_lower.solve(b) - 0.5 * x).cwiseAbs().maxCoeff(), 1e-10) << g;
+
+    // A + u u^T by a rank-1 update, u on three unknowns far apart
+    Eigen::SparseMatrix<double> U(lower.rows(), 1);
+    const int n = static_cast<int>(lower.rows());
+    U.insert(1, 0) = 0.5;
+    U.insert(n / 2, 0) = -1.0;
+    U.insert(n - 2, 0) = 2.0;
+    ASSERT_TRUE(from_full.update(U)) << g;
+    const Eigen::SparseMatrix<double> updated =
+        symmetric + Eigen::SparseMatrix<double>(U * Eigen::SparseMatrix<double>(U.transpose()));
+    EXPECT_LT((updated * from_full.solve(b) - b).cwiseAbs().maxCoeff(), 1e-9) << g;
+  }
+}
+
 TEST(Linalg, CholeskyReportsAnIndefiniteMatrix) {
   std::vector<Eigen::Triplet<double>> t = {{0, 0, 1}, {1, 0, 2}, {1, 1, 1}};
   Eigen::SparseMatrix<double> A(2, 2);
@@ -136,8 +194,12 @@ void expect_in_place_equals_fresh(const cuv::MeshInput& in, bool constrained) {
 
   cuv::Stitcher fresh(mesh, p.prepared.frames, theta, &c, true);
   const cuv::StitchResult b = fresh.solve(weight, scale);
-  EXPECT_LT((a.uv - b.uv).cwiseAbs().maxCoeff(), 1e-10);
-  if (a.alpha.size()) EXPECT_LT((a.alpha - b.alpha).cwiseAbs().maxCoeff(), 1e-10);
+  // With rows the multiplier iterations stop once the rows hold to 1e-13,
+  // and the two assemblies' round-off moves the UVs by up to about 2e-10
+  // there (a wrong in-place sum moves them by the weights' change, ~1e-2).
+  const double tolerance = constrained ? 1e-9 : 1e-10;
+  EXPECT_LT((a.uv - b.uv).cwiseAbs().maxCoeff(), tolerance);
+  if (a.alpha.size()) EXPECT_LT((a.alpha - b.alpha).cwiseAbs().maxCoeff(), tolerance);
 }
 
 TEST(Linalg, InPlaceReweightingEqualsFreshAssembly) { expect_in_place_equals_fresh(grid(16, bump), false); }

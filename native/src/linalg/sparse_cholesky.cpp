@@ -1,6 +1,8 @@
 #include "cuv/linalg/sparse_cholesky.h"
 
+#include <algorithm>
 #include <chrono>
+#include <optional>
 #include <vector>
 
 #include <cholmod.h>
@@ -51,11 +53,90 @@ cholmod_sparse view(const Eigen::SparseMatrix<double>& A, int stype) {
 
 }  // namespace
 
+// A symmetric matrix handed to CHOLMOD already permuted. CHOLMOD's own
+// path permutes A's lower triangle by two transposes in every numeric
+// factorisation of a supernodal factor (one for a simplicial one): 33 of
+// step 2's 253 ms in the 4 factorisations of constrained bunny00. The
+// permuted pattern is made once, at the analysis, in the form
+// cholmod_factorize takes as it is under the natural ordering (the lower
+// triangle for a supernodal factor, the upper for a simplicial one), and
+// each factorisation copies A's values into it. L is then marked as
+// naturally ordered, so the permutation of right-hand sides and updates is
+// done here. The supernodal factor comes out bit for bit the same; CLI,
+// best of 3 interleaved over the 16 real meshes: solve 7.98 -> 7.51 s with
+// the constraint sets (armadillo 1.34 -> 1.27 s, man 2.21 -> 2.08 s),
+// 2.05 -> 2.00 s without, the same iterations and flips.
+struct PermutedMatrix {
+  std::vector<int> perm;     // row k of L is row perm[k] of A
+  std::vector<int> inverse;  // row r of A is row inverse[r] of L
+  std::vector<int> p, i;     // the permuted triangle, compressed columns
+  std::vector<double> x;
+  std::vector<int> from;     // x[k] = A's value number from[k]
+  int stype = 0;
+
+  PermutedMatrix(const Eigen::SparseMatrix<double>& A, const cholmod_factor* L) {
+    const int n = static_cast<int>(L->n);
+    const int* P = static_cast<const int*>(L->Perm);
+    perm.assign(P, P + n);
+    inverse.resize(n);
+    for (int k = 0; k < n; ++k) inverse[perm[k]] = k;
+    stype = L->is_super ? -1 : 1;
+    // Each entry's place in the permuted triangle; bucketed by row, then
+    // dealt out to columns in row order, so that every column comes out
+    // sorted (two counting passes, as a transpose does).
+    const int nz = static_cast<int>(A.nonZeros());
+    std::vector<int> row(nz, -1), col(nz, -1);  // -1: above the diagonal, not read (as CHOLMOD)
+    std::vector<int> row_start(n + 1, 0);
+    p.assign(n + 1, 0);
+    for (int c = 0; c < n; ++c)
+      for (int k = A.outerIndexPtr()[c]; k < A.outerIndexPtr()[c + 1]; ++k) {
+        if (A.innerIndexPtr()[k] < c) continue;
+        const int a = inverse[A.innerIndexPtr()[k]], b = inverse[c];
+        row[k] = stype < 0 ? std::max(a, b) : std::min(a, b);
+        col[k] = stype < 0 ? std::min(a, b) : std::max(a, b);
+        ++row_start[row[k] + 1];
+        ++p[col[k] + 1];
+      }
+    for (int r = 0; r < n; ++r) row_start[r + 1] += row_start[r];
+    for (int c = 0; c < n; ++c) p[c + 1] += p[c];
+    std::vector<int> by_row(row_start[n]);
+    for (int k = 0; k < nz; ++k)
+      if (row[k] >= 0) by_row[row_start[row[k]]++] = k;
+    std::vector<int> next(p.begin(), p.end() - 1);
+    from.resize(p[n]);
+    i.resize(p[n]);
+    for (int k : by_row) {
+      const int slot = next[col[k]]++;
+      from[slot] = k;
+      i[slot] = row[k];
+    }
+    x.resize(p[n]);
+  }
+
+  cholmod_sparse with_values_of(const Eigen::SparseMatrix<double>& A) {
+    const double* values = A.valuePtr();
+    for (size_t k = 0; k < x.size(); ++k) x[k] = values[from[k]];
+    cholmod_sparse s{};
+    s.nrow = s.ncol = perm.size();
+    s.nzmax = x.size();
+    s.p = p.data();
+    s.i = i.data();
+    s.x = x.data();
+    s.stype = stype;
+    s.itype = CHOLMOD_INT;
+    s.xtype = CHOLMOD_REAL;
+    s.dtype = CHOLMOD_DOUBLE;
+    s.sorted = 1;
+    s.packed = 1;
+    return s;
+  }
+};
+
 struct SparseCholesky::Impl {
   cholmod_common cc;
   cholmod_factor* L = nullptr;        // from cholmod_factorize (supernodal)
   cholmod_factor* updated = nullptr;  // L with updates applied (simplicial LDL'), if any
-  std::vector<int> inverse_perm;      // original row -> row of L
+  std::optional<PermutedMatrix> permuted;  // Kind::Symmetric: A as L's rows order it
   const cholmod_factor* current() const { return updated ? updated : L; }
   Impl() {
     cholmod_start(&cc);
@@ -128,6 +209,14 @@ void SparseCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
                       std::to_string(cc->status) + ")");
   stats_.estimated_bytes = factor_bytes(impl_->L, cc);
   check_memory(stats_.estimated_bytes, factorisation_name(what_));
+  if (kind_ == Kind::Symmetric) {
+    impl_->permuted.emplace(A, impl_->L);
+    // From here L factorises the permuted matrix as it comes (its
+    // structure is already in permuted rows): the identity for CHOLMOD.
+    int* P = static_cast<int*>(impl_->L->Perm);
+    for (size_t k = 0; k < impl_->L->n; ++k) P[k] = static_cast<int>(k);
+    impl_->L->ordering = CHOLMOD_NATURAL;
+  }
 }
 
 bool SparseCholesky::try_factorize(const Eigen::SparseMatrix<double>& A) {
@@ -139,10 +228,10 @@ bool SparseCholesky::try_factorize(const Eigen::SparseMatrix<double>& A) {
     copy.makeCompressed();
     M = &copy;
   }
-  cholmod_sparse s = view(*M, kind_ == Kind::Symmetric ? -1 : 0);
   cholmod_common* cc = &impl_->cc;
   analyse(*M);
   poll_cancel();
+  cholmod_sparse s = impl_->permuted ? impl_->permuted->with_values_of(*M) : view(*M, 0);
   cholmod_free_factor(&impl_->updated, cc);  // a refactorisation supersedes the updates
   const auto start = std::chrono::steady_clock::now();
   const int ok = cholmod_factorize(&s, impl_->L, cc);
@@ -164,18 +253,13 @@ double SparseCholesky::rcond() const {
 
 bool SparseCholesky::update(const Eigen::SparseMatrix<double>& U) {
   cholmod_common* cc = &impl_->cc;
-  if (!impl_->L || static_cast<size_t>(U.rows()) != impl_->L->n)
-    throw SolverError(what_ + ": update without a matching factorisation");
+  if (!impl_->L || !impl_->permuted || static_cast<size_t>(U.rows()) != impl_->L->n)
+    throw SolverError(what_ + ": update without a matching symmetric factorisation");
   if (U.cols() == 0) return true;
   poll_cancel();  // re-weighting iterations that update instead of refactorising
   check_finite(U, what_ + " update");
   const auto start = std::chrono::steady_clock::now();
-  const int n = static_cast<int>(impl_->L->n);
-  if (impl_->inverse_perm.empty()) {
-    impl_->inverse_perm.resize(n);
-    const int* perm = static_cast<const int*>(impl_->L->Perm);
-    for (int k = 0; k < n; ++k) impl_->inverse_perm[perm[k]] = k;
-  }
+  const std::vector<int>& inverse = impl_->permuted->inverse;
   // CHOLMOD's update works in L's row order: U's rows permuted, sorted per column.
   Eigen::SparseMatrix<double> P(U.rows(), U.cols());
   {
@@ -183,7 +267,7 @@ bool SparseCholesky::update(const Eigen::SparseMatrix<double>& U) {
     t.reserve(static_cast<size_t>(U.nonZeros()));
     for (int c = 0; c < U.outerSize(); ++c)
       for (Eigen::SparseMatrix<double>::InnerIterator it(U, c); it; ++it)
-        t.emplace_back(impl_->inverse_perm[it.row()], c, it.value());
+        t.emplace_back(inverse[it.row()], c, it.value());
     P.setFromTriplets(t.begin(), t.end());
     P.makeCompressed();
   }
@@ -208,20 +292,31 @@ Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& rhs) const {
   if (!impl_->L || static_cast<size_t>(rhs.rows()) != impl_->L->n)
     throw SolverError(what_ + ": solve without a matching factorisation");
   const auto start = std::chrono::steady_clock::now();
+  const std::vector<int>* perm = impl_->permuted ? &impl_->permuted->perm : nullptr;
+  Eigen::MatrixXd permuted_rhs;
+  if (perm) {
+    permuted_rhs.resize(rhs.rows(), rhs.cols());
+    for (Eigen::Index k = 0; k < rhs.rows(); ++k) permuted_rhs.row(k) = rhs.row((*perm)[k]);
+  }
   cholmod_dense b{};
   b.nrow = static_cast<size_t>(rhs.rows());
   b.ncol = static_cast<size_t>(rhs.cols());
   b.nzmax = b.nrow * b.ncol;
   b.d = b.nrow;
-  b.x = const_cast<double*>(rhs.data());
+  b.x = const_cast<double*>(perm ? permuted_rhs.data() : rhs.data());
   b.z = nullptr;
   b.xtype = CHOLMOD_REAL;
   b.dtype = CHOLMOD_DOUBLE;
   cholmod_dense* x = cholmod_solve(CHOLMOD_A, const_cast<cholmod_factor*>(impl_->current()), &b,
                                    &impl_->cc);
   if (!x) throw SolverError(what_ + ": CHOLMOD's solve failed");
-  Eigen::MatrixXd out =
-      Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x->x), rhs.rows(), rhs.cols());
+  const Eigen::Map<const Eigen::MatrixXd> solved(static_cast<const double*>(x->x), rhs.rows(), rhs.cols());
+  Eigen::MatrixXd out(rhs.rows(), rhs.cols());
+  if (perm) {
+    for (Eigen::Index k = 0; k < rhs.rows(); ++k) out.row((*perm)[k]) = solved.row(k);
+  } else {
+    out = solved;
+  }
   cholmod_free_dense(&x, &impl_->cc);
   stats_.solve += since(start);
   ++stats_.solves;
