@@ -80,7 +80,7 @@ void Reweighting::take(Step step, bool polish) {
 const InjectivityOutcome& Reweighting::run(double few_fraction) {
   const bool additive = options_.reweighting == Options::Reweighting::additive;
   if (counts_.empty()) {
-    take([&] { return stitcher_.solve(face_weight_, scale_weight_); }, false);
+    take([&] { return stitcher_.solve(face_weight_, scale_weight_, Stitcher::Accuracy::draft); }, false);
     counts_.push_back(out_.flipped.size());
   }
   // With the refinement on, stop once the flips are few or stalled (the
@@ -97,9 +97,12 @@ const InjectivityOutcome& Reweighting::run(double few_fraction) {
     return (!out_.flipped.empty() || !bad_.empty()) && out_.iterations < options_.max_iterations &&
            !leave_to_repair();
   };
-  // Intermediate solves are drafts (stitch.h); the one re-weighting stops
-  // at is polished to round-off, and re-weighting resumes if that changed
-  // its verdict.
+  // Every solve is a draft (stitch.h), the first one included (from no
+  // multipliers an exact solve took 4-5 multiplier solves, a draft 1: the
+  // same iterations, step 2 + repair with the constraint sets 7.43 -> 7.29
+  // s over the 16 real meshes); the one re-weighting stops at is polished
+  // to round-off (checking that the rows can all hold), and re-weighting
+  // resumes if that changed its verdict.
   while (true) {
     while (go_on()) {
       throw_if_cancelled(options_);
