@@ -89,8 +89,9 @@ const InjectivityOutcome& Reweighting::run(double few_fraction) {
   auto leave_to_repair = [&] {
     if (!options_.refine || options_.refine_iterations <= 0 || !bad_.empty()) return false;
     const size_t now = out_.flipped.size();
-    const bool stalled = counts_.size() > kStallIterations &&
-                         now > kProgress * static_cast<double>(counts_[counts_.size() - 1 - kStallIterations]);
+    const size_t window = stitcher_.has_rows() ? kStallIterations : kStallIterationsWithoutRows;
+    const bool stalled = counts_.size() > window &&
+                         now > kProgress * static_cast<double>(counts_[counts_.size() - 1 - window]);
     return now <= few || stalled;
   };
   auto go_on = [&] {

@@ -103,7 +103,7 @@ TEST(Injectivity, StopsEarlyWhereTheRepairFollows) {
 
   const cuv::Result repaired = cuv::unwrap(in);
   EXPECT_LT(repaired.iterations, alone.iterations);
-  EXPECT_GE(repaired.iterations, static_cast<int>(cuv::kStallIterations));
+  EXPECT_GE(repaired.iterations, static_cast<int>(cuv::kStallIterationsWithoutRows));
   EXPECT_EQ(count_flipped(repaired), 0);
   EXPECT_LT(max_corner_gap(in, repaired, false), 1e-12);
 }

@@ -57,8 +57,9 @@ constexpr double kMaxFaceWeight = 1000.0;
 
 // When the refinement stage follows (Options::refine), re-weighting stops
 // early: once at most kFewFlips of the island's faces are flipped, or when
-// the last kStallIterations iterations have not brought the count below
-// kProgress times what it was before them. The local repair
+// the last kStallIterations (kStallIterationsWithoutRows without constraint
+// rows) iterations have not brought the count below kProgress times what
+// it was before them. The local repair
 // (local_repair.h) clears a few small clusters for less than the
 // re-weighting solves they would take: per real mesh the count falls by 10-40% an iteration at first, then
 // creeps (bunny00 616 -> 35 in 7 iterations, then 28 more to reach 0;
@@ -97,6 +98,15 @@ constexpr double kFewFlips = 0.01;
 constexpr double kEarlyFewFlips = 0.02;
 constexpr size_t kStallIterations = 4;
 constexpr double kProgress = 0.9;
+// Without constraint rows the stall is judged over 3 iterations: on man the
+// count hovers near 2000 from the second (2366, 2349, 2315, 2153), and the
+// repair from the 5th iteration's map took 0.21 s against 0.27 s from the
+// 7th's (CLI, best of 2 interleaved: solve 0.445 -> 0.357 s, isometric
+// distortion 0.646 -> 0.637); the other 15 real meshes and 24 more took
+// the same iterations but bull and cactus (0.079 -> 0.070 s, 0.012 ->
+// 0.008 s). With rows the count falls slowly but steadily, and a shorter
+// window stopped constrained man early into a repair of 5.8 s against 1.1.
+constexpr size_t kStallIterationsWithoutRows = 3;
 
 // The option's name in the case file ("additive", ...) and back; false for
 // an unknown name.
