@@ -279,6 +279,7 @@ constexpr int kTailIterations = 40;
 // cluster of 964 faces ran 40 iterations for nothing (0.10 s).
 constexpr int kStuckPatience = 10;
 
+
 // Untangles a patch (as untangle() does), its tail on a sub-patch. The
 // result's alpha is the scales' where the tail began: the refinement and
 // the caller take the scales from the UVs.
@@ -344,6 +345,7 @@ struct Attempt {
   bool stuck = false;     // the untangling unflipped no face at all (StuckCluster)
   bool too_large = false;  // the patch is over half the island: not tried
   bool tail = false;       // its last short faces came right on a sub-patch
+  bool capped = false;     // its untangling ran out of the iterations it was given, short of success
   int faces = 0;           // in the patch
   int iterations = 0;
 };
@@ -359,10 +361,12 @@ struct RepairInputs {
   const Options& options;
   const size_t largest;  // faces a patch may have: half the island's
   const StuckCluster on_stuck;
+  const int yield_after;  // kYieldAfter
 };
 
-// Untangles and refines one patch; on success writes its free vertices into uv.
-Attempt repair_patch(const RepairInputs& in, const Patch& patch, MatX2d& uv) {
+// Untangles (in at most `iterations`) and refines one patch; on success
+// writes its free vertices into uv.
+Attempt repair_patch(const RepairInputs& in, const Patch& patch, MatX2d& uv, int iterations) {
   const TriMesh& mesh = in.mesh;
   const Options& options = in.options;
   const double diagonal = in.diagonal;
@@ -372,10 +376,10 @@ Attempt repair_patch(const RepairInputs& in, const Patch& patch, MatX2d& uv) {
   MatX2d start(nl, 2);
   for (int l = 0; l < nl; ++l) start.row(l) = uv.row(patch.vertex[l]);
   const std::vector<double> min_det = least_determinants(mesh, patch, diagonal);
-  const UntangleResult u =
-      untangle_patch(patch, local_rows, start, min_det, options.untangle_iterations, in.on_stuck, out.tail);
+  const UntangleResult u = untangle_patch(patch, local_rows, start, min_det, iterations, in.on_stuck, out.tail);
   out.iterations += u.iterations;
   out.stuck = !u.success && u.flipped_best >= u.flipped_start;
+  out.capped = !u.success && u.iterations >= iterations;
   if (!u.success) return out;
   const RefineResult r = refine_flip_free(
       patch.faces, nl, local_rows, u.uv,
@@ -399,14 +403,15 @@ Attempt repair_patch(const RepairInputs& in, const Patch& patch, MatX2d& uv) {
 }
 
 
-Attempt attempt_cluster(const RepairInputs& in, const Clusters& clusters, int c, MatX2d& uv) {
+Attempt attempt_cluster(const RepairInputs& in, const Clusters& clusters, int c, MatX2d& uv,
+                        int iterations) {
   const Patch patch = make_patch(in.faces, clusters, c);
   Attempt a;
   if (patch.faces.size() > in.largest) {
     a.too_large = true;
     return a;
   }
-  a = repair_patch(in, patch, uv);
+  a = repair_patch(in, patch, uv, iterations);
   a.faces = static_cast<int>(patch.faces.size());
   return a;
 }
@@ -435,7 +440,9 @@ void run_round(const RepairInputs& in, Round& round, int threads, MatX2d& uv) {
   const std::vector<int> order = largest_first(count, [&](int c) { return round.clusters.faces[c].size(); });
   const int used = thread_count(count, threads);
   const BlasThreads blas(used > 1 ? 1 : 0);
-  parallel_for(order, used, [&](int c) { round.attempts[c] = attempt_cluster(in, round.clusters, c, uv); });
+  parallel_for(order, used, [&](int c) {
+    round.attempts[c] = attempt_cluster(in, round.clusters, c, uv, in.options.untangle_iterations);
+  });
 }
 
 bool failed_but_may_grow(const RepairInputs& in, const Attempt& a) {
@@ -445,11 +452,15 @@ bool failed_but_may_grow(const RepairInputs& in, const Attempt& a) {
 // A round of one cluster leaves a thread idle, and when it fails the next
 // round is that cluster at twice the rings (bunny00: 616 flipped faces
 // fail at 2 rings after 48 Newton steps, then succeed at 4). So the next
-// round runs beside it, on a copy of the map, and is abandoned as soon as
-// this one no longer needs it. The result is the one the rounds give in
-// turn; only the wall time differs. Returns the next round if it is needed.
+// round runs beside it (on one thread, after it), on a copy of the map,
+// and is abandoned as soon as this one no longer needs it. This round's
+// untangling first gets yield_after iterations: if it has not come right
+// by then, the next round's repair is taken if it succeeds (bunny00: at 4
+// rings in 29 steps), else this round runs again in full. The result
+// depends only on the two untanglings, not on the threads. Returns the
+// next round if it is needed.
 std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
-                                        const std::vector<int>& pending, MatX2d& uv) {
+                                        const std::vector<int>& pending, int threads, MatX2d& uv) {
   Round next = make_round(in, pending, 2 * round.rings);
   if (next.attempts.size() != 1) {
     run_round(in, round, 1, uv);
@@ -458,23 +469,27 @@ std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
   next.uv = uv;
   std::atomic<bool> abandon{false};
   bool next_done = false;
+  const int full = in.options.untangle_iterations;
   const BlasThreads blas(1);
-  parallel_for({0, 1}, 2, [&](int job) {
+  // (on one thread the two in turn: the same map)
+  parallel_for({0, 1}, std::min(threads, 2), [&](int job) {
     if (job == 0) {
       try {
-        round.attempts[0] = attempt_cluster(in, round.clusters, 0, uv);
+        round.attempts[0] = attempt_cluster(in, round.clusters, 0, uv, std::min(in.yield_after, full));
       } catch (...) {
         abandon = true;
         throw;
       }
-      if (!failed_but_may_grow(in, round.attempts[0])) abandon = true;
+      const Attempt& a = round.attempts[0];
+      if (!a.capped && !failed_but_may_grow(in, a)) abandon = true;
       return;
     }
-    IslandContext beside = *current_island();
+    if (abandon) return;  // (one thread: this round came right)
+    IslandContext beside = current_island() ? *current_island() : IslandContext{&in.options, "", 0.0, 1};
     beside.abandon = &abandon;
     const IslandScope scope(beside);
     try {
-      next.attempts[0] = attempt_cluster(in, next.clusters, 0, *next.uv);
+      next.attempts[0] = attempt_cluster(in, next.clusters, 0, *next.uv, full);
       next_done = true;
     } catch (const Cancelled&) {
       throw;  // the caller's cancel
@@ -483,6 +498,15 @@ std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
       // needed it runs again in turn, and its error then counts
     }
   });
+  if (round.attempts[0].capped && full > in.yield_after) {
+    if (next_done && next.attempts[0].repaired) {
+      round.attempts[0].capped = false;  // (this round failed: the next one has it)
+      return next;
+    }
+    const int tried = round.attempts[0].iterations;
+    round.attempts[0] = attempt_cluster(in, round.clusters, 0, uv, full);
+    round.attempts[0].iterations += tried;
+  }
   if (!failed_but_may_grow(in, round.attempts[0]) || !next_done) return std::nullopt;
   return next;
 }
@@ -491,7 +515,7 @@ std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
 
 LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeometry>& island_faces,
                                  const EdgeRows& rows, const Options& options, MatX2d& uv,
-                                 std::vector<int>& flipped, StuckCluster on_stuck) {
+                                 std::vector<int>& flipped, StuckCluster on_stuck, int yield_after) {
   LocalRepair out;
   if (flipped.empty() || options.untangle_iterations <= 0) return out;
   Eigen::VectorXd alpha;
@@ -505,7 +529,7 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
   }
   const RepairInputs in{mesh, island_faces, rows, rows.C, alpha,
                         (uv.colwise().maxCoeff() - uv.colwise().minCoeff()).norm(), options,
-                        island_faces.size() / 2, on_stuck};
+                        island_faces.size() / 2, on_stuck, yield_after};
   std::vector<int> pending = flipped;  // flipped faces of the clusters not yet repaired
   auto give_up = [&] {  // the clusters repaired so far stay
     flipped = flipped_faces(mesh, uv);
@@ -520,7 +544,7 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
       ahead.reset();
     } else {
       round = make_round(in, pending, rings);
-      if (round.attempts.size() == 1 && threads >= 2) ahead = run_round_and_next(in, round, pending, uv);
+      if (round.attempts.size() == 1) ahead = run_round_and_next(in, round, pending, threads, uv);
       else run_round(in, round, threads, uv);
     }
     if (round.uv && round.attempts[0].repaired) uv = std::move(*round.uv);

@@ -180,8 +180,8 @@ TEST(LocalRepair, LocalScopeLeavesTheMapAsItCameWhereTheRepairFails) {
 // A cluster alone in its round leaves the second thread to the round after
 // it, the same faces at twice the rings, run ahead on a copy of the map
 // (local_repair.cpp): taken when this round fails, abandoned when it
-// succeeds. Either way the map is the one the rounds give in turn on one
-// thread (with the BLAS on one thread, as it is meanwhile). Below: a
+// succeeds. Either way the map is the one the two rounds give in turn on
+// one thread (with the BLAS on one thread, as it is meanwhile). Below: a
 // cap with a line whose one cluster, with few Newton steps allowed, fails
 // at 4 rings and is repaired at 8; and the plain cap, repaired at 2.
 TEST(LocalRepair, RoundRunAheadGivesTheMapOfRoundsInTurn) {
@@ -219,6 +219,39 @@ TEST(LocalRepair, RoundRunAheadGivesTheMapOfRoundsInTurn) {
     EXPECT_EQ((uv_two - uv_one).cwiseAbs().maxCoeff(), 0.0);
     EXPECT_TRUE(flipped_here(mesh, uv_two).empty());
   }
+}
+
+// Where a round has not come right within yield_after untangling
+// iterations and the round run beside it has, that one is taken: the
+// plain cap, repaired at 2 rings in one Newton step, is repaired at 4 when
+// the 2-ring round may take none before it yields; the same map on one
+// thread and two, and every face positive.
+TEST(LocalRepair, RoundThatHasNotComeRightYieldsToTheOneBesideIt) {
+  const FirstSolve p = first_solve(sphere_with_hole(32, 64, 0.2));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
+  const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, p.prepared[0].frames);
+  const cuv::Options options;
+  auto repair = [&](int threads, int yield_after, cuv::MatX2d& uv) {
+    uv = p.stitched.uv;
+    std::vector<int> flipped = p.stitched.flipped;
+    const cuv::IslandContext context{&options, "island 0", 0.0, threads};
+    const cuv::IslandScope scope(context);
+    const cuv::BlasThreads blas(1);
+    const cuv::LocalRepair r =
+        cuv::repair_flips_locally(mesh, faces, rows, options, uv, flipped, cuv::StuckCluster::grow, yield_after);
+    EXPECT_TRUE(r.success);
+    EXPECT_TRUE(flipped.empty());
+    EXPECT_TRUE(flipped_here(mesh, uv).empty());
+    return r.rings;
+  };
+  cuv::MatX2d patient, yielded_one, yielded_two;
+  EXPECT_EQ(repair(2, cuv::kYieldAfter, patient), 2);
+  EXPECT_EQ(repair(1, 0, yielded_one), 4);
+  EXPECT_EQ(repair(2, 0, yielded_two), 4);
+  EXPECT_EQ((yielded_two - yielded_one).cwiseAbs().maxCoeff(), 0.0);
+  // the 4-ring patch moved vertices the 2-ring one kept
+  EXPECT_GT((yielded_one - patient).cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(LocalRepair, KeepsALineThroughTheClusterStraight) {

@@ -13,8 +13,10 @@
 // the island; past that the whole-island stage (refine_stage) takes over.
 // (A stuck cluster, see StuckCluster, may stop sooner.)
 // A cluster alone in its round has the next round (its patch at twice the
-// rings) run beside it on the island's second thread, kept if this round
-// fails: the result is the same, sooner.
+// rings) run beside it on the island's second thread (or after it, on
+// one), kept if this round fails or has not come right after yield_after
+// untangling iterations (else this round runs again in full): the same
+// result on one thread or two, sooner on two.
 // Faces outside the patches do not move, so the result is flip-free when
 // the patches' faces are; a patch is taken only if each of its faces is
 // positive by a margin that float32 storage keeps.
@@ -44,12 +46,21 @@ struct LocalRepair {
 // whole-island stage failed after 4 s).
 enum class StuckCluster { give_up, grow };
 
+// Untangling iterations a round gets before it yields to the next round
+// run beside it, where that one succeeds (bunny00: its 616 flipped faces
+// fail at 2 rings after 48 Newton steps, and come right at 4 in 29; CLI,
+// best of 3 interleaved: solve 0.320 -> 0.297 s, the repair 0.093 ->
+// 0.080 s; the other 15 real meshes, with or without the constraint sets,
+// the same maps).
+constexpr int kYieldAfter = 20;
+
 // faces: face_geometry(mesh, frames). rows: the island's step-2 rows with
 // its pins (build_edge_rows(..., true)), which uv satisfies. On success uv
 // is repaired and flipped cleared; on failure uv keeps the clusters that
 // were repaired and flipped lists the faces still flipped.
 LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeometry>& faces,
                                  const EdgeRows& rows, const Options& options, MatX2d& uv,
-                                 std::vector<int>& flipped, StuckCluster on_stuck = StuckCluster::grow);
+                                 std::vector<int>& flipped, StuckCluster on_stuck = StuckCluster::grow,
+                                 int yield_after = kYieldAfter);
 
 }  // namespace cuv
