@@ -137,7 +137,7 @@ void Stitcher::add_face(int f, double delta, Terms terms) {
   const bool matrix = terms != Terms::rhs, rhs = terms != Terms::matrix;
   const auto fh = mesh_.face_handle(f);
   const auto& c = frames_.corner[f];
-  const Eigen::Rotation2D<double> R(rhs ? theta_[f] : 0.0);
+  const Eigen::Matrix2d R = Eigen::Rotation2D<double>(rhs ? theta_[f] : 0.0).toRotationMatrix();
   double* values = blocks_ == 1 ? M_.valuePtr() : h_values_.data();
   for (int k = 0; k < 3; ++k) {
     const auto h = face_halfedge(mesh_, fh, k);
