@@ -279,7 +279,6 @@ constexpr int kTailIterations = 40;
 // cluster of 964 faces ran 40 iterations for nothing (0.10 s).
 constexpr int kStuckPatience = 10;
 
-
 // Untangles a patch (as untangle() does), its tail on a sub-patch. The
 // result's alpha is the scales' where the tail began: the refinement and
 // the caller take the scales from the UVs.
@@ -481,7 +480,8 @@ std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
         throw;
       }
       const Attempt& a = round.attempts[0];
-      if (!a.capped && !failed_but_may_grow(in, a)) abandon = true;
+      const bool may_yield = a.capped && full > in.yield_after;
+      if (!may_yield && !failed_but_may_grow(in, a)) abandon = true;
       return;
     }
     if (abandon) return;  // (one thread: this round came right)
@@ -498,7 +498,7 @@ std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
       // needed it runs again in turn, and its error then counts
     }
   });
-  if (round.attempts[0].capped && full > in.yield_after) {
+  if (round.attempts[0].capped && full > in.yield_after) {  // (may_yield)
     if (next_done && next.attempts[0].repaired) {
       round.attempts[0].capped = false;  // (this round failed: the next one has it)
       return next;

@@ -31,15 +31,16 @@ std::string factorisation_name(const std::string& what) {
   return "its " + what.substr(0, what.find(" of ")) + " factorisation";
 }
 
-// CHOLMOD's view of a compressed Eigen matrix (no copy).
-cholmod_sparse view(const Eigen::SparseMatrix<double>& A, int stype) {
+// CHOLMOD's view of compressed sorted columns (no copy).
+cholmod_sparse view(size_t rows, size_t cols, size_t nonzeros, const int* p, const int* i,
+                    const double* x, int stype) {
   cholmod_sparse s{};
-  s.nrow = static_cast<size_t>(A.rows());
-  s.ncol = static_cast<size_t>(A.cols());
-  s.nzmax = static_cast<size_t>(A.nonZeros());
-  s.p = const_cast<int*>(A.outerIndexPtr());
-  s.i = const_cast<int*>(A.innerIndexPtr());
-  s.x = const_cast<double*>(A.valuePtr());
+  s.nrow = rows;
+  s.ncol = cols;
+  s.nzmax = nonzeros;
+  s.p = const_cast<int*>(p);
+  s.i = const_cast<int*>(i);
+  s.x = const_cast<double*>(x);
   s.nz = nullptr;
   s.z = nullptr;
   s.stype = stype;
@@ -49,6 +50,12 @@ cholmod_sparse view(const Eigen::SparseMatrix<double>& A, int stype) {
   s.sorted = 1;
   s.packed = 1;
   return s;
+}
+
+// ... of a compressed Eigen matrix.
+cholmod_sparse view(const Eigen::SparseMatrix<double>& A, int stype) {
+  return view(static_cast<size_t>(A.rows()), static_cast<size_t>(A.cols()),
+              static_cast<size_t>(A.nonZeros()), A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(), stype);
 }
 
 }  // namespace
@@ -116,19 +123,7 @@ struct PermutedMatrix {
   cholmod_sparse with_values_of(const Eigen::SparseMatrix<double>& A) {
     const double* values = A.valuePtr();
     for (size_t k = 0; k < x.size(); ++k) x[k] = values[from[k]];
-    cholmod_sparse s{};
-    s.nrow = s.ncol = perm.size();
-    s.nzmax = x.size();
-    s.p = p.data();
-    s.i = i.data();
-    s.x = x.data();
-    s.stype = stype;
-    s.itype = CHOLMOD_INT;
-    s.xtype = CHOLMOD_REAL;
-    s.dtype = CHOLMOD_DOUBLE;
-    s.sorted = 1;
-    s.packed = 1;
-    return s;
+    return view(perm.size(), perm.size(), x.size(), p.data(), i.data(), x.data(), stype);
   }
 };
 
