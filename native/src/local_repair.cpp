@@ -360,7 +360,7 @@ struct RepairInputs {
   const Options& options;
   const size_t largest;  // faces a patch may have: half the island's
   const StuckCluster on_stuck;
-  const int yield_after;  // kYieldAfter
+  const int yield_after;  // untangling iterations a round gets before it yields (kYieldAfter)
 };
 
 // Untangles (in at most `iterations`) and refines one patch; on success

@@ -282,7 +282,6 @@ TEST(LocalRepair, DoesNothingWithoutFlips) {
   EXPECT_EQ((uv - p.stitched.uv).cwiseAbs().maxCoeff(), 0.0);
 }
 
-
 // A large patch's last few short faces come right on the faces around them
 // (local_repair.cpp, kTailFraction): on this cap with a line (335 flipped
 // faces in one cluster) the sub-patch finishes the untangling; the map is
