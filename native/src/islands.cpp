@@ -10,7 +10,6 @@
 
 namespace cuv {
 
-
 std::string describe_island(const Island& island) {
   return "island " + std::to_string(island.index) + " (" +
          std::to_string(island.triangles.size()) + " faces, e.g. face " +
@@ -22,6 +21,20 @@ std::vector<Island> cut_along_seams(const MeshInput& input) {
 }
 
 std::vector<Island> cut_along_seams(const MeshInput& input, const EdgeTable& edges) {
+  std::vector<Island> islands = partition_along_seams(input, edges);
+  for (Island& island : islands) {
+    std::vector<OpenMesh::Vec3d> points;
+    points.reserve(island.source_vertex.size());
+    for (int v : island.source_vertex) {
+      const auto p = input.vertices.row(v);
+      points.emplace_back(p(0), p(1), p(2));
+    }
+    build_island_mesh(island, points);
+  }
+  return islands;
+}
+
+std::vector<Island> partition_along_seams(const MeshInput& input, const EdgeTable& edges) {
   const MatX3i& F = input.triangles;
   const int m = static_cast<int>(F.rows());
   const std::vector<uint64_t> seams = seam_keys(input.seams);
@@ -75,24 +88,22 @@ std::vector<Island> cut_along_seams(const MeshInput& input, const EdgeTable& edg
           {static_cast<int>(s), input.seams(s, 0), input.seams(s, 1)});
   }
 
-  for (Island& island : islands) {
-    TriMesh& mesh = island.mesh;
-    mesh.reserve(island.source_vertex.size(), 3 * island.triangles.size(), island.triangles.size());
-    for (int v : island.source_vertex) {
-      const auto p = input.vertices.row(v);
-      mesh.add_vertex(TriMesh::Point(p(0), p(1), p(2)));
-    }
-    for (size_t k = 0; k < island.triangles.size(); ++k) {
-      const auto& cv = island.corner_vertex[k];
-      const auto fh = mesh.add_face(mesh.vertex_handle(cv[0]), mesh.vertex_handle(cv[1]),
-                                    mesh.vertex_handle(cv[2]));
-      if (!fh.is_valid() || fh.idx() != static_cast<int>(k)) {
-        throw InputError("face " + std::to_string(island.triangles[k]) +
-                         " cannot be joined to its neighbours (non-manifold vertex)");
-      }
+  return islands;
+}
+
+void build_island_mesh(Island& island, const std::vector<OpenMesh::Vec3d>& points) {
+  TriMesh& mesh = island.mesh;
+  mesh.reserve(points.size(), 3 * island.triangles.size(), island.triangles.size());
+  for (const OpenMesh::Vec3d& p : points) mesh.add_vertex(p);
+  for (size_t k = 0; k < island.triangles.size(); ++k) {
+    const auto& cv = island.corner_vertex[k];
+    const auto fh = mesh.add_face(mesh.vertex_handle(cv[0]), mesh.vertex_handle(cv[1]),
+                                  mesh.vertex_handle(cv[2]));
+    if (!fh.is_valid() || fh.idx() != static_cast<int>(k)) {
+      throw InputError("face " + std::to_string(island.triangles[k]) +
+                       " cannot be joined to its neighbours (non-manifold vertex)");
     }
   }
-  return islands;
 }
 
 }  // namespace cuv

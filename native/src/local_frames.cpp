@@ -68,39 +68,43 @@ TriMesh::HalfedgeHandle face_halfedge(const TriMesh& mesh, TriMesh::FaceHandle f
   return h;
 }
 
-LocalFrames compute_local_frames(const TriMesh& mesh) {
-  const size_t m = mesh.n_faces();
-  LocalFrames frames;
-  frames.corner.resize(m);
-  frames.angle.resize(m);
-  frames.cot.resize(m);
-  frames.area.resize(m);
+void resize_face_frames(LocalFrames& frames, size_t faces) {
+  frames.corner.resize(faces);
+  frames.angle.resize(faces);
+  frames.cot.resize(faces);
+  frames.area.resize(faces);
+}
+
+void set_face_frame(LocalFrames& frames, size_t f, const std::array<OpenMesh::Vec3d, 3>& p) {
+  const OpenMesh::Vec3d e0 = p[1] - p[0], e2 = p[2] - p[0];
+  const double l0 = e0.norm();
+  const OpenMesh::Vec3d x = e0 / l0;
+  const double twice_area = OpenMesh::cross(e0, e2).norm();
+  auto& c = frames.corner[f];
+  c[0] = Eigen::Vector2d(0, 0);
+  c[1] = Eigen::Vector2d(l0, 0);
+  // The height |e0 x e2| / |e0| is >= 0, so the frame is counter-clockwise by
+  // construction; unlike a y-axis from the normalised normal, it stays
+  // finite for a sliver whose normal has no direction.
+  c[2] = Eigen::Vector2d(OpenMesh::dot(e2, x), twice_area / l0);
+  frames.area[f] = 0.5 * twice_area;
+  auto& angle = frames.angle[f];
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector2d a = c[(k + 1) % 3] - c[k], b = c[(k + 2) % 3] - c[k];
+    // atan2 of cross and dot: accurate for needle triangles, unlike acos.
+    angle[k] = std::atan2(std::abs(a.x() * b.y() - a.y() * b.x()), a.dot(b));
+  }
+  frames.cot[f] = robust_cotangents(angle, c);
+}
+
+void set_halfedge_frames(const TriMesh& mesh, LocalFrames& frames) {
   frames.halfedge_angle.assign(mesh.n_halfedges(), 0.0);
   frames.halfedge_corner_angle.assign(mesh.n_halfedges(), 0.0);
   for (auto f : mesh.faces()) {
+    const auto& angle = frames.angle[f.idx()];
     std::array<TriMesh::HalfedgeHandle, 3> h;
-    std::array<OpenMesh::Vec3d, 3> p;
     for (int k = 0; k < 3; ++k) {
       h[k] = face_halfedge(mesh, f, k);
-      p[k] = mesh.point(mesh.from_vertex_handle(h[k]));
-    }
-    const OpenMesh::Vec3d e0 = p[1] - p[0], e2 = p[2] - p[0];
-    const double l0 = e0.norm();
-    const OpenMesh::Vec3d x = e0 / l0;
-    const double twice_area = OpenMesh::cross(e0, e2).norm();
-    auto& c = frames.corner[f.idx()];
-    c[0] = Eigen::Vector2d(0, 0);
-    c[1] = Eigen::Vector2d(l0, 0);
-    // The height |e0 x e2| / |e0| is >= 0, so the frame is counter-clockwise by
-    // construction; unlike a y-axis from the normalised normal, it stays
-    // finite for a sliver whose normal has no direction.
-    c[2] = Eigen::Vector2d(OpenMesh::dot(e2, x), twice_area / l0);
-    frames.area[f.idx()] = 0.5 * twice_area;
-    auto& angle = frames.angle[f.idx()];
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector2d a = c[(k + 1) % 3] - c[k], b = c[(k + 2) % 3] - c[k];
-      // atan2 of cross and dot: accurate for needle triangles, unlike acos.
-      angle[k] = std::atan2(std::abs(a.x() * b.y() - a.y() * b.x()), a.dot(b));
       frames.halfedge_corner_angle[h[k].idx()] = angle[k];
     }
     // The halfedges' directions follow from the angles (halfedge 0 runs
@@ -108,8 +112,20 @@ LocalFrames compute_local_frames(const TriMesh& mesh) {
     frames.halfedge_angle[h[0].idx()] = 0.0;
     frames.halfedge_angle[h[1].idx()] = M_PI - angle[1];
     frames.halfedge_angle[h[2].idx()] = angle[0] - M_PI;
-    frames.cot[f.idx()] = robust_cotangents(angle, c);
   }
+}
+
+std::array<OpenMesh::Vec3d, 3> face_corner_points(const TriMesh& mesh, TriMesh::FaceHandle f) {
+  std::array<OpenMesh::Vec3d, 3> p;
+  for (int k = 0; k < 3; ++k) p[k] = mesh.point(mesh.from_vertex_handle(face_halfedge(mesh, f, k)));
+  return p;
+}
+
+LocalFrames compute_local_frames(const TriMesh& mesh) {
+  LocalFrames frames;
+  resize_face_frames(frames, mesh.n_faces());
+  for (auto f : mesh.faces()) set_face_frame(frames, f.idx(), face_corner_points(mesh, f));
+  set_halfedge_frames(mesh, frames);
   return frames;
 }
 

@@ -8,31 +8,15 @@
 #include "cuv/cancel.h"
 #include "cuv/errors.h"
 #include "cuv/frames.h"
-#include "cuv/homology.h"
 #include "cuv/injectivity.h"
 #include "cuv/refine.h"
 #include "cuv/rotations.h"
 #include "cuv/stitch.h"
 #include "cuv/stitch_ahead.h"
 #include "cuv/timer.h"
-#include "cuv/validate.h"
 
 namespace cuv {
 namespace {
-
-// Moves the island to its centre and scales it to a unit bounding-box
-// diagonal; returns the scale to multiply the UVs by.
-double normalise(TriMesh& mesh) {
-  OpenMesh::Vec3d lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
-  for (auto v : mesh.vertices()) {
-    lo.minimize(mesh.point(v));
-    hi.maximize(mesh.point(v));
-  }
-  const OpenMesh::Vec3d centre = (lo + hi) / 2;
-  const double diagonal = (hi - lo).norm();
-  for (auto v : mesh.vertices()) mesh.set_point(v, (mesh.point(v) - centre) / diagonal);
-  return diagonal;
-}
 
 void rotate_all(std::vector<double>& theta, double angle) {
   for (double& t : theta) t += angle;
@@ -64,15 +48,6 @@ double pin_rotation(const MatX2d& uv, const std::vector<PinTarget>& pins) {
 }
 
 }  // namespace
-
-PreparedIsland prepare_island(Island& island) {
-  PreparedIsland p;
-  p.topology = analyse_topology(island);
-  p.scale = normalise(island.mesh);
-  p.frames = compute_local_frames(island.mesh);
-  check_island_areas(island, p.frames, p.scale);
-  return p;
-}
 
 IslandSolution solve_island(const Island& island, const PreparedIsland& prepared,
                             const IslandConstraints& constraints, const Options& options) {

@@ -91,7 +91,7 @@ Result unwrap(const MeshInput& input, const Options& options) {
                        "unwrap fewer faces at once");
   }
   timer.lap("validate");
-  std::vector<Island> islands = cut_along_seams(input, *edges);
+  std::vector<Island> islands = partition_along_seams(input, *edges);
   edges.reset();  // about 100 bytes per face
   const int n = static_cast<int>(islands.size());
   const std::vector<int> order =
@@ -101,15 +101,18 @@ Result unwrap(const MeshInput& input, const Options& options) {
     options.control->islands_total = n;
     options.control->islands_done = 0;
   }
-  parallel_for_cancellable(order, options,
-                           [&](int i) { prepared[i] = prepare_island(islands[i]); });
+  // One island at a time may use every thread (as its solve below does).
+  const int threads = thread_count(n, options.threads);
+  const int island_threads = threads > 1 ? 1 : threads_available(options.threads);
+  parallel_for_cancellable(order, options, [&](int i) {
+    prepared[i] = build_and_prepare_island(islands[i], input.vertices, island_threads);
+  });
   timer.lap("islands");
   const std::vector<IslandConstraints> lowered = lower_constraints(input, islands, prepared);
   timer.lap("constraints");
   throw_if_cancelled(options);
 
   std::vector<IslandSolution> solutions(n);
-  const int threads = thread_count(n, options.threads);
   const auto solve_start = std::chrono::steady_clock::now();
   {
     // One island at a time still factorises two matrices at once where it

@@ -4,6 +4,7 @@
 #include "cuv/errors.h"
 #include "cuv/homology.h"
 #include "cuv/islands.h"
+#include "cuv/solve_island.h"
 #include "cuv/validate.h"
 #include "mesh_fixtures.h"
 
@@ -68,6 +69,39 @@ TEST(Islands, BowTieVertexIsSplitNotAnError) {
   in.triangles << 0, 1, 2, 0, 3, 4;
   cuv::validate_input(in);
   EXPECT_EQ(cuv::cut_along_seams(in).size(), 2u);
+}
+
+TEST(Islands, MeshBuiltBesideItsFramesIsTheCutIslandPrepared) {
+  // Past kFramesBesideFaces faces, so that two threads build the mesh and
+  // the faces' frames side by side; the seam makes two sides of one vertex.
+  const cuv::MeshInput in = open_tube_with_seam(30, 40);
+  ASSERT_GE(static_cast<size_t>(in.triangles.rows()), cuv::kFramesBesideFaces);
+  const cuv::EdgeTable edges(in.triangles);
+  std::vector<cuv::Island> cut = cuv::cut_along_seams(in, edges);
+  ASSERT_EQ(cut.size(), 1u);
+  const cuv::PreparedIsland want = cuv::prepare_island(cut[0]);
+  const cuv::TriMesh& a = cut[0].mesh;
+  for (int threads : {1, 2}) {
+    std::vector<cuv::Island> parts = cuv::partition_along_seams(in, edges);
+    const cuv::PreparedIsland got = cuv::build_and_prepare_island(parts[0], in.vertices, threads);
+    const cuv::TriMesh& b = parts[0].mesh;
+    EXPECT_EQ(got.scale, want.scale);
+    ASSERT_EQ(b.n_halfedges(), a.n_halfedges());
+    for (auto h : a.halfedges()) {
+      EXPECT_EQ(b.to_vertex_handle(h), a.to_vertex_handle(h));
+      EXPECT_EQ(b.next_halfedge_handle(h), a.next_halfedge_handle(h));
+      EXPECT_EQ(b.face_handle(h), a.face_handle(h));
+    }
+    for (auto v : a.vertices()) EXPECT_EQ(b.point(v), a.point(v));  // normalised alike, bit for bit
+    EXPECT_EQ(got.frames.corner, want.frames.corner);
+    EXPECT_EQ(got.frames.angle, want.frames.angle);
+    EXPECT_EQ(got.frames.cot, want.frames.cot);
+    EXPECT_EQ(got.frames.area, want.frames.area);
+    EXPECT_EQ(got.frames.halfedge_angle, want.frames.halfedge_angle);
+    EXPECT_EQ(got.frames.halfedge_corner_angle, want.frames.halfedge_corner_angle);
+    EXPECT_EQ(got.topology.loops, want.topology.loops);
+    EXPECT_EQ(got.topology.outer_loop, want.topology.outer_loop);
+  }
 }
 
 }  // namespace

@@ -25,6 +25,12 @@ struct Island {
 std::vector<Island> cut_along_seams(const MeshInput& input, const EdgeTable& edges);
 std::vector<Island> cut_along_seams(const MeshInput& input);  // builds the table itself
 
+// cut_along_seams in two parts: the islands without their meshes, then an
+// island's mesh on positions of its own (points[i] for island vertex i).
+// InputError naming the face when a vertex cannot join its faces.
+std::vector<Island> partition_along_seams(const MeshInput& input, const EdgeTable& edges);
+void build_island_mesh(Island& island, const std::vector<OpenMesh::Vec3d>& points);
+
 // "island 3 (12 faces, e.g. face 40)": how errors name an island.
 std::string describe_island(const Island& island);
 
