@@ -71,10 +71,11 @@ PreparedIsland build_and_prepare_island(Island& island, const MatX3d& vertices, 
     face_frames();
   }
   // An OpenMesh that starts its faces elsewhere gets those faces' frames again.
-  for (auto f : island.mesh.faces())
-    if (island.mesh.from_vertex_handle(island.mesh.halfedge_handle(f)).idx() != island.corner_vertex[f.idx()][2])
-      set_face_frame(p.frames, f.idx(), face_corner_points(island.mesh, f));
-  set_halfedge_frames(island.mesh, p.frames);
+  const TriMesh& built = island.mesh;
+  for (auto f : built.faces())
+    if (built.from_vertex_handle(built.halfedge_handle(f)).idx() != island.corner_vertex[f.idx()][2])
+      set_face_frame(p.frames, f.idx(), face_corner_points(built, f));
+  set_halfedge_frames(built, p.frames);
   p.topology = analyse_topology(island);
   check_island_areas(island, p.frames, p.scale);
   return p;

@@ -203,6 +203,10 @@ void SparseCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
     throw SolverError(what_ + ": CHOLMOD's symbolic analysis failed (status " +
                       std::to_string(cc->status) + ")");
   stats_.estimated_bytes = factor_bytes(impl_->L, cc);
+  // Kind::Symmetric keeps A's permuted triangle beside the factor (below):
+  // at most 16 bytes a stored entry (index, value, source) and 12 a row.
+  if (kind_ == Kind::Symmetric)
+    stats_.estimated_bytes += 16.0 * double(A.nonZeros()) + 12.0 * double(A.rows());
   check_memory(stats_.estimated_bytes, factorisation_name(what_));
   if (kind_ == Kind::Symmetric) {
     impl_->permuted.emplace(A, impl_->L);

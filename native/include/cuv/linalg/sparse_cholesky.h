@@ -25,7 +25,7 @@ struct CholeskyStats {
   int updates = 0, update_rank = 0;  // low-rank updates, and their columns summed
   double factor_nonzeros = 0;  // nonzeros of L after the last factorisation
   double last_factorize = 0;   // seconds of the last numeric factorisation
-  double estimated_bytes = 0;  // the factor's memory, estimated by the symbolic analysis
+  double estimated_bytes = 0;  // the factor's memory (and a symmetric A's permuted copy), from the analysis
 };
 
 class SparseCholesky {
