@@ -294,7 +294,24 @@ UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const Ma
   UntangleResult u = untangle(patch.faces, nl, rows, start, iterations, &min_det, &plan);
   if (!plan.stopped) return u;
   UntangleResult whole = u;  // counts over every stage
-  const Patch sub = sub_patch(patch, plan.short_faces, kTailRings);
+  Patch sub = sub_patch(patch, plan.short_faces, kTailRings);
+  if (2 * sub.faces.size() > patch.faces.size() && plan.short_faces.size() > kTailFloor) {
+    // The short faces lie too far apart for a sub-patch: the whole patch
+    // goes on until at most kTailFloor are short, and they get the tail.
+    plan.stop_share = 0;
+    plan.stopped = false;
+    plan.short_faces.clear();
+    plan.stuck_patience = UntangleSchedule{}.stuck_patience;  // (faces came right before the stop)
+    u = untangle(patch.faces, nl, rows, u.uv, iterations - whole.iterations, &min_det, &plan);
+    whole.uv = u.uv;
+    whole.alpha = u.alpha;
+    whole.success = u.success;
+    whole.iterations += u.iterations;
+    whole.flipped_best = std::min(whole.flipped_best, u.flipped_best);
+    whole.violation = u.violation;
+    if (!plan.stopped) return whole;
+    sub = sub_patch(patch, plan.short_faces, kTailRings);
+  }
   if (2 * sub.faces.size() <= patch.faces.size()) {
     const Eigen::SparseMatrix<double, Eigen::RowMajor> C_by_row = rows.C;
     const EdgeRows sub_rows = patch_rows(rows, C_by_row, sub, u.alpha, u.uv);

@@ -72,3 +72,21 @@ def test_man_with_a_line_over_the_foot_is_flip_free():
     assert result["islands"][0]["stage"] == "local untangle"  # not the whole-island stage
     line = case["constraints"][0]["vertices"]
     assert line_residual(vertex_uvs(tris, uv, line)) < 1e-9
+
+
+def test_man_cut_open_without_constraints_is_flip_free():
+    """The same seams, no constraint: step 2 and re-weighting leave about
+    2000 faces flipped in two large clusters. One of their patches stops
+    with its last 52 short faces spread over more than half of it; it goes
+    on until at most 4 are short and finishes those on a sub-patch
+    (untangle_patch, local_repair.cpp)."""
+    verts, tris = read_off_from_tarball("data/meshes/man.off")
+    with open(os.path.join(FIXTURES, "man_foot_line.json")) as f:
+        case = json.load(f)
+    seams = np.array(case["seams"], dtype=np.int32)
+    result = cuv_native.unwrap(verts, tris, seams, [])
+    uv = result["uv"]
+    assert np.isfinite(uv).all()
+    areas = signed_areas(uv)
+    assert (areas > 0).sum() == len(tris), "%d faces flipped or degenerate" % (areas <= 0).sum()
+    assert result["islands"][0]["stage"] == "local untangle"  # not the whole-island stage
