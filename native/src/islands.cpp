@@ -22,16 +22,15 @@ std::vector<Island> cut_along_seams(const MeshInput& input) {
 
 std::vector<Island> cut_along_seams(const MeshInput& input, const EdgeTable& edges) {
   std::vector<Island> islands = partition_along_seams(input, edges);
-  for (Island& island : islands) {
-    std::vector<OpenMesh::Vec3d> points;
-    points.reserve(island.source_vertex.size());
-    for (int v : island.source_vertex) {
-      const auto p = input.vertices.row(v);
-      points.emplace_back(p(0), p(1), p(2));
-    }
-    build_island_mesh(island, points);
-  }
+  for (Island& island : islands) build_island_mesh(island, island_points(island, input.vertices));
   return islands;
+}
+
+std::vector<OpenMesh::Vec3d> island_points(const Island& island, const MatX3d& vertices) {
+  std::vector<OpenMesh::Vec3d> points;
+  points.reserve(island.source_vertex.size());
+  for (int v : island.source_vertex) points.emplace_back(vertices(v, 0), vertices(v, 1), vertices(v, 2));
+  return points;
 }
 
 std::vector<Island> partition_along_seams(const MeshInput& input, const EdgeTable& edges) {

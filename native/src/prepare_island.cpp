@@ -9,20 +9,16 @@
 namespace cuv {
 namespace {
 
-// The centre and the bounding-box diagonal of the points.
-std::pair<OpenMesh::Vec3d, double> extent(const std::vector<OpenMesh::Vec3d>& points) {
+// Moves the points to their centre and scales them to a unit bounding-box
+// diagonal; returns the scale to multiply the UVs by.
+double normalise(std::vector<OpenMesh::Vec3d>& points) {
   OpenMesh::Vec3d lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
   for (const OpenMesh::Vec3d& p : points) {
     lo.minimize(p);
     hi.maximize(p);
   }
-  return {(lo + hi) / 2, (hi - lo).norm()};
-}
-
-// Moves the points to their centre and scales them to a unit bounding-box
-// diagonal; returns the scale to multiply the UVs by.
-double normalise(std::vector<OpenMesh::Vec3d>& points) {
-  const auto [centre, diagonal] = extent(points);
+  const OpenMesh::Vec3d centre = (lo + hi) / 2;
+  const double diagonal = (hi - lo).norm();
   for (OpenMesh::Vec3d& p : points) p = (p - centre) / diagonal;
   return diagonal;
 }
@@ -49,9 +45,7 @@ PreparedIsland prepare_island(Island& island) {
 
 PreparedIsland build_and_prepare_island(Island& island, const MatX3d& vertices, int threads) {
   PreparedIsland p;
-  std::vector<OpenMesh::Vec3d> points;
-  points.reserve(island.source_vertex.size());
-  for (int v : island.source_vertex) points.emplace_back(vertices(v, 0), vertices(v, 1), vertices(v, 2));
+  std::vector<OpenMesh::Vec3d> points = island_points(island, vertices);
   p.scale = normalise(points);
   const size_t m = island.triangles.size();
   resize_face_frames(p.frames, m);

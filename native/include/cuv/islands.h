@@ -26,10 +26,12 @@ std::vector<Island> cut_along_seams(const MeshInput& input, const EdgeTable& edg
 std::vector<Island> cut_along_seams(const MeshInput& input);  // builds the table itself
 
 // cut_along_seams in two parts: the islands without their meshes, then an
-// island's mesh on positions of its own (points[i] for island vertex i).
-// InputError naming the face when a vertex cannot join its faces.
+// island's mesh on positions of its own (points[i] for island vertex i;
+// InputError naming the face where a vertex cannot join its faces).
 std::vector<Island> partition_along_seams(const MeshInput& input, const EdgeTable& edges);
 void build_island_mesh(Island& island, const std::vector<OpenMesh::Vec3d>& points);
+// The island's vertex positions in the input (`vertices`: the input's).
+std::vector<OpenMesh::Vec3d> island_points(const Island& island, const MatX3d& vertices);
 
 // "island 3 (12 faces, e.g. face 40)": how errors name an island.
 std::string describe_island(const Island& island);

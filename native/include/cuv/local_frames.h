@@ -29,10 +29,11 @@ struct LocalFrames {
 LocalFrames compute_local_frames(const TriMesh& mesh);
 
 // compute_local_frames in two parts, so that the faces' own frames can be
-// computed beside the mesh's construction (prepare_island.h): the frame
-// of face f from its corners' positions (p[k] at from_vertex of
-// face_halfedge(f, k)), into arrays sized by resize_face_frames; then,
-// once every face has its frame, the halfedge arrays.
+// computed beside the mesh's construction (build_and_prepare_island,
+// solve_island.h): the frame of face f from its corners' positions (p[k]
+// at from_vertex of face_halfedge(f, k)), into arrays sized by
+// resize_face_frames; then, once every face has its frame, the halfedge
+// arrays.
 void resize_face_frames(LocalFrames& frames, size_t faces);
 void set_face_frame(LocalFrames& frames, size_t f, const std::array<OpenMesh::Vec3d, 3>& p);
 void set_halfedge_frames(const TriMesh& mesh, LocalFrames& frames);

@@ -22,7 +22,8 @@ PreparedIsland prepare_island(Island& island);
 // The same for an island from partition_along_seams: builds its mesh on the
 // normalised positions first; with `threads` >= 2 and at least
 // kFramesBesideFaces faces, the faces' frames are computed on a second
-// thread beside the mesh's construction (bunny00, 75k faces: 25 and 17 ms).
+// thread beside the mesh's construction (bunny00, 75k faces: OpenMesh's 25
+// ms beside the frames' 13).
 // The result is bit for bit prepare_island's on cut_along_seams' island.
 PreparedIsland build_and_prepare_island(Island& island, const MatX3d& vertices, int threads);
 constexpr size_t kFramesBesideFaces = 2000;
