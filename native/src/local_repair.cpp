@@ -279,6 +279,17 @@ constexpr int kTailIterations = 40;
 // cluster of 964 faces ran 40 iterations for nothing (0.10 s).
 constexpr int kStuckPatience = 10;
 
+// Once some of a patch's faces have come right, its untangling gives up
+// after this many iterations without a new fewest count of short faces
+// (instead of the patience's 40), and the cluster's patch grows.
+// Constrained man: its two 4-ring patches got within 187 and 74 short
+// faces by their 57th iteration and crept on for 40 more before growing
+// (to 8 rings, where both come right). CLI, best of 2 interleaved: repair
+// man 0.936 -> 0.794 s, bear 0.073 -> 0.045 s, bear_bis 0.145 -> 0.120 s;
+// every other map the same, over the 16 constraint sets and 94 cases
+// without constraints.
+constexpr int kRightPatience = 20;
+
 // Untangles a patch (as untangle() does), its tail on a sub-patch. The
 // result's alpha is the scales' where the tail began: the refinement and
 // the caller take the scales from the UVs.
@@ -291,6 +302,7 @@ UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const Ma
   plan.stop_at = kTailFloor;
   plan.stop_share = kTailFraction;
   if (on_stuck == StuckCluster::give_up) plan.stuck_patience = kStuckPatience;
+  plan.right_patience = kRightPatience;
   UntangleResult u = untangle(patch.faces, nl, rows, start, iterations, &min_det, &plan);
   if (!plan.stopped) return u;
   UntangleResult whole = u;  // counts over every stage

@@ -128,12 +128,14 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
   double eps = plan.eps > 0 ? plan.eps : std::sqrt(1e-20 + 0.04 * std::pow(std::min(mindet, 0.0), 2));
   const Eigen::VectorXd zero_target = Eigen::VectorXd::Zero(rows.C.rows());
   // stalled: the count of inverted faces has not beaten its best for plan.patience iterations
+  // (or the stuck or right patience, as faces have come right or not)
   int best_flipped = out.flipped_start;
   int since_best = 0;
   const int stop_at = std::max(plan.stop_at, plan.stop_share > 0 ? out.flipped_start / plan.stop_share : 0);
   auto stalled = [&] {
     const bool none_right = best_flipped >= out.flipped_start;
-    return since_best >= plan.patience || (none_right && since_best >= plan.stuck_patience);
+    return since_best >= plan.patience ||
+           since_best >= (none_right ? plan.stuck_patience : plan.right_patience);
   };
   for (int it = 0; it < max_iterations && !done(x) && !stalled(); ++it) {
     poll_cancel();  // between iterations: the solve may be cancelled

@@ -43,6 +43,7 @@ struct UntangleSchedule {
   double eps = 0;      // in: eps to start from (0: the paper's start); out: eps to go on with
   int patience = 40;   // iterations without a new fewest count of short faces before giving up
   int stuck_patience = 1 << 30;  // the same while no face has come right since the start
+  int right_patience = 1 << 30;  // the same once one has
   int stop_at = 0;     // stop once a full Newton step leaves 1..stop_at faces short (0: never),
   int stop_share = 0;  // or up to 1/stop_share of those short at the start, if more
   bool stopped = false;          // out: it stopped there
