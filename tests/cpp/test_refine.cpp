@@ -271,6 +271,52 @@ TEST(Refine, UntangleThatUnflipsNothingGivesUpAfterTheStuckPatience) {
   EXPECT_EQ(flipped(mesh, quick.uv), before);  // nothing moved
 }
 
+// Where a few faces can come right and the rest cannot, the untangling
+// gives up right_patience iterations after its last new fewest count of
+// short faces (the local repair's patches: kRightPatience), else 40 after:
+// the same steps up to there.
+TEST(Refine, UntangleThatStopsImprovingGivesUpAfterTheRightPatience) {
+  Prepared p = step1(sphere_with_hole(12, 24, 0.3));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const cuv::InjectivityOutcome first = [&] {
+    cuv::Stitcher stitcher(mesh, p.prepared[0].frames, p.theta, &p.lowered[0], true);
+    cuv::Options once;
+    once.max_iterations = 0;
+    return cuv::stitch_without_flips(stitcher, mesh, once);
+  }();
+  ASSERT_GT(flipped(mesh, first.uv), 2);
+  // every vertex pinned but the corners of one flipped face
+  std::vector<char> free(mesh.n_vertices(), 0);
+  for (auto v : mesh.fv_range(mesh.face_handle(first.flipped.at(0)))) free[v.idx()] = 1;
+  const int n = static_cast<int>(mesh.n_vertices());
+  cuv::EdgeRows pins;
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int axis = 0; axis < 2; ++axis)
+    for (int v = 0; v < n; ++v) {
+      if (free[v]) continue;
+      entries.emplace_back(static_cast<int>(pins.owner.size()), axis * n + v, 1.0);
+      pins.owner.push_back(-1);
+    }
+  pins.C.resize(static_cast<Eigen::Index>(pins.owner.size()), 2 * n);
+  pins.C.setFromTriplets(entries.begin(), entries.end());
+  Eigen::VectorXd x(2 * n);  // [u; v], as untangle() orders its unknowns
+  x << first.uv.col(0), first.uv.col(1);
+  pins.d = pins.C * x;
+  const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, p.prepared[0].frames);
+
+  const cuv::UntangleResult patient = cuv::untangle(faces, n, pins, first.uv, 200);
+  ASSERT_FALSE(patient.success);
+  ASSERT_LT(patient.flipped_best, patient.flipped_start);  // some came right
+  cuv::UntangleSchedule plan;
+  plan.right_patience = 5;
+  const cuv::UntangleResult quick = cuv::untangle(faces, n, pins, first.uv, 200, nullptr, &plan);
+  EXPECT_FALSE(quick.success);
+  EXPECT_EQ(quick.flipped_best, patient.flipped_best);
+  EXPECT_EQ(patient.iterations - quick.iterations, 40 - 5);
+  for (int v = 0; v < n; ++v)  // the pinned vertices stayed (to round-off)
+    if (!free[v]) EXPECT_LT((quick.uv.row(v) - first.uv.row(v)).norm(), 1e-12) << "vertex " << v;
+}
+
 TEST(Refine, UnwrapWithConstraintsIsFlipFreeWhereReweightingStalls) {
   cuv::Constraint circle, line1, line2;
   const cuv::MeshInput in = constrained_nearly_closed_sphere(&circle, &line1, &line2);
