@@ -306,6 +306,14 @@ UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const Ma
   UntangleResult u = untangle(patch.faces, nl, rows, start, iterations, &min_det, &plan);
   if (!plan.stopped) return u;
   UntangleResult whole = u;  // counts over every stage
+  auto go_on = [&whole](const UntangleResult& later) {  // a later stage's map, counted on top
+    whole.uv = later.uv;
+    whole.alpha = later.alpha;
+    whole.success = later.success;
+    whole.iterations += later.iterations;
+    whole.flipped_best = std::min(whole.flipped_best, later.flipped_best);
+    whole.violation = later.violation;
+  };
   Patch sub = sub_patch(patch, plan.short_faces, kTailRings);
   if (2 * sub.faces.size() > patch.faces.size() && plan.short_faces.size() > kTailFloor) {
     // The short faces lie too far apart for a sub-patch: the whole patch
@@ -315,12 +323,7 @@ UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const Ma
     plan.short_faces.clear();
     plan.stuck_patience = UntangleSchedule{}.stuck_patience;  // (faces came right before the stop)
     u = untangle(patch.faces, nl, rows, u.uv, iterations - whole.iterations, &min_det, &plan);
-    whole.uv = u.uv;
-    whole.alpha = u.alpha;
-    whole.success = u.success;
-    whole.iterations += u.iterations;
-    whole.flipped_best = std::min(whole.flipped_best, u.flipped_best);
-    whole.violation = u.violation;
+    go_on(u);
     if (!plan.stopped) return whole;
     sub = sub_patch(patch, plan.short_faces, kTailRings);
   }
@@ -357,14 +360,7 @@ UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const Ma
   }
   plan.stop_at = plan.stop_share = 0;
   plan.stuck_patience = UntangleSchedule{}.stuck_patience;  // (faces came right before the stop)
-  const UntangleResult rest =
-      untangle(patch.faces, nl, rows, whole.uv, iterations - whole.iterations, &min_det, &plan);
-  whole.uv = rest.uv;
-  whole.alpha = rest.alpha;
-  whole.success = rest.success;
-  whole.iterations += rest.iterations;
-  whole.flipped_best = std::min(whole.flipped_best, rest.flipped_best);
-  whole.violation = rest.violation;
+  go_on(untangle(patch.faces, nl, rows, whole.uv, iterations - whole.iterations, &min_det, &plan));
   return whole;
 }
 

@@ -25,6 +25,14 @@ cuv::InjectivityOutcome reweight(const Prepared& p) {
   return cuv::stitch_without_flips(stitcher, p.islands[0].mesh, cuv::Options{});
 }
 
+// Step 2 once, without re-weighting, on island 0.
+cuv::InjectivityOutcome step2_once(const Prepared& p) {
+  cuv::Stitcher stitcher(p.islands[0].mesh, p.prepared[0].frames, p.theta, &p.lowered[0], true);
+  cuv::Options once;
+  once.max_iterations = 0;
+  return cuv::stitch_without_flips(stitcher, p.islands[0].mesh, once);
+}
+
 // Signed areas computed here, not by the library.
 int flipped(const cuv::TriMesh& mesh, const cuv::MatX2d& uv) {
   int n = 0;
@@ -237,12 +245,7 @@ TEST(Refine, UntangleStoppedAndResumedGoesOnAsOneRun) {
 TEST(Refine, UntangleThatUnflipsNothingGivesUpAfterTheStuckPatience) {
   Prepared p = step1(sphere_with_hole(12, 24, 0.3));
   const cuv::TriMesh& mesh = p.islands[0].mesh;
-  const cuv::InjectivityOutcome first = [&] {
-    cuv::Stitcher stitcher(mesh, p.prepared[0].frames, p.theta, &p.lowered[0], true);
-    cuv::Options once;
-    once.max_iterations = 0;
-    return cuv::stitch_without_flips(stitcher, mesh, once);
-  }();
+  const cuv::InjectivityOutcome first = step2_once(p);
   const int before = flipped(mesh, first.uv);
   ASSERT_GT(before, 0);
   const int n = static_cast<int>(mesh.n_vertices());
@@ -278,12 +281,7 @@ TEST(Refine, UntangleThatUnflipsNothingGivesUpAfterTheStuckPatience) {
 TEST(Refine, UntangleThatStopsImprovingGivesUpAfterTheRightPatience) {
   Prepared p = step1(sphere_with_hole(12, 24, 0.3));
   const cuv::TriMesh& mesh = p.islands[0].mesh;
-  const cuv::InjectivityOutcome first = [&] {
-    cuv::Stitcher stitcher(mesh, p.prepared[0].frames, p.theta, &p.lowered[0], true);
-    cuv::Options once;
-    once.max_iterations = 0;
-    return cuv::stitch_without_flips(stitcher, mesh, once);
-  }();
+  const cuv::InjectivityOutcome first = step2_once(p);
   ASSERT_GT(flipped(mesh, first.uv), 2);
   // every vertex pinned but the corners of one flipped face
   std::vector<char> free(mesh.n_vertices(), 0);
