@@ -494,6 +494,8 @@ std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
   std::atomic<bool> abandon{false};
   bool next_done = false;
   const int full = in.options.untangle_iterations;
+  // A round that ran out of its first iterations may yield to the next one.
+  auto may_yield = [&](const Attempt& a) { return a.capped && full > in.yield_after; };
   const BlasThreads blas(1);
   // (on one thread the two in turn: the same map)
   parallel_for({0, 1}, std::min(threads, 2), [&](int job) {
@@ -505,8 +507,7 @@ std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
         throw;
       }
       const Attempt& a = round.attempts[0];
-      const bool may_yield = a.capped && full > in.yield_after;
-      if (!may_yield && !failed_but_may_grow(in, a)) abandon = true;
+      if (!may_yield(a) && !failed_but_may_grow(in, a)) abandon = true;
       return;
     }
     if (abandon) return;  // (one thread: this round came right)
@@ -523,7 +524,7 @@ std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
       // needed it runs again in turn, and its error then counts
     }
   });
-  if (round.attempts[0].capped && full > in.yield_after) {  // (may_yield)
+  if (may_yield(round.attempts[0])) {
     if (next_done && next.attempts[0].repaired) {
       round.attempts[0].capped = false;  // (this round failed: the next one has it)
       return next;

@@ -74,8 +74,9 @@ cholmod_sparse view(const Eigen::SparseMatrix<double>& A, int stype) {
 // the constraint sets (armadillo 1.34 -> 1.27 s, man 2.21 -> 2.08 s),
 // 2.05 -> 2.00 s without, the same iterations and flips.
 struct PermutedMatrix {
-  std::vector<int> perm;     // row k of L is row perm[k] of A
-  std::vector<int> inverse;  // row r of A is row inverse[r] of L
+  // Row r of A is row to_l.indices()[r] of L: to_l * v takes a vector in
+  // A's order to L's, to_l.transpose() back.
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> to_l;
   std::vector<int> p, i;     // the permuted triangle, compressed columns
   std::vector<double> x;
   std::vector<int> from;     // x[k] = A's value number from[k]
@@ -84,9 +85,9 @@ struct PermutedMatrix {
   PermutedMatrix(const Eigen::SparseMatrix<double>& A, const cholmod_factor* L) {
     const int n = static_cast<int>(L->n);
     const int* P = static_cast<const int*>(L->Perm);
-    perm.assign(P, P + n);
-    inverse.resize(n);
-    for (int k = 0; k < n; ++k) inverse[perm[k]] = k;
+    to_l.resize(n);
+    for (int k = 0; k < n; ++k) to_l.indices()[P[k]] = k;
+    const int* inverse = to_l.indices().data();
     stype = L->is_super ? -1 : 1;
     // Each entry's place in the permuted triangle; bucketed by row, then
     // dealt out to columns in row order, so that every column comes out
@@ -123,7 +124,8 @@ struct PermutedMatrix {
   cholmod_sparse with_values_of(const Eigen::SparseMatrix<double>& A) {
     const double* values = A.valuePtr();
     for (size_t k = 0; k < x.size(); ++k) x[k] = values[from[k]];
-    return view(perm.size(), perm.size(), x.size(), p.data(), i.data(), x.data(), stype);
+    const size_t n = static_cast<size_t>(to_l.size());
+    return view(n, n, x.size(), p.data(), i.data(), x.data(), stype);
   }
 };
 
@@ -258,18 +260,10 @@ bool SparseCholesky::update(const Eigen::SparseMatrix<double>& U) {
   poll_cancel();  // re-weighting iterations that update instead of refactorising
   check_finite(U, what_ + " update");
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<int>& inverse = impl_->permuted->inverse;
-  // CHOLMOD's update works in L's row order: U's rows permuted, sorted per column.
-  Eigen::SparseMatrix<double> P(U.rows(), U.cols());
-  {
-    std::vector<Eigen::Triplet<double>> t;
-    t.reserve(static_cast<size_t>(U.nonZeros()));
-    for (int c = 0; c < U.outerSize(); ++c)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(U, c); it; ++it)
-        t.emplace_back(inverse[it.row()], c, it.value());
-    P.setFromTriplets(t.begin(), t.end());
-    P.makeCompressed();
-  }
+  // CHOLMOD's update works in L's row order: U's rows permuted (Eigen
+  // sorts each column as it permutes them).
+  Eigen::SparseMatrix<double> P = impl_->permuted->to_l * U;
+  P.makeCompressed();
   cholmod_sparse u = view(P, 0);
   if (!impl_->updated) {
     impl_->updated = cholmod_copy_factor(impl_->L, cc);
@@ -291,18 +285,15 @@ Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& rhs) const {
   if (!impl_->L || static_cast<size_t>(rhs.rows()) != impl_->L->n)
     throw SolverError(what_ + ": solve without a matching factorisation");
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<int>* perm = impl_->permuted ? &impl_->permuted->perm : nullptr;
+  const PermutedMatrix* permuted = impl_->permuted ? &*impl_->permuted : nullptr;
   Eigen::MatrixXd permuted_rhs;
-  if (perm) {
-    permuted_rhs.resize(rhs.rows(), rhs.cols());
-    for (Eigen::Index k = 0; k < rhs.rows(); ++k) permuted_rhs.row(k) = rhs.row((*perm)[k]);
-  }
+  if (permuted) permuted_rhs = permuted->to_l * rhs;
   cholmod_dense b{};
   b.nrow = static_cast<size_t>(rhs.rows());
   b.ncol = static_cast<size_t>(rhs.cols());
   b.nzmax = b.nrow * b.ncol;
   b.d = b.nrow;
-  b.x = const_cast<double*>(perm ? permuted_rhs.data() : rhs.data());
+  b.x = const_cast<double*>(permuted ? permuted_rhs.data() : rhs.data());
   b.z = nullptr;
   b.xtype = CHOLMOD_REAL;
   b.dtype = CHOLMOD_DOUBLE;
@@ -310,12 +301,9 @@ Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& rhs) const {
                                    &impl_->cc);
   if (!x) throw SolverError(what_ + ": CHOLMOD's solve failed");
   const Eigen::Map<const Eigen::MatrixXd> solved(static_cast<const double*>(x->x), rhs.rows(), rhs.cols());
-  Eigen::MatrixXd out(rhs.rows(), rhs.cols());
-  if (perm) {
-    for (Eigen::Index k = 0; k < rhs.rows(); ++k) out.row((*perm)[k]) = solved.row(k);
-  } else {
-    out = solved;
-  }
+  Eigen::MatrixXd out;
+  if (permuted) out = permuted->to_l.transpose() * solved;
+  else out = solved;
   cholmod_free_dense(&x, &impl_->cc);
   stats_.solve += since(start);
   ++stats_.solves;
