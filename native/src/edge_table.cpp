@@ -15,16 +15,16 @@ uint64_t edge_key(int a, int b) {
 // 300k-face unwrap.
 EdgeTable::EdgeTable(const MatX3i& F) {
   const int n = F.size() ? F.maxCoeff() + 1 : 0;
-  std::vector<size_t> start(static_cast<size_t>(n) + 1, 0);
+  std::vector<uint32_t> start(static_cast<size_t>(n) + 1, 0);
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k) ++start[static_cast<size_t>(std::min(F(f, k), F(f, (k + 1) % 3))) + 1];
   for (size_t v = 0; v < static_cast<size_t>(n); ++v) start[v + 1] += start[v];
   uses_.resize(static_cast<size_t>(3 * F.rows()));
-  std::vector<size_t> next(start.begin(), start.end() - 1);
+  std::vector<uint32_t> next(start.begin(), start.end() - 1);
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
       const int a = F(f, k), b = F(f, (k + 1) % 3);
-      uses_[next[static_cast<size_t>(std::min(a, b))]++] = {edge_key(a, b), static_cast<int>(f), k, a < b};
+      uses_[next[static_cast<size_t>(std::min(a, b))]++] = {edge_key(a, b), static_cast<int>(f), static_cast<uint8_t>(k), a < b};
     }
   for (size_t v = 0; v < static_cast<size_t>(n); ++v)  // insertion sort, stable: by face within a key
     for (size_t i = start[v] + 1; i < start[v + 1]; ++i) {

@@ -204,6 +204,17 @@ void check_manifold(const EdgeTable& edges) {
 // flipping faces gets the list of faces to flip (the smaller class); one that
 // cannot (a Moebius band) must be cut by a seam.
 void check_orientation(const MatX3i& F, const EdgeTable& edges, const std::vector<uint64_t>& seam_keys) {
+  // Every joined pair walking its edge both ways is the usual case: then
+  // each part is oriented and none is a Moebius band (one would need a
+  // pair that disagrees), and the walk over the parts below is not needed.
+  bool all_agree = true;
+  for (const auto& [begin, end] : edges.groups())
+    if (end - begin == 2 && edges.uses()[begin].forward == edges.uses()[begin + 1].forward &&
+        !std::binary_search(seam_keys.begin(), seam_keys.end(), edges.uses()[begin].key)) {
+      all_agree = false;
+      break;
+    }
+  if (all_agree) return;
   const int m = static_cast<int>(F.rows());
   std::vector<int> across(static_cast<size_t>(3 * m), -1);  // corner slot -> neighbour slot
   std::vector<char> consistent(static_cast<size_t>(3 * m), 1);

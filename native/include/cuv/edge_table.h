@@ -16,7 +16,7 @@ namespace cuv {
 struct EdgeUse {
   uint64_t key;  // smaller vertex << 32 | larger vertex
   int face;
-  int corner;
+  uint8_t corner;
   bool forward;  // walks the edge from its smaller to its larger vertex
 };
 
