@@ -100,6 +100,12 @@ std::vector<int> conflicting_constraints(const RotationSystem& sys, const std::s
 
 }  // namespace
 
+std::string RotationSystem::row_name(Eigen::Index row) const {
+  const auto vertices = static_cast<Eigen::Index>(vertex_rows.size());
+  if (row < vertices) return "vertex " + std::to_string(vertex_rows[row]);
+  return other_row_names[static_cast<size_t>(row - vertices)];
+}
+
 double crossing_sign(const TriMesh& mesh, TriMesh::HalfedgeHandle h) {
   return mesh.halfedge_handle(mesh.edge_handle(h), 0) == h ? 1.0 : -1.0;
 }
@@ -127,7 +133,7 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
     for_each_crossing(mesh, sys.unknown_of_edge, walk.crossed,
                       [&](int col, double sign) { triplets.emplace_back(r, col, sign); });
     rhs.push_back(2 * M_PI - walk.angle_sum);
-    sys.row_names.push_back("vertex " + std::to_string(v.idx()));
+    sys.vertex_rows.push_back(v.idx());
     sys.row_owner.push_back(-1);
   }
 
@@ -146,7 +152,7 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
     const double n = static_cast<double>(topology.loops[l].size());
     row.rhs = (n + 2) * M_PI - angle_sum;  // sum (pi - theta_v) = -2 pi
     rows.push_back(std::move(row));
-    sys.row_names.push_back("hole " + std::to_string(l));
+    sys.other_row_names.push_back("hole " + std::to_string(l));
     sys.row_owner.push_back(-1);
   }
   if (constraints) {
@@ -160,7 +166,7 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
         continue;
       }
       rows.push_back(std::move(row));
-      sys.row_names.push_back(c.where);
+      sys.other_row_names.push_back(c.where);
       sys.row_owner.push_back(c.owner);
     }
   }
@@ -244,7 +250,7 @@ std::vector<double> solve_rotations(const RotationSystem& sys, const std::string
       throw InputError("constraints " + list + " conflict: their angles cannot all hold together");
     }
     throw SolverError("step 1 of " + where + ": the rotation rows cannot all hold (" +
-                      sys.row_names[worst] + " misses by " + std::to_string(residual) + " rad)");
+                      sys.row_name(worst) + " misses by " + std::to_string(residual) + " rad)");
   }
   for (size_t e = 0; e < w.size(); ++e)
     if (sys.unknown_of_edge[e] >= 0) w[e] = x(sys.unknown_of_edge[e]);

@@ -42,7 +42,7 @@ cuv::RotationSystem system_of(const Eigen::SparseMatrix<double>& A, const Eigen:
   sys.b = b;
   for (int j = 0; j < A.cols(); ++j) sys.unknown_of_edge.push_back(j);
   for (int i = 0; i < A.rows(); ++i) {
-    sys.row_names.push_back("row " + std::to_string(i));
+    sys.other_row_names.push_back("row " + std::to_string(i));
     sys.row_owner.push_back(-1);
   }
   return sys;

@@ -25,8 +25,13 @@ struct RotationSystem {
   Eigen::SparseMatrix<double> A;  // rows x unknowns
   Eigen::VectorXd b;
   std::vector<int> unknown_of_edge;  // edge index -> column, -1 where w_e = 0
-  std::vector<std::string> row_names;  // "vertex 12", "hole 2": for diagnostics
-  std::vector<int> row_owner;          // constraint index, -1 for vertex and hole rows
+  // For diagnostics: the first vertex_rows.size() rows are those island
+  // vertices' (no string each: 37k of them took 2 ms of bunny00's step 1),
+  // the rest are named in other_row_names ("hole 2", a constraint's angle).
+  std::vector<int> vertex_rows;
+  std::vector<std::string> other_row_names;
+  std::vector<int> row_owner;  // constraint index, -1 for vertex and hole rows
+  std::string row_name(Eigen::Index row) const;
 };
 
 // Throws InputError naming the constraint when one of its rows has no free
