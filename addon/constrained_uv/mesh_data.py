@@ -89,7 +89,7 @@ class MeshSnapshot:
     tri_loops: np.ndarray  # (m, 3) int64 Blender loop of each corner
     tri_polygons: np.ndarray  # (m,) int64 Blender polygon of each triangle
     uv_layer: str | None  # the target UV layer's name (None: to be created)
-    loop_uv: np.ndarray | None  # (L, 2) float32 target layer UVs, None without the layer
+    loop_uv: np.ndarray | None  # (L, 2) float32 target layer UVs, None without the layer or a pin
     loop_pin: np.ndarray  # (L,) bool pinned loops of the target layer (all False without)
     angles: list[dict] = field(default_factory=list)  # stored angle constraints (read_angles)
     n_loops: int = 0
@@ -291,12 +291,13 @@ def read_mesh(ob: bpy.types.Object, only_selected: bool = True, uv_layer: str = 
     tri_loops = _get(mesh.loop_triangles, "loops", 3 * n_triangles, np.int64, np.uint32)
 
     layer = target_uv_layer(mesh, uv_layer)
-    loop_uv = None
     # In Edit Mode (after update_from_editmode, for the tag list) the UV
     # layers read as empty: tags only, no UVs or pins.
     uvs_readable = layer is not None and not mesh.is_editmode
-    if uvs_readable:
-        loop_uv = _uv_values(mesh, layer)
+    loop_pin = read_loop_pins(mesh, layer if uvs_readable else None)
+    # The layer's UVs place the pins; without pins they are not needed
+    # (bunny00's 226k loops: 2.5 ms).
+    loop_uv = _uv_values(mesh, layer) if uvs_readable and loop_pin.any() else None
 
     return MeshSnapshot(
         name=ob.name,
@@ -313,7 +314,7 @@ def read_mesh(ob: bpy.types.Object, only_selected: bool = True, uv_layer: str = 
         tri_polygons=tri_polygons[keep],
         uv_layer=layer.name if layer is not None else (uv_layer or None),
         loop_uv=loop_uv,
-        loop_pin=read_loop_pins(mesh, layer if uvs_readable else None),
+        loop_pin=loop_pin,
         angles=read_angles(mesh),
         n_loops=n_loops,
     )
@@ -355,8 +356,15 @@ def write_corner_uvs(
             raise RuntimeError(f"mesh {mesh.name!r}: cannot add a UV layer (8 at most)")
         if mesh.uv_layers.active is None or not name:
             mesh.uv_layers.active = layer
-    loop_uvs = _uv_values(mesh, layer)
-    loop_uvs[corner_loops.reshape(-1)] = uv.reshape(-1, 2)
+    loops = corner_loops.reshape(-1)
+    written = np.zeros(len(mesh.loops), dtype=bool)
+    written[loops] = True
+    # Every loop written (all faces unwrapped): nothing of the layer to keep.
+    if written.all():
+        loop_uvs = np.empty((len(mesh.loops), 2), dtype=np.float32)
+    else:
+        loop_uvs = _uv_values(mesh, layer)
+    loop_uvs[loops] = uv.reshape(-1, 2)
     _set_uv_values(mesh, layer, loop_uvs)
     mesh.update()
     return layer.name
