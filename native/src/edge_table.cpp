@@ -12,7 +12,7 @@ uint64_t edge_key(int a, int b) {
 // The uses bucketed by their smaller vertex (a counting sort, which keeps
 // face order), then each vertex's few uses sorted by the larger one: linear
 // in the faces, where one comparison sort of all the uses took 0.13 s of a
-// 300k-face unwrap.
+// 300k-face unwrap. (32-bit bucket counters: up to 1.4 billion faces.)
 EdgeTable::EdgeTable(const MatX3i& F) {
   const int n = F.size() ? F.maxCoeff() + 1 : 0;
   std::vector<uint32_t> start(static_cast<size_t>(n) + 1, 0);
