@@ -1,5 +1,6 @@
 #include "cuv/rotations.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -190,10 +191,34 @@ namespace {
 // third of the time. Returns false (and leaves x alone) when CHOLMOD finds
 // A A^T not positive definite (dependent rows) or the residual is not at
 // round-off even after one step of refinement: SPQR then decides.
+// The rows in vertex_order's order of their vertices, then the others
+// (holes, constraints, vertices it leaves out) as they come.
+std::vector<int> row_order(const RotationSystem& sys, const std::vector<int>& vertex_order) {
+  const int rows = static_cast<int>(sys.A.rows());
+  std::vector<int> row_of_vertex;  // -1: no vertex row
+  for (int r = 0; r < static_cast<int>(sys.vertex_rows.size()); ++r) {
+    const int v = sys.vertex_rows[r];
+    if (v >= static_cast<int>(row_of_vertex.size())) row_of_vertex.resize(v + 1, -1);
+    row_of_vertex[v] = r;
+  }
+  std::vector<char> placed(rows, 0);
+  std::vector<int> order;
+  order.reserve(rows);
+  for (int v : vertex_order) {
+    const int r = v < static_cast<int>(row_of_vertex.size()) ? row_of_vertex[v] : -1;
+    if (r >= 0) order.push_back(r), placed[r] = 1;
+  }
+  for (int r = 0; r < rows; ++r)
+    if (!placed[r]) order.push_back(r);
+  return order;
+}
+
 bool solve_by_normal_equations(const RotationSystem& sys, const std::string& where,
-                               Eigen::VectorXd& x, RotationSolveInfo& info) {
+                               const std::vector<int>& vertex_order, Eigen::VectorXd& x,
+                               RotationSolveInfo& info) {
   if (sys.A.rows() > sys.A.cols()) return false;  // more rows than unknowns: dependent
   SparseCholesky normal("step 1 of " + where, SparseCholesky::Kind::NormalEquations);
+  if (!vertex_order.empty()) normal.use_order(row_order(sys, vertex_order));
   struct Record {  // CHOLMOD's times into info, however this returns
     const SparseCholesky& c;
     RotationSolveInfo& info;
@@ -226,13 +251,13 @@ bool solve_by_normal_equations(const RotationSystem& sys, const std::string& whe
 }  // namespace
 
 std::vector<double> solve_rotations(const RotationSystem& sys, const std::string& where,
-                                    RotationSolveInfo* info) {
+                                    RotationSolveInfo* info, const std::vector<int>& vertex_order) {
   std::vector<double> w(sys.unknown_of_edge.size(), 0.0);
   if (sys.A.rows() == 0) return w;
   RotationSolveInfo local;
   RotationSolveInfo& how = info ? *info : local;
   Eigen::VectorXd x;
-  const bool normal = solve_by_normal_equations(sys, where, x, how);
+  const bool normal = solve_by_normal_equations(sys, where, vertex_order, x, how);
   if (!normal) {
     const auto start = std::chrono::steady_clock::now();
     x = min_norm_solve(sys.A, sys.b, "step 1 of " + where);

@@ -68,7 +68,8 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   detail.lap("step1_build");
   throw_if_cancelled(options);
   RotationSolveInfo how;
-  const std::vector<double> w = solve_rotations(system, where, &how);
+  // (without rows, in step 2's order: its worker orders the vertex graph first)
+  const std::vector<double> w = solve_rotations(system, where, &how, step2.vertex_order());
   detail.lap("step1_solve");
   profile[how.method == "spqr" ? "step1_spqr" : "step1_normal_equations"] += 1;
   profile["step1_analyse"] += how.analyse;

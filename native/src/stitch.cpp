@@ -236,6 +236,16 @@ void Stitcher::factorize_ahead(const std::vector<double>& face_weight) {
   cholesky_.factorize(M_);
 }
 
+std::vector<int> Stitcher::order_by_vertices() {
+  if (blocks_ != 1 || cholesky_.stats().factorizations > 0)
+    throw SolverError("step 2: order_by_vertices needs a Stitcher without rows, before its first solve");
+  std::vector<int> order = SparseCholesky::amd_order(M_);
+  std::vector<int> vertices(order.size());
+  for (size_t k = 0; k < order.size(); ++k) vertices[k] = free_vertex_[order[k]];
+  cholesky_.use_order(std::move(order));
+  return vertices;
+}
+
 void Stitcher::analyse_ahead() {
   if (cholesky_.stats().factorizations > 0)
     throw SolverError("step 2: analyse_ahead only before the first solve");

@@ -29,15 +29,25 @@ StitchAhead::StitchAhead(const TriMesh& mesh, const LocalFrames& frames,
   if (!ahead_) return;
   stitcher_.emplace(mesh, frames, std::vector<double>{}, &constraints, true);
   blas_.emplace(1);
+  order_future_ = order_promise_.get_future();
   worker_ = std::thread([this, &context] {
     const SerialOpenMp serial_openmp;  // per thread (parallel.h)
     const IslandScope scope(context);
+    bool ordered = false;
     try {
+      order_promise_.set_value(stitcher_->order_by_vertices());
+      ordered = true;
       stitcher_->factorize_ahead(std::vector<double>(mesh_.n_faces(), 1.0));
     } catch (...) {
       error_ = std::current_exception();
+      if (!ordered) order_promise_.set_value({});  // step 1 orders its own
     }
   });
+}
+
+const std::vector<int>& StitchAhead::vertex_order() {
+  if (order_future_.valid()) order_ = order_future_.get();
+  return order_;
 }
 
 StitchAhead::~StitchAhead() {

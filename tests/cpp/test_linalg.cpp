@@ -4,6 +4,7 @@
 // assembly with the same weights.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "cuv/errors.h"
@@ -67,6 +68,37 @@ TEST(Linalg, NormalEquationsGiveSpqrsMinimumNormRotations) {
   EXPECT_GT(spqr.norm(), 1e-3);  // the bump has curvature to absorb
   EXPECT_LT((ours - spqr).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((sys.A * ours - sys.b).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// Step 1 in the order step 2's worker gives it (stitch_ahead.h): the same
+// minimum-norm rotations as in AMD's own, on a mesh with a hole (whose row
+// has no vertex and comes last). The order lists every free vertex once.
+TEST(Linalg, RotationsInStepTwosOrderEqualAmdsOwn) {
+  Prepared p = prepare(spherical_band(12, 48));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const cuv::RotationSystem sys =
+      cuv::build_rotation_system(mesh, p.prepared.frames, p.prepared.topology);
+  ASSERT_GT(sys.other_row_names.size(), 0u);  // the hole's row
+  cuv::Stitcher step2(mesh, p.prepared.frames, {}, nullptr, true);
+  const std::vector<int> order = step2.order_by_vertices();
+  std::vector<int> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  ASSERT_EQ(sorted.size(), mesh.n_vertices() - 1);  // all but the gauge vertex
+  EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end());
+  const Eigen::VectorXd own = as_vector(cuv::solve_rotations(sys, "test"));
+  const Eigen::VectorXd given = as_vector(cuv::solve_rotations(sys, "test", nullptr, order));
+  EXPECT_GT(own.norm(), 1e-3);
+  EXPECT_LT((given - own).cwiseAbs().maxCoeff(), 1e-12);
+  // the order is taken: reversed, the factor fills in more, the answer the same
+  cuv::SparseCholesky amd("test", cuv::SparseCholesky::Kind::NormalEquations);
+  cuv::SparseCholesky reversed("test", cuv::SparseCholesky::Kind::NormalEquations);
+  std::vector<int> backwards(sys.A.rows());
+  for (Eigen::Index r = 0; r < sys.A.rows(); ++r) backwards[r] = static_cast<int>(sys.A.rows() - 1 - r);
+  reversed.use_order(backwards);
+  amd.factorize(sys.A);
+  reversed.factorize(sys.A);
+  EXPECT_GT(reversed.stats().factor_nonzeros, 1.5 * amd.stats().factor_nonzeros);
+  EXPECT_LT((reversed.solve(sys.b) - amd.solve(sys.b)).cwiseAbs().maxCoeff(), 1e-10);
 }
 
 TEST(Linalg, DependentRowsFallBackToSpqr) {
@@ -150,6 +182,16 @@ TEST(Linalg, CholeskySolvesInTheCallersOrder) {
         symmetric + Eigen::SparseMatrix<double>(U * Eigen::SparseMatrix<double>(U.transpose()));
     EXPECT_LT((updated * from_full.solve(b) - b).cwiseAbs().maxCoeff(), 1e-9) << g;
   }
+}
+
+TEST(Linalg, CholeskyRefusesAnOrderOfTheWrongLength) {
+  const Eigen::SparseMatrix<double> A = grid_laplacian(6, false);
+  cuv::SparseCholesky chol("test");
+  chol.use_order({0, 1, 2});
+  EXPECT_THROW(chol.factorize(A), cuv::SolverError);
+  cuv::SparseCholesky done("test");
+  done.factorize(A);
+  EXPECT_THROW(done.use_order(cuv::SparseCholesky::amd_order(A)), cuv::SolverError);
 }
 
 TEST(Linalg, CholeskyReportsAnIndefiniteMatrix) {

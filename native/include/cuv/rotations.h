@@ -52,8 +52,12 @@ struct RotationSolveInfo {
 // full row rank (the usual case), else by SuiteSparseQR's min2norm.
 // If the rows cannot all hold: InputError naming the constraints whose rows
 // miss, or SolverError naming the row if no constraint is involved.
+// vertex_order (may be empty): island vertices in the order the normal
+// equations' factorisation eliminates their rows (step 2's, StitchAhead),
+// the other rows after them; empty: AMD orders them.
 std::vector<double> solve_rotations(const RotationSystem& system, const std::string& where,
-                                    RotationSolveInfo* info = nullptr);
+                                    RotationSolveInfo* info = nullptr,
+                                    const std::vector<int>& vertex_order = {});
 
 // Sign of w_e when crossing the edge of h from face(h) to face(opposite(h)).
 double crossing_sign(const TriMesh& mesh, TriMesh::HalfedgeHandle h);

@@ -95,6 +95,11 @@ class Stitcher {
   // step 1 runs), then set_rotations() rebuilds the rows' values for the
   // real theta.
   void analyse_ahead();
+  // Without rows, before the first factorisation: AMD's order of the
+  // matrix's pattern, which its analysis then uses, as island vertices
+  // (the gauge vertex left out). Step 1's matrix, the vertex graph's too,
+  // can take it instead of ordering its own (StitchAhead::vertex_order).
+  std::vector<int> order_by_vertices();
   // Step 1's rotations, after factorize_ahead or analyse_ahead and before
   // the first solve. False (the Stitcher unusable) if the rows' pattern came
   // out different, which it should not: the caller then makes a new one.

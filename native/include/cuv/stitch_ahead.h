@@ -10,6 +10,16 @@
 // (1M: peak 0.98 -> 1.22 GB), which each factorisation's memory check does
 // not see: under a memory limit, only with room for four times the set-up
 // (the whole peak was 2.4 times it at 1M).
+// The worker's first job there is AMD's order of the step-2 matrix, the
+// island's vertex graph (Stitcher::order_by_vertices), and step 1 orders
+// the rows of its normal equations, the same graph less the border, by it
+// instead of running AMD itself: the ordering leaves step 1's critical path
+// for the worker's slack. CLI, best of 3 interleaved over the 16 real
+// meshes without constraints: step 1 0.774 -> 0.671 s, the solve 2.32 ->
+// 2.20 s (bunny00 0.347 -> 0.333 s, lion 0.058 -> 0.051 s); over them and
+// the 94 cases the same flips, iterations and isometric distortion (to
+// 0.1%); the UVs move by the new rounding (bunny00 by 2e-6 of the
+// island's size, man 2e-4).
 // With rows (or pins) the matrix depends on step 1, its pattern does not:
 // the worker builds the Stitcher and analyses the coupled [u; v; alpha]
 // pattern instead, and set_rotations gives it step 1's rows. Solve time
@@ -22,6 +32,7 @@
 // loaded OpenBLAS).
 
 #include <exception>
+#include <future>
 #include <optional>
 #include <thread>
 #include <vector>
@@ -46,6 +57,11 @@ class StitchAhead {
   // worker joined, its error rethrown) or a new one.
   Stitcher& with_rotations(const std::vector<double>& theta);
 
+  // Where step 2 is factorised ahead, the order its analysis takes, as
+  // island vertices (Stitcher::order_by_vertices; the worker's first job,
+  // waited for here); else empty. Step 1 orders its vertex rows by it.
+  const std::vector<int>& vertex_order();
+
  private:
   const TriMesh& mesh_;
   const LocalFrames& frames_;
@@ -53,6 +69,9 @@ class StitchAhead {
   std::optional<Stitcher> stitcher_;
   std::optional<BlasThreads> blas_;
   std::exception_ptr error_;
+  std::promise<std::vector<int>> order_promise_;
+  std::future<std::vector<int>> order_future_;
+  std::vector<int> order_;
   std::thread worker_;
   bool ahead_ = false;     // factorised ahead (no rows)
   bool analysed_ = false;  // analysed ahead (rows)

@@ -199,7 +199,15 @@ void SparseCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
   cc->nrelax[1] = relaxed ? 48 : 16;
   cc->nrelax[2] = relaxed ? 144 : 48;
   const auto start = std::chrono::steady_clock::now();
-  impl_->L = cholmod_analyze(&s, cc);
+  if (order_.empty()) {
+    impl_->L = cholmod_analyze(&s, cc);
+  } else {
+    if (order_.size() != static_cast<size_t>(A.rows()))
+      throw SolverError(what_ + ": the given order does not list every row");
+    cc->method[0].ordering = CHOLMOD_GIVEN;
+    impl_->L = cholmod_analyze_p(&s, order_.data(), nullptr, 0, cc);
+    cc->method[0].ordering = CHOLMOD_AMD;
+  }
   stats_.analyse += since(start);
   if (!impl_->L || cc->status < CHOLMOD_OK)
     throw SolverError(what_ + ": CHOLMOD's symbolic analysis failed (status " +
@@ -218,6 +226,28 @@ void SparseCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
     for (size_t k = 0; k < impl_->L->n; ++k) P[k] = static_cast<int>(k);
     impl_->L->ordering = CHOLMOD_NATURAL;
   }
+}
+
+void SparseCholesky::use_order(std::vector<int> order) {
+  if (impl_->L) throw SolverError(what_ + ": use_order after the analysis");
+  order_ = std::move(order);
+}
+
+std::vector<int> SparseCholesky::amd_order(const Eigen::SparseMatrix<double>& A) {
+  if (!A.isCompressed()) {
+    Eigen::SparseMatrix<double> copy = A;
+    copy.makeCompressed();
+    return amd_order(copy);
+  }
+  cholmod_common cc;
+  cholmod_start(&cc);
+  cc.print = 0;
+  cholmod_sparse s = view(A, -1);
+  std::vector<int> order(static_cast<size_t>(A.rows()));
+  const bool ok = cholmod_amd(&s, nullptr, 0, order.data(), &cc) && cc.status >= CHOLMOD_OK;
+  cholmod_finish(&cc);
+  if (!ok) throw SolverError("AMD's ordering failed");
+  return order;
 }
 
 bool SparseCholesky::try_factorize(const Eigen::SparseMatrix<double>& A) {

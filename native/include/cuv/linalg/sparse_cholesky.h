@@ -50,6 +50,13 @@ class SparseCholesky {
   // The symbolic analysis alone, from A's pattern (factorize() does it on
   // its first call): the same checks, memory limit included.
   void analyse(const Eigen::SparseMatrix<double>& A);
+  // The analysis orders A's rows (the columns of a symmetric A) as given
+  // instead of by AMD: `order` lists them, first eliminated first. Only
+  // before the analysis.
+  void use_order(std::vector<int> order);
+  // AMD's order of a symmetric A's rows, from its pattern (the lower
+  // triangle, as factorize takes it), for use_order.
+  static std::vector<int> amd_order(const Eigen::SparseMatrix<double>& A);
   // Reciprocal condition estimate of the factorised matrix (CHOLMOD's
   // (min diag L / max diag L)^2): tiny means (nearly) singular.
   double rcond() const;
@@ -71,6 +78,7 @@ class SparseCholesky {
   std::unique_ptr<Impl> impl_;
   std::string what_;
   Kind kind_;
+  std::vector<int> order_;  // use_order's (empty: AMD)
   mutable CholeskyStats stats_;
 };
 
