@@ -1,6 +1,5 @@
 #include "cuv/rotations.h"
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -186,11 +185,6 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
 
 namespace {
 
-// Step 1 by the normal equations: w = A^T y with (A A^T) y = b, the same
-// minimum-norm solution as SPQR's when A has full row rank, for about a
-// third of the time. Returns false (and leaves x alone) when CHOLMOD finds
-// A A^T not positive definite (dependent rows) or the residual is not at
-// round-off even after one step of refinement: SPQR then decides.
 // The rows in vertex_order's order of their vertices, then the others
 // (holes, constraints, vertices it leaves out) as they come.
 std::vector<int> row_order(const RotationSystem& sys, const std::vector<int>& vertex_order) {
@@ -213,6 +207,11 @@ std::vector<int> row_order(const RotationSystem& sys, const std::vector<int>& ve
   return order;
 }
 
+// Step 1 by the normal equations: w = A^T y with (A A^T) y = b, the same
+// minimum-norm solution as SPQR's when A has full row rank, for about a
+// third of the time. Returns false (and leaves x alone) when CHOLMOD finds
+// A A^T not positive definite (dependent rows) or the residual is not at
+// round-off even after one step of refinement: SPQR then decides.
 bool solve_by_normal_equations(const RotationSystem& sys, const std::string& where,
                                const std::vector<int>& vertex_order, Eigen::VectorXd& x,
                                RotationSolveInfo& info) {

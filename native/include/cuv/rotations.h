@@ -25,9 +25,10 @@ struct RotationSystem {
   Eigen::SparseMatrix<double> A;  // rows x unknowns
   Eigen::VectorXd b;
   std::vector<int> unknown_of_edge;  // edge index -> column, -1 where w_e = 0
-  // For diagnostics: the first vertex_rows.size() rows are those island
-  // vertices' (no string each: 37k of them took 2 ms of bunny00's step 1),
-  // the rest are named in other_row_names ("hole 2", a constraint's angle).
+  // The first vertex_rows.size() rows are those island vertices' (they
+  // take step 2's order by them, solve_rotations); for diagnostics the
+  // rest are named in other_row_names ("hole 2", a constraint's angle), the
+  // vertex rows by their vertex (a string each took 2 ms of bunny00's 37k).
   std::vector<int> vertex_rows;
   std::vector<std::string> other_row_names;
   std::vector<int> row_owner;  // constraint index, -1 for vertex and hole rows
