@@ -254,6 +254,44 @@ TEST(LocalRepair, RoundThatHasNotComeRightYieldsToTheOneBesideIt) {
   EXPECT_GT((yielded_one - patient).cwiseAbs().maxCoeff(), 0.0);
 }
 
+// Where a round has not come right within yield_after iterations and the
+// round beside it fails, this round runs again in full: the map of the
+// patient repair, at the same rings, on one thread and two. On this small
+// cap (992 faces) the cluster's 2-ring patch has 448 faces and its 4-ring
+// one is over half the island, too large to try; with yield_after 0 the
+// 2-ring round yields at once.
+TEST(LocalRepair, RoundWhoseNextRoundFailsRunsAgainInFull) {
+  const FirstSolve p = first_solve(sphere_with_hole(16, 32, 0.2));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  ASSERT_FALSE(p.stitched.flipped.empty());
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
+  const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, p.prepared[0].frames);
+  const cuv::Options options;
+  auto repair = [&](int threads, int yield_after, cuv::MatX2d& uv) {
+    uv = p.stitched.uv;
+    std::vector<int> flipped = p.stitched.flipped;
+    const cuv::IslandContext context{&options, "island 0", 0.0, threads};
+    const cuv::IslandScope scope(context);
+    const cuv::BlasThreads blas(1);
+    const cuv::LocalRepair r =
+        cuv::repair_flips_locally(mesh, faces, rows, options, uv, flipped, cuv::StuckCluster::grow, yield_after);
+    EXPECT_TRUE(r.success);
+    EXPECT_TRUE(flipped_here(mesh, uv).empty());
+    return r;
+  };
+  cuv::MatX2d patient, rerun_one, rerun_two;
+  const cuv::LocalRepair a = repair(2, cuv::kYieldAfter, patient);
+  const cuv::LocalRepair b = repair(1, 0, rerun_one);
+  const cuv::LocalRepair c = repair(2, 0, rerun_two);
+  EXPECT_EQ(a.rings, 2);
+  EXPECT_EQ(a.faces, 448);
+  EXPECT_EQ(b.rings, 2);
+  EXPECT_EQ(c.rings, 2);
+  EXPECT_EQ(b.iterations, a.iterations);  // the yielded round's none, then the rerun's
+  EXPECT_EQ((rerun_one - patient).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((rerun_two - patient).cwiseAbs().maxCoeff(), 0.0);
+}
+
 TEST(LocalRepair, KeepsALineThroughTheClusterStraight) {
   cuv::Constraint line;
   const cuv::MeshInput in = cap_with_meridian(&line);
