@@ -221,6 +221,23 @@ TEST(LocalRepair, RoundRunAheadGivesTheMapOfRoundsInTurn) {
   }
 }
 
+// The first solve's flips repaired with default options on `threads`
+// threads (the BLAS on one) and this yield_after, into uv and flipped.
+cuv::LocalRepair repair_first_solve(const FirstSolve& p, int threads, int yield_after, cuv::MatX2d& uv,
+                                    std::vector<int>& flipped) {
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
+  const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, p.prepared[0].frames);
+  const cuv::Options options;
+  uv = p.stitched.uv;
+  flipped = p.stitched.flipped;
+  const cuv::IslandContext context{&options, "island 0", 0.0, threads};
+  const cuv::IslandScope scope(context);
+  const cuv::BlasThreads blas(1);
+  return cuv::repair_flips_locally(mesh, faces, rows, options, uv, flipped, cuv::StuckCluster::grow,
+                                   yield_after);
+}
+
 // Where a round has not come right within yield_after untangling
 // iterations and the round run beside it has, that one is taken: the
 // plain cap, repaired at 2 rings in one Newton step, is repaired at 4 when
@@ -229,17 +246,9 @@ TEST(LocalRepair, RoundRunAheadGivesTheMapOfRoundsInTurn) {
 TEST(LocalRepair, RoundThatHasNotComeRightYieldsToTheOneBesideIt) {
   const FirstSolve p = first_solve(sphere_with_hole(32, 64, 0.2));
   const cuv::TriMesh& mesh = p.islands[0].mesh;
-  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
-  const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, p.prepared[0].frames);
-  const cuv::Options options;
   auto repair = [&](int threads, int yield_after, cuv::MatX2d& uv) {
-    uv = p.stitched.uv;
-    std::vector<int> flipped = p.stitched.flipped;
-    const cuv::IslandContext context{&options, "island 0", 0.0, threads};
-    const cuv::IslandScope scope(context);
-    const cuv::BlasThreads blas(1);
-    const cuv::LocalRepair r =
-        cuv::repair_flips_locally(mesh, faces, rows, options, uv, flipped, cuv::StuckCluster::grow, yield_after);
+    std::vector<int> flipped;
+    const cuv::LocalRepair r = repair_first_solve(p, threads, yield_after, uv, flipped);
     EXPECT_TRUE(r.success);
     EXPECT_TRUE(flipped.empty());
     EXPECT_TRUE(flipped_here(mesh, uv).empty());
@@ -264,17 +273,9 @@ TEST(LocalRepair, RoundWhoseNextRoundFailsRunsAgainInFull) {
   const FirstSolve p = first_solve(sphere_with_hole(16, 32, 0.2));
   const cuv::TriMesh& mesh = p.islands[0].mesh;
   ASSERT_FALSE(p.stitched.flipped.empty());
-  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
-  const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, p.prepared[0].frames);
-  const cuv::Options options;
   auto repair = [&](int threads, int yield_after, cuv::MatX2d& uv) {
-    uv = p.stitched.uv;
-    std::vector<int> flipped = p.stitched.flipped;
-    const cuv::IslandContext context{&options, "island 0", 0.0, threads};
-    const cuv::IslandScope scope(context);
-    const cuv::BlasThreads blas(1);
-    const cuv::LocalRepair r =
-        cuv::repair_flips_locally(mesh, faces, rows, options, uv, flipped, cuv::StuckCluster::grow, yield_after);
+    std::vector<int> flipped;
+    const cuv::LocalRepair r = repair_first_solve(p, threads, yield_after, uv, flipped);
     EXPECT_TRUE(r.success);
     EXPECT_TRUE(flipped_here(mesh, uv).empty());
     return r;
