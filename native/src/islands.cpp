@@ -49,7 +49,13 @@ std::vector<Island> partition_along_seams(const MeshInput& input, const EdgeTabl
     for (const auto& [p, q] : corners_across(x, y)) corners.unite(p, q);
   }
 
+  auto glued_at_both_ends = [&](const EdgeUse& x, const EdgeUse& y) {
+    const auto pairs = corners_across(x, y);
+    return corners.find(pairs[0].first) == corners.find(pairs[0].second) &&
+           corners.find(pairs[1].first) == corners.find(pairs[1].second);
+  };
   std::vector<Island> islands;
+  std::vector<int> island_face(static_cast<size_t>(m), -1);          // face -> its index in its island
   std::vector<int> island_of_root(static_cast<size_t>(m), -1);       // face root -> island
   std::vector<int> vertex_of_root(static_cast<size_t>(3 * m), -1);   // corner root -> island vertex
   for (int f = 0; f < m; ++f) {
@@ -69,8 +75,23 @@ std::vector<Island> partition_along_seams(const MeshInput& input, const EdgeTabl
       }
       cv[k] = vertex;
     }
+    island_face[f] = static_cast<int>(island.triangles.size());
     island.triangles.push_back(f);
     island.corner_vertex.push_back(cv);
+  }
+
+  // Two sides share their edge in the island where their corners are glued
+  // at both ends (a seam glued at both ends too: it opens nothing).
+  for (Island& island : islands) island.twin_side.assign(3 * island.triangles.size(), -1);
+  for (const auto& [begin, end] : edges.groups()) {
+    if (end - begin != 2) continue;
+    const EdgeUse& x = edges.uses()[begin];
+    const EdgeUse& y = edges.uses()[begin + 1];
+    if (x.forward == y.forward || !glued_at_both_ends(x, y)) continue;  // (validate_input names such faces)
+    std::vector<int>& twin = islands[island_of_root[faces.find(x.face)]].twin_side;
+    const int sx = 3 * island_face[x.face] + x.corner, sy = 3 * island_face[y.face] + y.corner;
+    twin[sx] = sy;
+    twin[sy] = sx;
   }
 
   // A seam edge whose two ends both stay glued (no other seam or border at
@@ -80,9 +101,7 @@ std::vector<Island> partition_along_seams(const MeshInput& input, const EdgeTabl
     if (g < 0 || edges.groups()[g].second - edges.groups()[g].first != 2) continue;
     const EdgeUse& x = edges.uses()[edges.groups()[g].first];
     const EdgeUse& y = edges.uses()[edges.groups()[g].first + 1];
-    const auto pairs = corners_across(x, y);
-    if (corners.find(pairs[0].first) == corners.find(pairs[0].second) &&
-        corners.find(pairs[1].first) == corners.find(pairs[1].second))
+    if (glued_at_both_ends(x, y))
       islands[island_of_root[faces.find(x.face)]].idle_seams.push_back(
           {static_cast<int>(s), input.seams(s, 0), input.seams(s, 1)});
   }
@@ -90,18 +109,53 @@ std::vector<Island> partition_along_seams(const MeshInput& input, const EdgeTabl
   return islands;
 }
 
+// OpenMesh's kernel calls in add_face's order: a face's sides get their
+// halfedges in turn, a new edge where the twin side comes later (or there is
+// none), so the edges are numbered as add_face numbers them; a vertex's
+// halfedge is its border halfedge, or inside the island its halfedge in its
+// last face, where add_face leaves it. add_face looked up every side's edge
+// around its vertex: 24 of bunny00's 40 ms of islands, now 7.5 ms.
 void build_island_mesh(Island& island, const std::vector<OpenMesh::Vec3d>& points) {
+  using Halfedge = TriMesh::HalfedgeHandle;
   TriMesh& mesh = island.mesh;
-  mesh.reserve(points.size(), 3 * island.triangles.size(), island.triangles.size());
+  const size_t m = island.triangles.size();
+  mesh.reserve(points.size(), 3 * m, m);
   for (const OpenMesh::Vec3d& p : points) mesh.add_vertex(p);
-  for (size_t k = 0; k < island.triangles.size(); ++k) {
+  std::vector<Halfedge> side(3 * m);
+  for (size_t k = 0; k < m; ++k) {
     const auto& cv = island.corner_vertex[k];
-    const auto fh = mesh.add_face(mesh.vertex_handle(cv[0]), mesh.vertex_handle(cv[1]),
-                                  mesh.vertex_handle(cv[2]));
-    if (!fh.is_valid() || fh.idx() != static_cast<int>(k)) {
-      throw InputError("face " + std::to_string(island.triangles[k]) +
-                       " cannot be joined to its neighbours (non-manifold vertex)");
+    for (int i = 0; i < 3; ++i) {
+      const size_t s = 3 * k + i;
+      const int twin = island.twin_side[s];
+      side[s] = twin >= 0 && static_cast<size_t>(twin) < s
+                    ? mesh.opposite_halfedge_handle(side[twin])
+                    : mesh.new_edge(mesh.vertex_handle(cv[i]), mesh.vertex_handle(cv[(i + 1) % 3]));
     }
+    const auto fh = mesh.new_face();
+    mesh.set_halfedge_handle(fh, side[3 * k + 2]);  // as add_face: its last side, c -> a
+    for (int i = 0; i < 3; ++i) {
+      mesh.set_face_handle(side[3 * k + i], fh);
+      mesh.set_next_halfedge_handle(side[3 * k + i], side[3 * k + (i + 1) % 3]);
+      mesh.set_halfedge_handle(mesh.vertex_handle(cv[i]), side[3 * k + i]);
+    }
+  }
+  // The border: each border vertex starts one border halfedge (two would
+  // make it non-manifold), which follows the one that ends there.
+  std::vector<Halfedge> border_from(points.size());
+  for (size_t s = 0; s < 3 * m; ++s) {
+    if (island.twin_side[s] >= 0) continue;
+    const Halfedge b = mesh.opposite_halfedge_handle(side[s]);
+    const auto v = mesh.from_vertex_handle(b);
+    if (border_from[v.idx()].is_valid())
+      throw InputError("face " + std::to_string(island.triangles[s / 3]) +
+                       " cannot be joined to its neighbours (non-manifold vertex)");
+    border_from[v.idx()] = b;
+    mesh.set_halfedge_handle(v, b);
+  }
+  for (size_t s = 0; s < 3 * m; ++s) {
+    if (island.twin_side[s] >= 0) continue;
+    const Halfedge b = mesh.opposite_halfedge_handle(side[s]);
+    mesh.set_next_halfedge_handle(b, border_from[mesh.to_vertex_handle(b).idx()]);
   }
 }
 

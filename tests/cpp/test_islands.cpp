@@ -104,5 +104,64 @@ TEST(Islands, MeshBuiltBesideItsFramesIsTheCutIslandPrepared) {
   }
 }
 
+// OpenMesh's own way, as build_island_mesh did before it built from twin_side.
+cuv::TriMesh built_by_add_face(const cuv::Island& island, const cuv::TriMesh& points_from) {
+  cuv::TriMesh mesh;
+  for (auto v : points_from.vertices()) mesh.add_vertex(points_from.point(v));
+  for (const auto& cv : island.corner_vertex)
+    mesh.add_face(mesh.vertex_handle(cv[0]), mesh.vertex_handle(cv[1]), mesh.vertex_handle(cv[2]));
+  return mesh;
+}
+
+// The triangles in another order (every 7th of them, cyclically), which
+// makes add_face join fans that grew apart.
+cuv::MeshInput shuffled(cuv::MeshInput in) {
+  const Eigen::Index m = in.triangles.rows();
+  cuv::MatX3i t(m, 3);
+  for (Eigen::Index k = 0; k < m; ++k) t.row(k) = in.triangles.row((7 * k) % m);
+  in.triangles = t;
+  return in;
+}
+
+TEST(Islands, MeshIsTheOneAddFaceBuildsHandleForHandle) {
+  // one seam edge inside a grid (glued at both ends: it opens nothing), a
+  // seam across a grid (two islands), a tube's seam, a sphere's hole, a bow tie
+  cuv::MeshInput idle = grid(6);
+  idle.seams.resize(1, 2);
+  idle.seams << grid_vertex(6, 2, 3), grid_vertex(6, 3, 3);
+  cuv::MeshInput across = grid(6);
+  const std::vector<int> column = grid_column(6, 3, 0, 6);
+  across.seams.resize(static_cast<Eigen::Index>(column.size()) - 1, 2);
+  for (size_t k = 0; k + 1 < column.size(); ++k) across.seams.row(k) << column[k], column[k + 1];
+  cuv::MeshInput bow_tie;
+  bow_tie.vertices.resize(5, 3);
+  bow_tie.vertices << 0, 0, 0, 1, 0, 0, 1, 1, 0, -1, 0, 0, -1, -1, 0;
+  bow_tie.triangles.resize(2, 3);
+  bow_tie.triangles << 0, 1, 2, 0, 3, 4;
+  size_t islands_seen = 0;
+  for (const cuv::MeshInput& in : {idle, across, open_tube_with_seam(6, 10), sphere_with_hole(8, 12, 0.3),
+                                   shuffled(sphere_with_hole(8, 12, 0.3)), shuffled(open_tube_with_seam(6, 10)),
+                                   bow_tie}) {
+    cuv::validate_input(in);
+    for (const cuv::Island& island : cuv::cut_along_seams(in)) {
+      ++islands_seen;
+      const cuv::TriMesh& got = island.mesh;
+      const cuv::TriMesh want = built_by_add_face(island, got);
+      ASSERT_EQ(got.n_vertices(), want.n_vertices());
+      ASSERT_EQ(got.n_halfedges(), want.n_halfedges());
+      ASSERT_EQ(got.n_faces(), want.n_faces());
+      for (auto h : want.halfedges()) {
+        EXPECT_EQ(got.to_vertex_handle(h), want.to_vertex_handle(h));
+        EXPECT_EQ(got.next_halfedge_handle(h), want.next_halfedge_handle(h));
+        EXPECT_EQ(got.prev_halfedge_handle(h), want.prev_halfedge_handle(h));
+        EXPECT_EQ(got.face_handle(h), want.face_handle(h));
+      }
+      for (auto v : want.vertices()) EXPECT_EQ(got.halfedge_handle(v), want.halfedge_handle(v));
+      for (auto f : want.faces()) EXPECT_EQ(got.halfedge_handle(f), want.halfedge_handle(f));
+    }
+  }
+  EXPECT_EQ(islands_seen, 9u);  // the seam across and the bow tie make two each
+}
+
 }  // namespace
 }  // namespace cuv_test
