@@ -57,7 +57,7 @@ def run_once(cuv, mesh, case, tmp):
 
 def summarise(runs):
     out = {"runs": len(runs), "load": statistics.median(r["load"] for r in runs),
-           "faces": runs[0]["faces"], "iterations": runs[0]["iterations"],
+           "faces": runs[0]["faces"], "islands": len(runs[0]["islands"]), "iterations": runs[0]["iterations"],
            "flipped": len(runs[0]["flipped_faces"]),
            "satisfied": all(c["satisfied"] for c in runs[0]["constraints"]),
            "stages": sorted({i.get("stage", "reweighting") for i in runs[0]["islands"]})}

@@ -2,7 +2,7 @@
 """Side-by-side benchmark: Blender's own unwrap against uv.constrained_unwrap.
 
     scripts/bench.sh [options]          (installs matplotlib for the plot, then this)
-    /usr/bin/python3 tests/bench/run.py [--meshes NAME,...] [--sizes 10k,100k,300k,1M]
+    /usr/bin/python3 tests/bench/run.py [--meshes NAME,...] [--tiled NAME,...] [--sizes 10k,100k,300k,1M]
         [--repeat 3] [--max-blender-faces 350000] [--no-constrained] [--igl]
         [--build build] [--out build/bench/results] [--reuse]
 
@@ -13,8 +13,10 @@ realistic constraint set (dozens of lines and circles, marked as sharp
 edges), median of --repeat rounds (1 round for Blender's methods above
 150k faces; Blender is skipped above --max-blender-faces, and the table
 says so). Meshes: Debian's libcgal-demo meshes (tests/bench/cgal_meshes.py;
-closed ones cut by a seam path) and synthetic wavy grids at 10k-1M
-triangles (tests/bench/synthetic.py). The CLI's native stages and peak
+closed ones cut by a seam path), some of them cut into many islands as
+production meshes are (tests/bench/tiled.py: seams along a 4 x 4 x 4 grid;
+no constraint set), and synthetic wavy grids at 10k-1M triangles
+(tests/bench/synthetic.py). The CLI's native stages and peak
 memory come from its report (tests/bench/native_stages.py), same cases.
 
 The CLI, the add-on and its cuv_native module are first copied from the
@@ -40,6 +42,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import constraint_sets  # noqa: E402
 import native_stages  # noqa: E402
 import synthetic  # noqa: E402
+import tiled  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -48,6 +51,9 @@ BENCH = os.path.join(ROOT, "build", "bench")
 DEFAULT_MESHES = ["mushroom", "holes", "homer", "mech-holes-shark", "fandisk", "lion",
                   "cylinder_locally_refined", "lion-head", "bear_bis", "mannequin-devil", "bear",
                   "fandisk_large", "man", "diplodocus", "armadillo", "bunny00"]
+# The same meshes cut into many islands (tiled.py), unconstrained only.
+DEFAULT_TILED = ["armadillo", "bunny00"]
+TILE_CELLS = 4
 BLENDER_METHODS = ["CONFORMAL", "ANGLE_BASED"]
 
 
@@ -102,16 +108,19 @@ def tree_state():
 def cases(args):
     """(name, kind, mesh, plain case, constrained case or None, faces)."""
     out = []
-    if args.meshes:
+    if args.meshes or args.tiled:
         sel_path = os.path.join(BENCH, "selected.json")
         if not os.path.exists(sel_path):
             subprocess.run(["/usr/bin/python3", os.path.join(HERE, "cgal_meshes.py"), "--quiet"], check=True)
         selected = {s["name"]: s for s in json.load(open(sel_path))}
-        for name in args.meshes.split(","):
-            s = selected[name]
-            mesh = os.path.join(ROOT, s["mesh"])
-            constrained = None if args.no_constrained else constraint_sets.make(name, args.cuv)
-            out.append((name, s["class"], mesh, os.path.join(ROOT, s["case"]), constrained, s["F"]))
+    for name in args.meshes.split(",") if args.meshes else []:
+        s = selected[name]
+        mesh = os.path.join(ROOT, s["mesh"])
+        constrained = None if args.no_constrained else constraint_sets.make(name, args.cuv)
+        out.append((name, s["class"], mesh, os.path.join(ROOT, s["case"]), constrained, s["F"]))
+    for name in args.tiled.split(",") if args.tiled else []:
+        mesh = os.path.join(ROOT, selected[name]["mesh"])
+        out.append((f"{name}_tiles", "tiled", mesh, tiled.make(name, mesh, TILE_CELLS), None, selected[name]["F"]))
     if args.sizes:
         for size in args.sizes.split(","):
             mesh, plain, constrained = synthetic.make(size, synthetic.SIZES[size])
@@ -208,6 +217,13 @@ def flip_free_stage(summary):
     return "-"
 
 
+def kind_label(row):
+    if row["kind"] != "tiled":
+        return row["kind"]
+    islands = row["native"].get("plain", {}).get("islands")
+    return f"{islands} islands" if islands else "tiled"
+
+
 def table(rows, args):
     head = ("| mesh | faces | Blender Conformal s | Blender Angle Based s | ours s | ours / Conformal "
             "| ours constrained s | constrained / Conformal | constraints | flips C / AB / ours / ours-c "
@@ -239,7 +255,7 @@ def table(rows, args):
             return "-" if v is None else (str(v) if key == "flipped" else f"{v:.3g}")
         methods = ["CONFORMAL", "ANGLE_BASED", "cuv", "cuv_constrained"]
         lines.append(
-            f"| {r['name']} ({r['kind']}) | {r['faces']} | {conf_s} | {abf_s} | {fmt_t(ours)} "
+            f"| {r['name']} ({kind_label(r)}) | {r['faces']} | {conf_s} | {abf_s} | {fmt_t(ours)} "
             f"| {fmt_r(ours / conf) if conf else '-'} | {fmt_t(ours_c)} "
             f"| {fmt_r(ours_c / conf) if conf and ours_c else '-'} | {b.get('constraints', 0)} "
             f"| {' / '.join(q('flipped', k) for k in methods)} "
@@ -272,6 +288,8 @@ def igl_table(rows):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--meshes", default=",".join(DEFAULT_MESHES), help="real meshes ('' for none)")
+    ap.add_argument("--tiled", default=",".join(DEFAULT_TILED),
+                    help=f"real meshes cut into islands along a {TILE_CELLS}^3 grid ('' for none)")
     ap.add_argument("--sizes", default="10k,100k,300k,1M", help="synthetic grids ('' for none)")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--max-blender-faces", type=int, default=350_000)
