@@ -563,7 +563,7 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
   };
   const int threads = current_island() ? current_island()->threads : 1;
   std::optional<Round> ahead;  // the next round, already run
-  for (int rings = 2; !pending.empty(); rings *= 2) {
+  for (int rings = 2, next = 4; !pending.empty(); rings = next, next = 2 * rings) {
     Round round;
     if (ahead) {
       round = std::move(*ahead);
@@ -591,6 +591,13 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
     // caller would rather go on another way (StuckCluster) than have the
     // other clusters grown for a repair that fails anyway
     if (stuck && on_stuck == StuckCluster::give_up) return give_up();
+    // Else a size that holds a cluster stuck holds it one size up as well,
+    // as a rule: the clusters skip that size (unless it already ran ahead).
+    // Constrained man: its two 490-face clusters failed at 4 rings after 77
+    // and 40 iterations (one stuck at 2 and 4) and came right at 8; CLI best
+    // of 3: repair 0.76 -> 0.46 s, the same map. On the other 15 constraint
+    // sets and the 94 cases no cluster the repair grows gets stuck.
+    if (stuck && !ahead) next = 4 * rings;
     pending.swap(failed);
   }
   flipped.clear();

@@ -9,8 +9,9 @@
 // patch's fixed vertices become pins. The free vertices split into
 // clusters that no face joins, each repaired on its own (man: 2149 flipped
 // faces in one 12k-face patch took 54 Newton steps on the whole of it).
-// A cluster's patch grows (2, 4, 8, ... rings) while it fails, up to half
-// the island; past that the whole-island stage (refine_stage) takes over.
+// A cluster's patch grows (2, 4, 8, ... rings; a size skipped after a stuck one)
+// while it fails, up to half the island; past that the whole-island stage
+// (refine_stage) takes over.
 // (A stuck cluster, see StuckCluster, may stop sooner.)
 // A cluster alone in its round has the next round (its patch at twice the
 // rings) run beside it on the island's second thread (or after it, on
@@ -41,9 +42,9 @@ struct LocalRepair {
 // A cluster whose untangling unflips no face at all is stuck: the rows
 // hold it at that size. Where the caller can go on another way (the early
 // try, before re-weighting resumes) the repair gives up on it; else its
-// patch grows like any other that failed (constrained man: two clusters of
-// 490 faces, one stuck at 2 and 4 rings, both repaired at 8, where the
-// whole-island stage failed after 4 s).
+// patch grows like any other that failed, but by two sizes at once
+// (constrained man: two clusters of 490 faces, one stuck at 2 and 4 rings,
+// both repaired at 8, where the whole-island stage failed after 4 s).
 enum class StuckCluster { give_up, grow };
 
 // Untangling iterations a round gets before it yields to the next round
