@@ -574,6 +574,7 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
       else run_round(in, round, threads, uv);
     }
     if (round.uv && round.attempts[0].repaired) uv = std::move(*round.uv);
+    out.sizes.push_back(rings);
     std::vector<int> failed;
     bool stuck = false;
     for (size_t c = 0; c < round.attempts.size(); ++c) {

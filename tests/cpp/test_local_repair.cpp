@@ -293,6 +293,28 @@ TEST(LocalRepair, RoundWhoseNextRoundFailsRunsAgainInFull) {
   EXPECT_EQ((rerun_two - patient).cwiseAbs().maxCoeff(), 0.0);
 }
 
+// A round where a cluster is stuck (its untangling unflips no face) is
+// followed by the size after next: a far vertex pushed across its fan,
+// with 5 untangling iterations allowed, holds its cluster at 2 rings, and
+// the rounds go 2, 8, 16 rings (not 2, 4, 8, 16). The faces reported
+// flipped are the ones the map has.
+TEST(LocalRepair, RoundWithAStuckClusterSkipsASize) {
+  const FirstSolve p = first_solve(sphere_with_hole(40, 80, 0.2));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
+  const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, p.prepared[0].frames);
+  cuv::MatX2d uv = p.stitched.uv;
+  push_far_vertex(mesh, flipped_here(mesh, uv), 8.0, uv);
+  std::vector<int> flipped = flipped_here(mesh, uv);
+  cuv::Options options;
+  options.untangle_iterations = 5;
+  const cuv::LocalRepair r = cuv::repair_flips_locally(mesh, faces, rows, options, uv, flipped);
+  ASSERT_GE(r.sizes.size(), 2u);
+  EXPECT_EQ(r.sizes[0], 2);
+  EXPECT_EQ(r.sizes[1], 8);
+  EXPECT_EQ(flipped, flipped_here(mesh, uv));
+}
+
 TEST(LocalRepair, KeepsALineThroughTheClusterStraight) {
   cuv::Constraint line;
   const cuv::MeshInput in = cap_with_meridian(&line);

@@ -37,6 +37,7 @@ struct LocalRepair {
   int faces = 0;       // the largest patch tried
   int iterations = 0;  // untangling and refinement iterations, every attempt
   int tails = 0;       // patches whose last short faces came right on a sub-patch
+  std::vector<int> sizes;  // the rings of each round, in turn
 };
 
 // A cluster whose untangling unflips no face at all is stuck: the rows
