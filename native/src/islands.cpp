@@ -38,8 +38,16 @@ std::vector<Island> partition_along_seams(const MeshInput& input, const EdgeTabl
   const int m = static_cast<int>(F.rows());
   const std::vector<uint64_t> seams = seam_keys(input.seams);
 
-  // Glue faces and their corners across every non-seam interior edge.
+  // Glue faces and their corners across every non-seam interior edge; the
+  // two sides (3 f + corner) then share the edge in the island, as do those
+  // of a seam glued at both ends (below).
   UnionFind faces(m), corners(3 * m);
+  std::vector<int> twin(static_cast<size_t>(3 * m), -1);
+  auto pair_sides = [&](const EdgeUse& x, const EdgeUse& y) {
+    if (x.forward == y.forward) return;  // (validate_input names such faces)
+    twin[3 * x.face + x.corner] = 3 * y.face + y.corner;
+    twin[3 * y.face + y.corner] = 3 * x.face + x.corner;
+  };
   for (const auto& [begin, end] : edges.groups()) {
     if (end - begin != 2) continue;
     const EdgeUse& x = edges.uses()[begin];
@@ -47,13 +55,9 @@ std::vector<Island> partition_along_seams(const MeshInput& input, const EdgeTabl
     if (std::binary_search(seams.begin(), seams.end(), x.key)) continue;
     faces.unite(x.face, y.face);
     for (const auto& [p, q] : corners_across(x, y)) corners.unite(p, q);
+    pair_sides(x, y);
   }
 
-  auto glued_at_both_ends = [&](const EdgeUse& x, const EdgeUse& y) {
-    const auto pairs = corners_across(x, y);
-    return corners.find(pairs[0].first) == corners.find(pairs[0].second) &&
-           corners.find(pairs[1].first) == corners.find(pairs[1].second);
-  };
   std::vector<Island> islands;
   std::vector<int> island_face(static_cast<size_t>(m), -1);          // face -> its index in its island
   std::vector<int> island_of_root(static_cast<size_t>(m), -1);       // face root -> island
@@ -80,20 +84,6 @@ std::vector<Island> partition_along_seams(const MeshInput& input, const EdgeTabl
     island.corner_vertex.push_back(cv);
   }
 
-  // Two sides share their edge in the island where their corners are glued
-  // at both ends (a seam glued at both ends too: it opens nothing).
-  for (Island& island : islands) island.twin_side.assign(3 * island.triangles.size(), -1);
-  for (const auto& [begin, end] : edges.groups()) {
-    if (end - begin != 2) continue;
-    const EdgeUse& x = edges.uses()[begin];
-    const EdgeUse& y = edges.uses()[begin + 1];
-    if (x.forward == y.forward || !glued_at_both_ends(x, y)) continue;  // (validate_input names such faces)
-    std::vector<int>& twin = islands[island_of_root[faces.find(x.face)]].twin_side;
-    const int sx = 3 * island_face[x.face] + x.corner, sy = 3 * island_face[y.face] + y.corner;
-    twin[sx] = sy;
-    twin[sy] = sx;
-  }
-
   // A seam edge whose two ends both stay glued (no other seam or border at
   // either end) opens nothing: the error for a closed island names it.
   for (Eigen::Index s = 0; s < input.seams.rows(); ++s) {
@@ -101,11 +91,24 @@ std::vector<Island> partition_along_seams(const MeshInput& input, const EdgeTabl
     if (g < 0 || edges.groups()[g].second - edges.groups()[g].first != 2) continue;
     const EdgeUse& x = edges.uses()[edges.groups()[g].first];
     const EdgeUse& y = edges.uses()[edges.groups()[g].first + 1];
-    if (glued_at_both_ends(x, y))
-      islands[island_of_root[faces.find(x.face)]].idle_seams.push_back(
-          {static_cast<int>(s), input.seams(s, 0), input.seams(s, 1)});
+    const auto pairs = corners_across(x, y);
+    if (corners.find(pairs[0].first) != corners.find(pairs[0].second) ||
+        corners.find(pairs[1].first) != corners.find(pairs[1].second))
+      continue;
+    islands[island_of_root[faces.find(x.face)]].idle_seams.push_back(
+        {static_cast<int>(s), input.seams(s, 0), input.seams(s, 1)});
+    pair_sides(x, y);
   }
 
+  // The twins in each island's own numbering of its faces.
+  for (Island& island : islands) {
+    island.twin_side.assign(3 * island.triangles.size(), -1);
+    for (size_t k = 0; k < island.triangles.size(); ++k)
+      for (int i = 0; i < 3; ++i) {
+        const int t = twin[3 * island.triangles[k] + i];
+        if (t >= 0) island.twin_side[3 * k + i] = 3 * island_face[t / 3] + t % 3;
+      }
+  }
   return islands;
 }
 

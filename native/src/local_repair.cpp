@@ -574,13 +574,12 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
       else run_round(in, round, threads, uv);
     }
     if (round.uv && round.attempts[0].repaired) uv = std::move(*round.uv);
-    out.sizes.push_back(rings);
     std::vector<int> failed;
     bool stuck = false;
     for (size_t c = 0; c < round.attempts.size(); ++c) {
       const Attempt& a = round.attempts[c];
       if (a.too_large) return give_up();  // the whole-island stage does better
-      out.rings = std::max(out.rings, rings);
+      if (c == 0) out.sizes.push_back(rings);
       out.faces = std::max(out.faces, a.faces);
       out.iterations += a.iterations;
       out.tails += a.tail;

@@ -99,7 +99,7 @@ TEST(LocalRepair, UnflipsTheClusterAndLeavesTheRestWhereStep2PutIt) {
   const std::vector<int> distance = rings_from(mesh, before);
   int kept = 0;
   for (size_t v = 0; v < distance.size(); ++v) {
-    if (distance[v] >= 0 && distance[v] <= r.rings) continue;
+    if (distance[v] >= 0 && distance[v] <= r.rings()) continue;
     EXPECT_EQ(uv(v, 0), p.stitched.uv(v, 0)) << "vertex " << v;
     EXPECT_EQ(uv(v, 1), p.stitched.uv(v, 1)) << "vertex " << v;
     ++kept;
@@ -140,7 +140,7 @@ TEST(LocalRepair, RepairsSeparateClustersEachWhereItIs) {
   const std::vector<int> distance = rings_from(mesh, before);
   int kept = 0;
   for (size_t v = 0; v < distance.size(); ++v) {
-    if (static_cast<int>(v) == far || (distance[v] >= 0 && distance[v] <= r.rings)) continue;
+    if (static_cast<int>(v) == far || (distance[v] >= 0 && distance[v] <= r.rings())) continue;
     EXPECT_EQ(uv(v, 0), p.stitched.uv(v, 0)) << "vertex " << v;
     EXPECT_EQ(uv(v, 1), p.stitched.uv(v, 1)) << "vertex " << v;
     ++kept;
@@ -212,9 +212,9 @@ TEST(LocalRepair, RoundRunAheadGivesTheMapOfRoundsInTurn) {
       one = cuv::repair_flips_locally(mesh, faces, rows, options, uv_one, flipped_one);
     }
     ASSERT_TRUE(one.success);
-    EXPECT_EQ(one.rings, c.rings);
+    EXPECT_EQ(one.rings(), c.rings);
     ASSERT_TRUE(two.success);
-    EXPECT_EQ(two.rings, one.rings);
+    EXPECT_EQ(two.rings(), one.rings());
     EXPECT_EQ(two.iterations, one.iterations);
     EXPECT_EQ((uv_two - uv_one).cwiseAbs().maxCoeff(), 0.0);
     EXPECT_TRUE(flipped_here(mesh, uv_two).empty());
@@ -252,7 +252,7 @@ TEST(LocalRepair, RoundThatHasNotComeRightYieldsToTheOneBesideIt) {
     EXPECT_TRUE(r.success);
     EXPECT_TRUE(flipped.empty());
     EXPECT_TRUE(flipped_here(mesh, uv).empty());
-    return r.rings;
+    return r.rings();
   };
   cuv::MatX2d patient, yielded_one, yielded_two;
   EXPECT_EQ(repair(2, cuv::kYieldAfter, patient), 2);
@@ -284,10 +284,10 @@ TEST(LocalRepair, RoundWhoseNextRoundFailsRunsAgainInFull) {
   const cuv::LocalRepair a = repair(2, cuv::kYieldAfter, patient);
   const cuv::LocalRepair b = repair(1, 0, rerun_one);
   const cuv::LocalRepair c = repair(2, 0, rerun_two);
-  EXPECT_EQ(a.rings, 2);
+  EXPECT_EQ(a.rings(), 2);
   EXPECT_EQ(a.faces, 448);
-  EXPECT_EQ(b.rings, 2);
-  EXPECT_EQ(c.rings, 2);
+  EXPECT_EQ(b.rings(), 2);
+  EXPECT_EQ(c.rings(), 2);
   EXPECT_EQ(b.iterations, a.iterations);  // the yielded round's none, then the rerun's
   EXPECT_EQ((rerun_one - patient).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ((rerun_two - patient).cwiseAbs().maxCoeff(), 0.0);

@@ -33,11 +33,12 @@ namespace cuv {
 
 struct LocalRepair {
   bool success = false;
-  int rings = 0;       // the most any cluster's patch took (or was tried with)
+  std::vector<int> sizes;  // the rings of each round tried, in turn (growing)
   int faces = 0;       // the largest patch tried
   int iterations = 0;  // untangling and refinement iterations, every attempt
   int tails = 0;       // patches whose last short faces came right on a sub-patch
-  std::vector<int> sizes;  // the rings of each round, in turn
+  // the most any cluster's patch took (or was tried with)
+  int rings() const { return sizes.empty() ? 0 : sizes.back(); }
 };
 
 // A cluster whose untangling unflips no face at all is stuck: the rows
