@@ -84,12 +84,6 @@ def constraint_set(shape, board=6):
     return out
 
 
-def strip_seams(shape, k):
-    """Seams along k - 1 vertical grid lines: k islands side by side."""
-    nx, ny = shape
-    return [[vid(nx, i, j), vid(nx, i, j + 1)] for s in range(1, k) for i in [s * nx // k] for j in range(ny)]
-
-
 def write_off(path, V, F):
     with open(path + ".part", "w") as f:
         f.write(f"OFF\n{len(V)} {len(F)} 0\n")
@@ -110,15 +104,6 @@ def make(name, n_triangles, out=OUT):
         json.dump({"seams": [], "constraints": []}, open(plain, "w"))
         json.dump({"seams": [], "constraints": constraint_set(shape)}, open(constrained, "w"))
     return mesh, plain, constrained
-
-
-def make_islands(name, n_triangles, k, out=OUT):
-    """The grid cut into k islands (strips): writes and returns the case path."""
-    mesh, _, _ = make(name, n_triangles, out)
-    case = os.path.join(out, f"grid_{name}.islands{k}.json")
-    if not os.path.exists(case):
-        json.dump({"seams": strip_seams(grid_shape(n_triangles), k), "constraints": []}, open(case, "w"))
-    return mesh, case
 
 
 def main():

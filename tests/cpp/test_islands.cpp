@@ -1,6 +1,8 @@
 // Cutting along seams and the topology of each island.
 #include <gtest/gtest.h>
 
+#include <numeric>
+
 #include "cuv/errors.h"
 #include "cuv/homology.h"
 #include "cuv/islands.h"
@@ -113,12 +115,15 @@ cuv::TriMesh built_by_add_face(const cuv::Island& island, const cuv::TriMesh& po
   return mesh;
 }
 
-// The triangles in another order (every 7th of them, cyclically), which
-// makes add_face join fans that grew apart.
+// The triangles in another order (every 7th of them, cyclically; a
+// stride prime to their count, so each comes once), which makes add_face
+// join fans that grew apart.
 cuv::MeshInput shuffled(cuv::MeshInput in) {
   const Eigen::Index m = in.triangles.rows();
+  Eigen::Index stride = 7;
+  while (m > 1 && std::gcd(stride, m) != 1) ++stride;
   cuv::MatX3i t(m, 3);
-  for (Eigen::Index k = 0; k < m; ++k) t.row(k) = in.triangles.row((7 * k) % m);
+  for (Eigen::Index k = 0; k < m; ++k) t.row(k) = in.triangles.row((stride * k) % m);
   in.triangles = t;
   return in;
 }
