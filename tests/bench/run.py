@@ -199,6 +199,16 @@ def fmt_r(x):
     return "-" if x is None else f"{x:.2f}x"
 
 
+def round_ratios(ours, conformal):
+    """The spread of ours / Conformal over the rounds ("0.21-0.34"): each
+    round times both within seconds of each other, so its ratio is free of
+    the slower drifts of the machine's speed that move the medians."""
+    pairs = [a / b for a, b in zip(ours, conformal) if b]
+    if len(pairs) < 2 or len(ours) != len(conformal):
+        return "-"
+    return f"{min(pairs):.2f}-{max(pairs):.2f}"
+
+
 def flip_free_stage(summary):
     """What made the result flip-free after re-weighting (the islands'
     stages): "local" (the flipped faces' neighbourhoods untangled),
@@ -226,7 +236,8 @@ def kind_label(row):
 
 def table(rows, args):
     head = ("| mesh | faces | Blender Conformal s | Blender Angle Based s | ours s | ours / Conformal "
-            "| ours constrained s | constrained / Conformal | constraints | flips C / AB / ours / ours-c "
+            "| ours constrained s | constrained / Conformal | per round (plain; constrained) "
+            "| constraints | flips C / AB / ours / ours-c "
             "| isometric C / AB / ours / ours-c | ours: native s (op overhead s) | CLI total s "
             "| CLI step1 / step2 / refine s | re-weighting it. (plain / c) | flip-free stage (plain / c) | CLI peak MB |")
     lines = [head, "|" + "|".join(["---"] * (head.count("|") - 1)) + "|"]
@@ -257,7 +268,10 @@ def table(rows, args):
         lines.append(
             f"| {r['name']} ({kind_label(r)}) | {r['faces']} | {conf_s} | {abf_s} | {fmt_t(ours)} "
             f"| {fmt_r(ours / conf) if conf else '-'} | {fmt_t(ours_c)} "
-            f"| {fmt_r(ours_c / conf) if conf and ours_c else '-'} | {b.get('constraints', 0)} "
+            f"| {fmt_r(ours_c / conf) if conf and ours_c else '-'} "
+            f"| {round_ratios(m['cuv']['runs'], m.get('CONFORMAL', {}).get('runs', []))}; "
+            f"{round_ratios(m.get('cuv_constrained', {}).get('runs', []), m.get('CONFORMAL', {}).get('runs', []))} "
+            f"| {b.get('constraints', 0)} "
             f"| {' / '.join(q('flipped', k) for k in methods)} "
             f"| {' / '.join(q('isometric', k) for k in methods)} "
             f"| {fmt_t(native)} ({fmt_t(overhead)}) "
