@@ -115,9 +115,9 @@ cuv::TriMesh built_by_add_face(const cuv::Island& island, const cuv::TriMesh& po
   return mesh;
 }
 
-// The triangles in another order (every 7th of them, cyclically; a
-// stride prime to their count, so each comes once), which makes add_face
-// join fans that grew apart.
+// The triangles in another order (every 7th of them cyclically, or the
+// next stride prime to their count, so that each comes once), which makes
+// add_face join fans that grew apart.
 cuv::MeshInput shuffled(cuv::MeshInput in) {
   const Eigen::Index m = in.triangles.rows();
   Eigen::Index stride = 7;
