@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "cuv/errors.h"
 #include "cuv/io/mesh_file.h"
@@ -137,6 +138,76 @@ TEST(BadInputIo, HugeHeaderCountsDoNotAllocate) {
                                       "property double x\nproperty double y\nproperty double z\nelement junk 2000000000\n"
                                       "end_header\n");
   EXPECT_NE(input_error([&] { cuv::read_mesh(ply); }).find("the data ends inside vertex 0"), std::string::npos);
+}
+
+// 4 bytes of a binary OFF, little-endian.
+std::string le32(const void* p) {
+  unsigned char b[4];
+  std::memcpy(b, p, 4);
+  const uint16_t one = 1;
+  if (*reinterpret_cast<const unsigned char*>(&one) == 0) std::reverse(b, b + 4);
+  return std::string(reinterpret_cast<const char*>(b), 4);
+}
+std::string le32(int32_t i) { return le32(&i); }
+
+// A binary OFF as OpenMesh writes it: little-endian int32 counts, float32
+// coordinates (a normal after each vertex for "NOFF"), int32 face lists.
+std::string binary_off(const std::string& header, const std::vector<std::vector<float>>& vertices,
+                       const std::vector<std::vector<int32_t>>& faces, int32_t n_faces = -1) {
+  std::string out = header + "\n" + le32(static_cast<int32_t>(vertices.size())) +
+                    le32(n_faces >= 0 ? n_faces : static_cast<int32_t>(faces.size())) + le32(0);
+  for (const auto& v : vertices)
+    for (const float& x : v) out += le32(&x);
+  for (const auto& f : faces) {
+    out += le32(static_cast<int32_t>(f.size()));
+    for (int32_t i : f) out += le32(i);
+  }
+  return out;
+}
+
+TEST(BadInputIo, BinaryOffAsOpenMeshWritesIt) {
+  const std::vector<std::vector<int32_t>> faces = {{0, 1, 2}, {0, 2, 3, 1}};
+  const std::string plain =
+      write_bytes("plain.off", binary_off("OFF BINARY", {{0, 0, 0}, {1.5f, 0, 0}, {0, 2, 0}, {0, 0, 0.25f}}, faces));
+  const std::string normals = write_bytes(
+      "normals.off", "# CGAL's tools write comments first\n" +
+                         binary_off("NOFF BINARY", {{0, 0, 0, 0, 0, 1}, {1.5f, 0, 0, 0, 0, 1}, {0, 2, 0, 0, 0, 1},
+                                                    {0, 0, 0.25f, 0, 0, 1}},
+                                    faces));
+  for (const std::string& path : {plain, normals}) {
+    const cuv::PolygonMesh m = cuv::read_mesh(path);
+    ASSERT_EQ(m.vertices.rows(), 4) << path;
+    EXPECT_EQ(m.vertices(1, 0), 1.5) << path;
+    EXPECT_EQ(m.vertices(2, 1), 2.0) << path;
+    EXPECT_EQ(m.vertices(3, 2), 0.25) << path;
+    ASSERT_EQ(m.faces.size(), 2u) << path;
+    EXPECT_EQ(m.faces[1], (std::vector<int>{0, 2, 3, 1})) << path;
+  }
+}
+
+TEST(BadInputIo, BinaryOffCountsAreCheckedAgainstTheBytes) {
+  const std::vector<std::vector<float>> corners = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  // a face of 2^29 vertices in a few bytes (OpenMesh's reader took 2 GB on such a file, tests/fuzz)
+  const std::string face =
+      write_bytes("huge_face.off", binary_off("OFF BINARY", corners, {}, 1) + le32(1 << 29) + le32(0));
+  EXPECT_EQ(input_error([&] { cuv::read_mesh(face); }), face + ": not a readable binary off file: the file ends inside face 0");
+  const std::string count = write_bytes("face_count.off", binary_off("OFF BINARY", corners, {{0, 1, 2}}, 2000000000));
+  EXPECT_EQ(input_error([&] { cuv::read_mesh(count); }),
+            count + ": not a readable binary off file: the file ends at face 1 of 2000000000");
+  const std::string vertices =
+      write_bytes("vertex_count.off", "OFF BINARY\n" + le32(2147483647) + le32(1) + le32(0) + le32(0));
+  EXPECT_EQ(input_error([&] { cuv::read_mesh(vertices); }),
+            vertices + ": not a readable binary off file: the file ends at vertex 0 of 2147483647");
+  const std::string negative = write_bytes("negative.off", "OFF BINARY\n" + le32(-3) + le32(1) + le32(0));
+  EXPECT_EQ(input_error([&] { cuv::read_mesh(negative); }),
+            negative + ": not a readable binary off file: negative counts (-3 vertices, 1 faces)");
+  const std::string two = write_bytes("two.off", binary_off("OFF BINARY", corners, {{0, 1}}));
+  EXPECT_EQ(input_error([&] { cuv::read_mesh(two); }), two + ": face 0 has 2 vertices");
+  // the fuzzer's file itself: "OFFBINARY" and no line after it
+  const std::string fuzzed = write_bytes(
+      "fuzzed.off", std::string("OFFBINARY\xf6\xc6\xcb\xdf\xcd\xdf\xcf\xed" "0 iiii", 23) + std::string(28, '\0') +
+                        "\x7f" + std::string(13, '\0') + "OFF 70");
+  EXPECT_EQ(input_error([&] { cuv::read_mesh(fuzzed); }), fuzzed + ": not a readable off file: the file ends after its header");
 }
 
 }  // namespace

@@ -3,10 +3,6 @@
 #include "cuv/errors.h"
 #include "cuv/io/mesh_readers.h"
 
-#include <OpenMesh/Core/IO/IOManager.hh>
-#include <OpenMesh/Core/IO/importer/BaseImporter.hh>
-#include <OpenMesh/Core/System/omstream.hh>
-
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -18,116 +14,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <mutex>
 #include <sstream>
 
 namespace cuv {
 namespace {
-
-// Collects what the readers report, in file order, and nothing else. Every
-// other callback (normals, colours, texcoords, halfedge building) is ignored.
-class RawImporter : public OpenMesh::IO::BaseImporter {
- public:
-  std::vector<OpenMesh::Vec3d> points;
-  std::vector<std::vector<int>> faces;
-
-  OpenMesh::VertexHandle add_vertex(const OpenMesh::Vec3f& p) override {
-    return add_vertex(OpenMesh::Vec3d(p[0], p[1], p[2]));
-  }
-  OpenMesh::VertexHandle add_vertex(const OpenMesh::Vec3d& p) override {
-    points.push_back(p);
-    return OpenMesh::VertexHandle(static_cast<int>(points.size()) - 1);
-  }
-  OpenMesh::VertexHandle add_vertex() override { return add_vertex(OpenMesh::Vec3d(0, 0, 0)); }
-  void set_point(OpenMesh::VertexHandle vh, const OpenMesh::Vec3f& p) override {
-    if (vh.idx() >= 0 && vh.idx() < static_cast<int>(points.size())) {
-      points[vh.idx()] = OpenMesh::Vec3d(p[0], p[1], p[2]);
-    }
-  }
-  OpenMesh::FaceHandle add_face(const VHandles& vhs) override {
-    std::vector<int> face;
-    face.reserve(vhs.size());
-    for (const auto& vh : vhs) face.push_back(vh.idx());
-    faces.push_back(std::move(face));
-    return OpenMesh::FaceHandle(static_cast<int>(faces.size()) - 1);
-  }
-  void reserve(unsigned int nv, unsigned int, unsigned int nf) override {
-    // Header counts of a corrupt file can be huge; they are only a hint.
-    points.reserve(std::min(nv, 1u << 20));
-    faces.reserve(std::min(nf, 1u << 20));
-  }
-  size_t n_vertices() const override { return points.size(); }
-  size_t n_faces() const override { return faces.size(); }
-  size_t n_edges() const override { return 0; }
-
-  // Only OpenMesh's own .om format builds halfedges directly; it is not accepted.
-  OpenMesh::HalfedgeHandle add_edge(OpenMesh::VertexHandle, OpenMesh::VertexHandle) override {
-    return OpenMesh::HalfedgeHandle();
-  }
-  OpenMesh::FaceHandle add_face(OpenMesh::HalfedgeHandle) override {
-    return OpenMesh::FaceHandle();
-  }
-
-  // Attributes the unwrapper does not use.
-  void add_face_texcoords(OpenMesh::FaceHandle, OpenMesh::VertexHandle,
-                          const std::vector<OpenMesh::Vec2f>&) override {}
-  void add_face_texcoords(OpenMesh::FaceHandle, OpenMesh::VertexHandle,
-                          const std::vector<OpenMesh::Vec3f>&) override {}
-  void set_face_texindex(OpenMesh::FaceHandle, int) override {}
-  void set_halfedge(OpenMesh::VertexHandle, OpenMesh::HalfedgeHandle) override {}
-  void set_normal(OpenMesh::VertexHandle, const OpenMesh::Vec3f&) override {}
-  void set_normal(OpenMesh::VertexHandle, const OpenMesh::Vec3d&) override {}
-  void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec3uc&) override {}
-  void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec4uc&) override {}
-  void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec3f&) override {}
-  void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec4f&) override {}
-  void set_texcoord(OpenMesh::VertexHandle, const OpenMesh::Vec2f&) override {}
-  void set_status(OpenMesh::VertexHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-  void set_next(OpenMesh::HalfedgeHandle, OpenMesh::HalfedgeHandle) override {}
-  void set_face(OpenMesh::HalfedgeHandle, OpenMesh::FaceHandle) override {}
-  void request_face_texcoords2D() override {}
-  void set_texcoord(OpenMesh::HalfedgeHandle, const OpenMesh::Vec2f&) override {}
-  void set_texcoord(OpenMesh::VertexHandle, const OpenMesh::Vec3f&) override {}
-  void set_texcoord(OpenMesh::HalfedgeHandle, const OpenMesh::Vec3f&) override {}
-  void set_status(OpenMesh::HalfedgeHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec3uc&) override {}
-  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec4uc&) override {}
-  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec3f&) override {}
-  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec4f&) override {}
-  void set_status(OpenMesh::EdgeHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-  void set_normal(OpenMesh::FaceHandle, const OpenMesh::Vec3f&) override {}
-  void set_normal(OpenMesh::FaceHandle, const OpenMesh::Vec3d&) override {}
-  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec3uc&) override {}
-  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec4uc&) override {}
-  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec3f&) override {}
-  void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec4f&) override {}
-  void set_status(OpenMesh::FaceHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-  void add_texture_information(int, std::string) override {}
-};
-
-// OpenMesh prints reader warnings on stderr; the CLI promises exactly one
-// error line, so they are silenced while reading (and restored afterwards).
-class SilencedOpenMeshLog {
- public:
-  SilencedOpenMeshLog()
-      : err_(::omerr().is_enabled()),
-        log_(::omlog().is_enabled()),
-        out_(::omout().is_enabled()) {
-    ::omerr().disable();
-    ::omlog().disable();
-    ::omout().disable();
-  }
-  ~SilencedOpenMeshLog() {
-    if (err_) ::omerr().enable();
-    if (log_) ::omlog().enable();
-    if (out_) ::omout().enable();
-  }
-  SilencedOpenMeshLog(const SilencedOpenMeshLog&) = delete;
-  SilencedOpenMeshLog& operator=(const SilencedOpenMeshLog&) = delete;
-
- private:
-  bool err_, log_, out_;
-};
 
 std::string lower_extension(const std::string& path) {
   const auto slash = path.find_last_of('/');
@@ -217,39 +107,9 @@ PolygonMesh read_mesh(const std::string& path) {
     if (in.bad()) throw InputError(path + ": cannot read file (" + std::strerror(errno) + ")");
     text = buffer.str();
   }
-  {
-    PolygonMesh own;
-    const bool done = ext == "ply"   ? (own = read_ply(path, text), true)
-                      : ext == "obj" ? (own = read_obj(path, text), true)
-                                     : read_off_ascii(path, text, own);
-    if (done) {
-      if (own.faces.empty()) throw InputError(path + ": the file has no faces");
-      check_face_indices(path, static_cast<size_t>(own.vertices.rows()), own.faces);
-      return own;
-    }
-  }
-
-  // Only a binary OFF gets here: float32 coordinates by definition.
-  RawImporter raw;
-  bool ok = false;
-  {
-    // OpenMesh's readers are shared singletons with per-read state.
-    static std::mutex reader_mutex;
-    const std::lock_guard<std::mutex> lock(reader_mutex);
-    SilencedOpenMeshLog quiet;
-    OpenMesh::IO::Options options;  // positions and faces only
-    ok = OpenMesh::IO::IOManager().read(path, raw, options);
-  }
-  if (!ok) throw InputError(path + ": not a readable " + ext + " file");
-  if (raw.faces.empty()) throw InputError(path + ": the file has no faces");
-  check_face_indices(path, raw.points.size(), raw.faces);
-
-  PolygonMesh mesh;
-  mesh.vertices.resize(static_cast<Eigen::Index>(raw.points.size()), 3);
-  for (size_t i = 0; i < raw.points.size(); ++i) {
-    for (int k = 0; k < 3; ++k) mesh.vertices(static_cast<Eigen::Index>(i), k) = raw.points[i][k];
-  }
-  mesh.faces = std::move(raw.faces);
+  PolygonMesh mesh = ext == "ply" ? read_ply(path, text) : ext == "obj" ? read_obj(path, text) : read_off(path, text);
+  if (mesh.faces.empty()) throw InputError(path + ": the file has no faces");
+  check_face_indices(path, static_cast<size_t>(mesh.vertices.rows()), mesh.faces);
   return mesh;
 }
 

@@ -87,9 +87,84 @@ bool parse_long(const std::string& token, long long& x) {
 
 // ---- OFF --------------------------------------------------------------------
 
+// Binary OFF as OpenMesh reads and writes it (the reader this one replaced,
+// whose loops trusted the counts: a face of 2^29 vertices in 71 bytes took
+// 2 GB, found by tests/fuzz): after the header line, little-endian int32
+// vertex, face and edge counts; per vertex float32 x y z, then a float32
+// normal (N), int32 r g b (C) and float32 s t (ST); per face an int32 count
+// and that many int32 indices, no colour. Every count is checked against the
+// bytes left before anything is read or reserved.
+class LittleEndianWords {
+ public:
+  LittleEndianWords(const std::string& text, size_t start) : text_(text), pos_(start) {}
+  bool next(int32_t& x) { return take(&x); }
+  bool next(float& x) { return take(&x); }
+  size_t words_left() const { return (text_.size() - std::min(text_.size(), pos_)) / 4; }
+
+ private:
+  bool take(void* x) {
+    if (words_left() == 0) return false;
+    unsigned char b[4];
+    std::memcpy(b, text_.data() + pos_, 4);
+    pos_ += 4;
+    const uint16_t one = 1;
+    unsigned char low;
+    std::memcpy(&low, &one, 1);
+    if (low == 0) std::reverse(b, b + 4);  // a big-endian host
+    std::memcpy(x, b, 4);
+    return true;
+  }
+  const std::string& text_;
+  size_t pos_;
+};
+
+void read_off_binary(const std::string& path, const std::string& text, size_t start, bool normals,
+                     bool colours, bool texcoords, PolygonMesh& out) {
+  const std::string fail = path + ": not a readable binary off file: ";
+  LittleEndianWords words(text, start);
+  int32_t counts[3];
+  for (int32_t& c : counts)
+    if (!words.next(c)) throw InputError(fail + "the file ends before the vertex, face and edge counts");
+  const int32_t n_vertices = counts[0], n_faces = counts[1];
+  if (n_vertices < 0 || n_faces < 0) {
+    throw InputError(fail + "negative counts (" + str(n_vertices) + " vertices, " + str(n_faces) + " faces)");
+  }
+  const size_t per_vertex = 3 + (normals ? 3 : 0) + (colours ? 3 : 0) + (texcoords ? 2 : 0);
+  if (static_cast<size_t>(n_vertices) * per_vertex > words.words_left()) {
+    throw InputError(fail + "the file ends at vertex " + str(static_cast<long long>(words.words_left() / per_vertex)) +
+                     " of " + str(n_vertices));
+  }
+  out.vertices.resize(n_vertices, 3);
+  float x = 0;
+  for (int32_t v = 0; v < n_vertices; ++v) {
+    for (Eigen::Index k = 0; k < 3; ++k) {
+      words.next(x);
+      out.vertices(v, k) = x;
+    }
+    // the rest of the record (its size is checked above): a normal, a colour, texture coordinates
+    for (size_t k = 3; k < per_vertex; ++k) words.next(x);
+  }
+  out.faces.clear();
+  out.faces.reserve(std::min<size_t>(static_cast<size_t>(n_faces), kReserveAtMost));
+  for (int32_t f = 0; f < n_faces; ++f) {
+    int32_t k = 0;
+    if (!words.next(k)) throw InputError(fail + "the file ends at face " + str(f) + " of " + str(n_faces));
+    if (k < 3) throw InputError(path + ": face " + str(f) + " has " + str(k) + " vertices");
+    if (static_cast<size_t>(k) > words.words_left()) throw InputError(fail + "the file ends inside face " + str(f));
+    std::vector<int> face(static_cast<size_t>(k));
+    for (int& i : face) {
+      int32_t index = 0;
+      words.next(index);
+      i = index;
+    }
+    out.faces.push_back(std::move(face));
+  }
+}
+
 }  // namespace
 
-bool read_off_ascii(const std::string& path, const std::string& text, PolygonMesh& out) {
+PolygonMesh read_off(const std::string& path, const std::string& text) {
+  PolygonMesh out;
   const std::string fail = path + ": not a readable off file: ";
   // Comment and blank lines may precede the header (CGAL's tools write them).
   size_t start = 0;
@@ -111,9 +186,9 @@ bool read_off_ascii(const std::string& path, const std::string& text, PolygonMes
   while (!header.empty() && std::isspace(static_cast<unsigned char>(header.back()))) header.pop_back();
   // [ST][C][N][4][n]OFF [BINARY], as OpenMesh accepts it.
   size_t p = 0;
-  bool texcoords = false, normals = false;
+  bool texcoords = false, colours = false, normals = false;
   if (header.compare(p, 2, "ST") == 0) texcoords = true, p += 2;
-  if (header.compare(p, 1, "C") == 0) p += 1;
+  if (header.compare(p, 1, "C") == 0) colours = true, p += 1;
   if (header.compare(p, 1, "N") == 0) normals = true, p += 1;
   if (header.compare(p, 1, "4") == 0 || header.compare(p, 1, "n") == 0) {
     throw InputError(fail + "only 3D vertices are supported (header \"" + header + "\")");
@@ -122,8 +197,11 @@ bool read_off_ascii(const std::string& path, const std::string& text, PolygonMes
   std::string rest = header.substr(p + 3);
   const auto first = rest.find_first_not_of(" \t");
   rest = first == std::string::npos ? "" : rest.substr(first);
-  if (rest.rfind("BINARY", 0) == 0) return false;
-  (void)texcoords;
+  if (rest.rfind("BINARY", 0) == 0) {
+    if (eol == std::string::npos) throw InputError(fail + "the file ends after its header");
+    read_off_binary(path, text, eol + 1, normals, colours, texcoords, out);
+    return out;
+  }
 
   // Counts may follow on the header line itself ("OFF 8 6 0").
   Tokens tokens(text, rest.empty() ? (eol == std::string::npos ? text.size() : eol) : start + p + 3,
@@ -184,7 +262,7 @@ bool read_off_ascii(const std::string& path, const std::string& text, PolygonMes
   }
   out.vertices.resize(static_cast<Eigen::Index>(n_vertices), 3);
   std::copy(xyz.begin(), xyz.end(), out.vertices.data());
-  return true;
+  return out;
 }
 
 // ---- PLY --------------------------------------------------------------------

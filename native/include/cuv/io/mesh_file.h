@@ -19,20 +19,20 @@ struct PolygonMesh {
 };
 
 /// Reads an .obj, .off or .ply file (extension decides, case-insensitive).
-/// OBJ, ASCII OFF and PLY (every encoding) are read by our own readers
-/// (cuv/io/mesh_readers.h); only binary OFF, whose coordinates are float32 by
-/// definition, goes through OpenMesh's reader (without building an OpenMesh
-/// mesh: its builder would drop non-manifold and duplicate faces and so
-/// change face indices). Why not OpenMesh's readers everywhere:
+/// Every format is read by our own readers (cuv/io/mesh_readers.h), not by
+/// OpenMesh's:
 /// - they parse coordinates as 32-bit floats (a mesh at 1e12 loses its
 ///   shape); ours read doubles;
 /// - they stop at "nan" / "inf" and read the rest as garbage; ours keep the
 ///   non-finite value, so validation names the vertex as the library does;
 /// - the OBJ reader drops faces with repeated vertices (shifting every later
 ///   face index) and Debian's build aborts on an assertion for a reference
-///   like "/146"; ours report the face and its line.
+///   like "/146"; ours report the face and its line;
+/// - the OFF reader trusts the counts in the file: a face of 2^29 vertices
+///   in a 71-byte file took 2 GB; ours check every count against the bytes
+///   left (both found by tests/fuzz).
 ///
-/// Safe to call from several threads (the OpenMesh read itself is serialised).
+/// Safe to call from several threads.
 /// \throw InputError "PATH: ..." (missing file, unknown extension,
 ///        unparsable file, a face vertex index out of range).
 PolygonMesh read_mesh(const std::string& path);

@@ -1,5 +1,5 @@
 #pragma once
-// Our own readers for OBJ, ASCII OFF and PLY (ASCII and binary), used by
+// Our own readers for OBJ, OFF and PLY (ASCII and binary), used by
 // read_mesh() instead of OpenMesh's: those parse coordinates as 32-bit floats
 // (a mesh at 1e12, or a vertex 1e-3 away from one at 1e6, comes back
 // rounded), and stop at the first "nan" or "inf" and then read the rest of the
@@ -13,11 +13,10 @@
 
 namespace cuv {
 
-/// `text` is the whole file. Returns false, leaving `out` alone, for a binary
-/// OFF ("OFF BINARY"): its coordinates are float32 by definition, so
-/// OpenMesh's reader loses nothing there.
+/// OFF, ASCII or binary ("OFF BINARY": little-endian, as OpenMesh writes
+/// it; its coordinates are float32 by definition). `text` is the whole file.
 /// \throw InputError "PATH: ..." for a malformed file.
-bool read_off_ascii(const std::string& path, const std::string& text, PolygonMesh& out);
+PolygonMesh read_off(const std::string& path, const std::string& text);
 
 /// PLY in any of its three encodings; the "vertex" element's x, y, z of any
 /// numeric type and the "face" element's vertex_indices (or vertex_index)
