@@ -87,13 +87,7 @@ bool parse_long(const std::string& token, long long& x) {
 
 // ---- OFF --------------------------------------------------------------------
 
-// Binary OFF as OpenMesh reads and writes it (the reader this one replaced,
-// whose loops trusted the counts: a face of 2^29 vertices in 71 bytes took
-// 2 GB, found by tests/fuzz): after the header line, little-endian int32
-// vertex, face and edge counts; per vertex float32 x y z, then a float32
-// normal (N), int32 r g b (C) and float32 s t (ST); per face an int32 count
-// and that many int32 indices, no colour. Every count is checked against the
-// bytes left before anything is read or reserved.
+// The 4-byte little-endian words of a binary file, from `start` on.
 class LittleEndianWords {
  public:
   LittleEndianWords(const std::string& text, size_t start) : text_(text), pos_(start) {}
@@ -118,6 +112,13 @@ class LittleEndianWords {
   size_t pos_;
 };
 
+// Binary OFF as OpenMesh reads and writes it (the reader this one replaced,
+// whose loops trusted the counts: a face of 2^29 vertices in 71 bytes took
+// 2 GB, found by tests/fuzz): after the header line, little-endian int32
+// vertex, face and edge counts; per vertex float32 x y z, then a float32
+// normal (N), int32 r g b (C) and float32 s t (ST); per face an int32 count
+// and that many int32 indices, no colour. Every count is checked against the
+// bytes left before anything is read or reserved.
 void read_off_binary(const std::string& path, const std::string& text, size_t start, bool normals,
                      bool colours, bool texcoords, PolygonMesh& out) {
   const std::string fail = path + ": not a readable binary off file: ";
