@@ -85,32 +85,78 @@ bool parse_long(const std::string& token, long long& x) {
   return end == token.c_str() + token.size() && errno == 0;
 }
 
-// ---- OFF --------------------------------------------------------------------
+// ---- values ------------------------------------------------------------------
 
-// The 4-byte little-endian words of a binary file, from `start` on.
-class LittleEndianWords {
+enum class Scalar { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+
+size_t scalar_size(Scalar t) {
+  switch (t) {
+    case Scalar::Int8: case Scalar::UInt8: return 1;
+    case Scalar::Int16: case Scalar::UInt16: return 2;
+    case Scalar::Int32: case Scalar::UInt32: case Scalar::Float32: return 4;
+    case Scalar::Float64: return 8;
+  }
+  return 1;
+}
+
+bool is_integer(Scalar t) { return t != Scalar::Float32 && t != Scalar::Float64; }
+
+enum class Encoding { Ascii, Little, Big };
+
+// The values of a data section one at a time, in any encoding (PLY's data,
+// binary OFF's little-endian words).
+class DataValues {
  public:
-  LittleEndianWords(const std::string& text, size_t start) : text_(text), pos_(start) {}
-  bool next(int32_t& x) { return take(&x); }
-  bool next(float& x) { return take(&x); }
-  size_t words_left() const { return (text_.size() - std::min(text_.size(), pos_)) / 4; }
+  DataValues(const std::string& text, size_t start, int line, Encoding encoding, const std::string& fail)
+      : text_(text), tokens_(text, start, line, false), pos_(start), encoding_(encoding), fail_(fail) {}
 
- private:
-  bool take(void* x) {
-    if (words_left() == 0) return false;
-    unsigned char b[4];
-    std::memcpy(b, text_.data() + pos_, 4);
-    pos_ += 4;
-    const uint16_t one = 1;
-    unsigned char low;
-    std::memcpy(&low, &one, 1);
-    if (low == 0) std::reverse(b, b + 4);  // a big-endian host
-    std::memcpy(x, b, 4);
+  // Returns false at the end of the data.
+  bool value(Scalar type, double& x) {
+    if (encoding_ == Encoding::Ascii) {
+      std::string token;
+      if (!tokens_.next(token)) return false;
+      if (!parse_double(token, x) || (is_integer(type) && !(x == std::floor(x)))) {
+        throw InputError(fail_ + "line " + str(tokens_.line()) + ": \"" + token + "\" is not a " +
+                         (is_integer(type) ? "whole number" : "number"));
+      }
+      return true;
+    }
+    const size_t n = scalar_size(type);
+    if (pos_ + n > text_.size()) return false;
+    unsigned char b[8];
+    std::memcpy(b, text_.data() + pos_, n);
+    pos_ += n;
+    const bool big_host = [] {
+      const uint16_t one = 1;
+      unsigned char c;
+      std::memcpy(&c, &one, 1);
+      return c == 0;
+    }();
+    if ((encoding_ == Encoding::Big) != big_host) std::reverse(b, b + n);
+    switch (type) {
+      case Scalar::Int8: { int8_t v; std::memcpy(&v, b, 1); x = v; break; }
+      case Scalar::UInt8: { uint8_t v; std::memcpy(&v, b, 1); x = v; break; }
+      case Scalar::Int16: { int16_t v; std::memcpy(&v, b, 2); x = v; break; }
+      case Scalar::UInt16: { uint16_t v; std::memcpy(&v, b, 2); x = v; break; }
+      case Scalar::Int32: { int32_t v; std::memcpy(&v, b, 4); x = v; break; }
+      case Scalar::UInt32: { uint32_t v; std::memcpy(&v, b, 4); x = v; break; }
+      case Scalar::Float32: { float v; std::memcpy(&v, b, 4); x = v; break; }
+      case Scalar::Float64: { std::memcpy(&x, b, 8); break; }
+    }
     return true;
   }
+  // Bytes (binary) or characters (ASCII) left: an upper bound on the values left.
+  size_t left() const { return text_.size() - std::min(text_.size(), pos_); }
+
+ private:
   const std::string& text_;
+  Tokens tokens_;
   size_t pos_;
+  Encoding encoding_;
+  std::string fail_;
 };
+
+// ---- OFF --------------------------------------------------------------------
 
 // Binary OFF as OpenMesh reads and writes it (the reader this one replaced,
 // whose loops trusted the counts: a face of 2^29 vertices in 71 bytes took
@@ -122,41 +168,41 @@ class LittleEndianWords {
 void read_off_binary(const std::string& path, const std::string& text, size_t start, bool normals,
                      bool colours, bool texcoords, PolygonMesh& out) {
   const std::string fail = path + ": not a readable binary off file: ";
-  LittleEndianWords words(text, start);
-  int32_t counts[3];
-  for (int32_t& c : counts)
-    if (!words.next(c)) throw InputError(fail + "the file ends before the vertex, face and edge counts");
-  const int32_t n_vertices = counts[0], n_faces = counts[1];
+  DataValues words(text, start, 0, Encoding::Little, fail);
+  double counts[3];
+  for (double& c : counts)
+    if (!words.value(Scalar::Int32, c)) throw InputError(fail + "the file ends before the vertex, face and edge counts");
+  const long long n_vertices = static_cast<long long>(counts[0]), n_faces = static_cast<long long>(counts[1]);
   if (n_vertices < 0 || n_faces < 0) {
     throw InputError(fail + "negative counts (" + str(n_vertices) + " vertices, " + str(n_faces) + " faces)");
   }
-  const size_t per_vertex = 3 + (normals ? 3 : 0) + (colours ? 3 : 0) + (texcoords ? 2 : 0);
-  if (static_cast<size_t>(n_vertices) * per_vertex > words.words_left()) {
-    throw InputError(fail + "the file ends at vertex " + str(static_cast<long long>(words.words_left() / per_vertex)) +
+  const size_t per_vertex = 3 + (normals ? 3 : 0) + (colours ? 3 : 0) + (texcoords ? 2 : 0);  // 4-byte words
+  const size_t words_left = words.left() / 4;
+  if (static_cast<size_t>(n_vertices) * per_vertex > words_left) {
+    throw InputError(fail + "the file ends at vertex " + str(static_cast<long long>(words_left / per_vertex)) +
                      " of " + str(n_vertices));
   }
-  out.vertices.resize(n_vertices, 3);
-  float x = 0;
-  for (int32_t v = 0; v < n_vertices; ++v) {
+  out.vertices.resize(static_cast<Eigen::Index>(n_vertices), 3);
+  double x = 0;
+  for (Eigen::Index v = 0; v < n_vertices; ++v) {
     for (Eigen::Index k = 0; k < 3; ++k) {
-      words.next(x);
+      words.value(Scalar::Float32, x);
       out.vertices(v, k) = x;
     }
     // the rest of the record (its size is checked above): a normal, a colour, texture coordinates
-    for (size_t k = 3; k < per_vertex; ++k) words.next(x);
+    for (size_t k = 3; k < per_vertex; ++k) words.value(Scalar::Float32, x);
   }
   out.faces.clear();
   out.faces.reserve(std::min<size_t>(static_cast<size_t>(n_faces), kReserveAtMost));
-  for (int32_t f = 0; f < n_faces; ++f) {
-    int32_t k = 0;
-    if (!words.next(k)) throw InputError(fail + "the file ends at face " + str(f) + " of " + str(n_faces));
-    if (k < 3) throw InputError(path + ": face " + str(f) + " has " + str(k) + " vertices");
-    if (static_cast<size_t>(k) > words.words_left()) throw InputError(fail + "the file ends inside face " + str(f));
+  for (long long f = 0; f < n_faces; ++f) {
+    double k = 0;
+    if (!words.value(Scalar::Int32, k)) throw InputError(fail + "the file ends at face " + str(f) + " of " + str(n_faces));
+    if (k < 3) throw InputError(path + ": face " + str(f) + " has " + str(static_cast<long long>(k)) + " vertices");
+    if (static_cast<size_t>(k) > words.left() / 4) throw InputError(fail + "the file ends inside face " + str(f));
     std::vector<int> face(static_cast<size_t>(k));
     for (int& i : face) {
-      int32_t index = 0;
-      words.next(index);
-      i = index;
+      words.value(Scalar::Int32, x);
+      i = static_cast<int>(x);
     }
     out.faces.push_back(std::move(face));
   }
@@ -270,8 +316,6 @@ PolygonMesh read_off(const std::string& path, const std::string& text) {
 
 namespace {
 
-enum class Scalar { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
-
 bool scalar_type(const std::string& name, Scalar& type) {
   static const std::pair<const char*, Scalar> kTypes[] = {
       {"char", Scalar::Int8},      {"int8", Scalar::Int8},     {"uchar", Scalar::UInt8},
@@ -288,18 +332,6 @@ bool scalar_type(const std::string& name, Scalar& type) {
   return false;
 }
 
-size_t scalar_size(Scalar t) {
-  switch (t) {
-    case Scalar::Int8: case Scalar::UInt8: return 1;
-    case Scalar::Int16: case Scalar::UInt16: return 2;
-    case Scalar::Int32: case Scalar::UInt32: case Scalar::Float32: return 4;
-    case Scalar::Float64: return 8;
-  }
-  return 1;
-}
-
-bool is_integer(Scalar t) { return t != Scalar::Float32 && t != Scalar::Float64; }
-
 struct Property {
   std::string name;
   bool list = false;
@@ -312,60 +344,6 @@ struct Element {
   long long count = 0;
   std::vector<Property> properties;
   int line = 0;
-};
-
-enum class Encoding { Ascii, Little, Big };
-
-// Values of the data section one at a time, in either encoding.
-class PlyData {
- public:
-  PlyData(const std::string& text, size_t start, int line, Encoding encoding, const std::string& fail)
-      : text_(text), tokens_(text, start, line, false), pos_(start), encoding_(encoding), fail_(fail) {}
-
-  // Returns false at the end of the data.
-  bool value(Scalar type, double& x) {
-    if (encoding_ == Encoding::Ascii) {
-      std::string token;
-      if (!tokens_.next(token)) return false;
-      if (!parse_double(token, x) || (is_integer(type) && !(x == std::floor(x)))) {
-        throw InputError(fail_ + "line " + str(tokens_.line()) + ": \"" + token + "\" is not a " +
-                         (is_integer(type) ? "whole number" : "number"));
-      }
-      return true;
-    }
-    const size_t n = scalar_size(type);
-    if (pos_ + n > text_.size()) return false;
-    unsigned char b[8];
-    std::memcpy(b, text_.data() + pos_, n);
-    pos_ += n;
-    const bool big_host = [] {
-      const uint16_t one = 1;
-      unsigned char c;
-      std::memcpy(&c, &one, 1);
-      return c == 0;
-    }();
-    if ((encoding_ == Encoding::Big) != big_host) std::reverse(b, b + n);
-    switch (type) {
-      case Scalar::Int8: { int8_t v; std::memcpy(&v, b, 1); x = v; break; }
-      case Scalar::UInt8: { uint8_t v; std::memcpy(&v, b, 1); x = v; break; }
-      case Scalar::Int16: { int16_t v; std::memcpy(&v, b, 2); x = v; break; }
-      case Scalar::UInt16: { uint16_t v; std::memcpy(&v, b, 2); x = v; break; }
-      case Scalar::Int32: { int32_t v; std::memcpy(&v, b, 4); x = v; break; }
-      case Scalar::UInt32: { uint32_t v; std::memcpy(&v, b, 4); x = v; break; }
-      case Scalar::Float32: { float v; std::memcpy(&v, b, 4); x = v; break; }
-      case Scalar::Float64: { std::memcpy(&x, b, 8); break; }
-    }
-    return true;
-  }
-  // Bytes (binary) or characters (ASCII) left: an upper bound on the values left.
-  size_t left() const { return text_.size() - std::min(text_.size(), pos_); }
-
- private:
-  const std::string& text_;
-  Tokens tokens_;
-  size_t pos_;
-  Encoding encoding_;
-  std::string fail_;
 };
 
 }  // namespace
@@ -462,7 +440,7 @@ PolygonMesh read_ply(const std::string& path, const std::string& text) {
   }
 
   // ---- data
-  PlyData data(text, pos, line_no + 1, encoding, fail);
+  DataValues data(text, pos, line_no + 1, encoding, fail);
   bool have_faces = false;
   for (const Element& e : elements) {
     const bool is_vertex = &e == vertex_element;
