@@ -14,8 +14,10 @@ Conventions:
   quads, n-gons and concave polygons all work; each triangle corner is a
   Blender *loop*, which is where per-corner UVs and pins live.
 - The mesh arrays are only valid in Object Mode (or after
-  ``Object.update_from_editmode``): the unwrap switches mode once per
-  operator call with :func:`object_mode`.
+  ``Object.update_from_editmode``), and in Edit Mode the UV layers read as
+  empty: the unwrap reads and writes a copy of each mesh and loads the
+  written copy back into Edit Mode (:func:`edit_mesh_copies`); the tag list
+  leaves Edit Mode once per call (:func:`object_mode`).
 
 Version switches (the add-on runs on Blender 3.4 up to the newest ``bpy``):
 
@@ -186,6 +188,17 @@ def target_uv_layer(mesh: bpy.types.Mesh, name: str = ""):
     return mesh.uv_layers.active
 
 
+MAX_UV_LAYERS = 8  # Blender's limit (MAX_MTFACE)
+
+
+def missing_uv_layer_problem(mesh: bpy.types.Mesh, name: str = "") -> str | None:
+    """Why the target UV layer cannot be added (None: it exists or can be)."""
+    if target_uv_layer(mesh, name) is not None or len(mesh.uv_layers) < MAX_UV_LAYERS:
+        return None
+    return (f"cannot add the UV map {name or DEFAULT_UV_LAYER_NAME!r}: the mesh has "
+            f"{len(mesh.uv_layers)}, Blender's most")
+
+
 def read_loop_pins(mesh: bpy.types.Mesh, layer) -> np.ndarray:
     """(L,) bool: the loops pinned in ``layer`` (3.4: ``pin_uv``; 3.5+: same view)."""
     n_loops = len(mesh.loops)
@@ -209,9 +222,10 @@ def write_loop_pins(mesh: bpy.types.Mesh, layer, pins: np.ndarray) -> None:
         layer.data.foreach_set("pin_uv", pins)
 
 
-def read_face_groups(ob: bpy.types.Object) -> list[FaceGroup]:
-    """Face maps (3.x) or boolean face attributes (4.x+), each a polygon list."""
-    mesh = ob.data
+def read_face_groups(ob: bpy.types.Object, mesh: bpy.types.Mesh | None = None) -> list[FaceGroup]:
+    """Face maps (3.x) or boolean face attributes (4.x+), each a polygon list
+    (``mesh``: the object's mesh or a copy of it, see :func:`edit_mesh_copies`)."""
+    mesh = mesh or ob.data
     n_polygons = len(mesh.polygons)
     groups = []
     if HAS_FACE_MAPS:
@@ -267,13 +281,17 @@ def read_angles(mesh: bpy.types.Mesh) -> list[dict]:
     ]
 
 
-def read_mesh(ob: bpy.types.Object, only_selected: bool = True, uv_layer: str = "") -> MeshSnapshot:
+def read_mesh(
+    ob: bpy.types.Object, only_selected: bool = True, uv_layer: str = "", mesh: bpy.types.Mesh | None = None
+) -> MeshSnapshot:
     """Read a mesh object (Object Mode) into a :class:`MeshSnapshot`.
 
     :arg only_selected: include only selected polygons (else all visible ones).
     :arg uv_layer: the target UV layer's name ("" for the active layer).
+    :arg mesh: read this copy of the object's mesh (:func:`edit_mesh_copies`)
+       instead of ``ob.data``.
     """
-    mesh = ob.data
+    mesh = mesh or ob.data
     n_vertices = len(mesh.vertices)
     n_polygons = len(mesh.polygons)
     n_edges = len(mesh.edges)
@@ -307,7 +325,7 @@ def read_mesh(ob: bpy.types.Object, only_selected: bool = True, uv_layer: str = 
         edge_sharp=_flags(mesh, "edges", "use_edge_sharp"),
         edge_constraint=_int_attribute(mesh, EDGE_CONSTRAINT_ATTRIBUTE, "EDGE", n_edges),
         face_region=_int_attribute(mesh, FACE_REGION_ATTRIBUTE, "FACE", n_polygons),
-        face_groups=read_face_groups(ob),
+        face_groups=read_face_groups(ob, mesh),
         polygons=np.flatnonzero(include).astype(np.int32),
         tri_vertices=tri_vertices.reshape(-1, 3)[keep],
         tri_loops=tri_loops.reshape(-1, 3)[keep],
@@ -339,7 +357,9 @@ def write_corner_uvs(
     """Write per-corner UVs into the target UV layer (created if missing).
 
     Loops not listed in ``corner_loops`` keep their UVs. Call only with
-    finite values: this is the single place the add-on writes UVs.
+    finite values and where the layer can be added
+    (:func:`missing_uv_layer_problem`): this is the single place the add-on
+    writes UVs.
 
     :arg corner_loops: (m, 3) Blender loop indices.
     :arg uv: (m, 3, 2) UVs of those corners.
@@ -353,7 +373,7 @@ def write_corner_uvs(
     if layer is None:
         layer = mesh.uv_layers.new(name=name or DEFAULT_UV_LAYER_NAME)
         if layer is None:
-            raise RuntimeError(f"mesh {mesh.name!r}: cannot add a UV layer (8 at most)")
+            raise RuntimeError(missing_uv_layer_problem(mesh, name) or "cannot add a UV layer")
         if mesh.uv_layers.active is None or not name:
             mesh.uv_layers.active = layer
     loops = corner_loops.reshape(-1)
@@ -442,7 +462,8 @@ def object_mode(context: bpy.types.Context):
     Mesh arrays are only current outside Edit Mode, and each mode switch
     costs a full mesh conversion, so callers switch once per operator call.
     The same objects are in Edit Mode afterwards, with the same active
-    object and object selection.
+    object and object selection. (The unwrap reads and writes copies
+    instead: :func:`edit_mesh_copies`.)
     """
     if context.mode != "EDIT_MESH":
         yield
@@ -462,6 +483,77 @@ def object_mode(context: bpy.types.Context):
         call_operator("object.mode_set", mode="EDIT", toggle=False)
         for ob in context.view_layer.objects:
             ob.select_set(ob in selected)
+
+
+@contextlib.contextmanager
+def edit_mesh_copies(context: bpy.types.Context, objects):
+    """Meshes to read and write in bulk while ``objects`` are in Edit Mode,
+    {object: mesh}; :func:`load_edit_mesh` makes a written one the object's
+    edit mesh.
+
+    In Edit Mode the mesh arrays are stale and the UV layers read as empty.
+    Each mesh is a temporary copy taken after ``update_from_editmode``
+    (``Object.to_mesh``: outside ``bpy.data``, so undo stays Edit Mode's own
+    step; a ``Mesh.copy()`` made every unwrap a whole-file undo step). That
+    costs less than leaving Edit Mode and coming back (the medians of 12,
+    the depsgraph's updates included: bunny00, 75k faces, 0.116 against
+    0.140 s; armadillo, 52k, 0.077 against 0.102 s) and leaves modes,
+    selection and the active object alone.
+
+    Loading clears the edit BMesh, which (3.4) also forgets its Python
+    object: one that a script still holds then outlives the BMesh, and
+    Blender crashed when it went. So while a script holds one, this leaves
+    Edit Mode instead (:func:`object_mode`, whose switch retires those
+    objects as Blender always does) and yields the objects' own meshes.
+    """
+    if any(_edit_bmesh_held_by_python(ob) for ob in objects):
+        with object_mode(context):
+            yield {ob: ob.data for ob in objects}
+        return
+    copies = {}
+    try:
+        for ob in objects:
+            ob.update_from_editmode()
+            copies[ob] = ob.to_mesh(preserve_all_data_layers=True)
+        yield copies
+    finally:
+        for ob in copies:
+            ob.to_mesh_clear()
+
+
+def _edit_bmesh_held_by_python(ob: bpy.types.Object) -> bool:
+    """True when Python code still holds a ``bmesh.from_edit_mesh`` of ``ob``
+    (which hands out one object per edit mesh: it is held when references
+    other than this function's two, its name and ``getrefcount``'s own
+    argument, exist)."""
+    import sys
+
+    import bmesh
+
+    bm = bmesh.from_edit_mesh(ob.data)
+    return sys.getrefcount(bm) > 2
+
+
+def load_edit_mesh(ob: bpy.types.Object, mesh: bpy.types.Mesh) -> None:
+    """Make ``mesh`` (from :func:`edit_mesh_copies`) the object's edit mesh.
+
+    What Edit Mode keeps in the mesh (selection, the active face, hidden
+    elements, shape keys) comes back with it, and the shape key being
+    edited gives the positions, as on entering Edit Mode (without it the
+    basis showed while another key was edited). Clearing the BMesh also
+    clears its select mode (an empty one crashes Blender later), so that
+    is put back.
+    """
+    if mesh == ob.data:  # written outside Edit Mode
+        return
+    import bmesh
+
+    bm = bmesh.from_edit_mesh(ob.data)
+    select_mode = bm.select_mode
+    bm.clear()
+    bm.from_mesh(mesh, use_shape_key=True, shape_key_index=ob.active_shape_key_index)
+    bm.select_mode = select_mode
+    bmesh.update_edit_mesh(ob.data, loop_triangles=True, destructive=True)
 
 
 # Before 3.5, the packer's ``rotate`` turns each island by the angle that

@@ -205,10 +205,11 @@ class _Prepared:
     translator: messages.Translator
 
 
-def _prepare_object(ob, settings: Settings, notes: list[str], cuv):
-    """Read one object and cut it (``cuv``: the native module); returns
-    ``_Prepared``, None (nothing to do) or an error Outcome."""
-    snapshot = mesh_data.read_mesh(ob, settings.only_selected, settings.uv_map)
+def _prepare_object(ob, mesh, settings: Settings, notes: list[str], cuv):
+    """Read one object (from ``mesh``: its mesh or a copy) and cut it
+    (``cuv``: the native module); returns ``_Prepared``, None (nothing to
+    do) or an error Outcome."""
+    snapshot = mesh_data.read_mesh(ob, settings.only_selected, settings.uv_map, mesh)
     if len(snapshot.tri_vertices) == 0:
         return None
     if mesh_data.has_non_uniform_scale(ob):
@@ -282,18 +283,21 @@ class Plan:
     2. ``solve(cancel)`` runs the native solver (any thread; touches no bpy);
     3. ``write()`` lays out and writes the UVs (main thread, Object Mode).
 
+    In Edit Mode, steps 1 and 3 take ``{object: mesh}``, copies of the
+    meshes to read and to write (``mesh_data.edit_mesh_copies``).
+
     ``outcome`` is set as soon as the plan has failed (or was cancelled);
     ``write()`` returns it then, and writes nothing.
     """
 
-    def __init__(self, objects, settings: Settings):
+    def __init__(self, objects, settings: Settings, meshes: dict | None = None):
         self.settings = settings
         self.notes: list[str] = []
         self.prepared: list[_Prepared] = []
         self.solved: list[_Solved] = []
         self.outcome: Outcome | None = None
         self.done = 0  # objects solved
-        self.loop_counts = [len(ob.data.loops) for ob in objects]
+        self.loop_counts = [len(_mesh_of(ob, meshes).loops) for ob in objects]
         self.objects = list(objects)
         try:
             self.cuv = native.load()
@@ -301,7 +305,7 @@ class Plan:
             self.outcome = Outcome(error=str(error))
             return
         for ob in self.objects:
-            item = _prepare_object(ob, settings, self.notes, self.cuv)
+            item = _prepare_object(ob, _mesh_of(ob, meshes), settings, self.notes, self.cuv)
             if isinstance(item, Outcome):
                 self.outcome = item
                 return
@@ -327,13 +331,13 @@ class Plan:
             if progress is not None:
                 progress(self.done, len(self.prepared))
 
-    def write(self) -> Outcome:
+    def write(self, meshes: dict | None = None) -> Outcome:
         """Lay out and write every solved object's UVs, or none of them."""
         if self.outcome is None:
             changed = [
                 ob.name
                 for ob, count in zip(self.objects, self.loop_counts)
-                if len(ob.data.loops) != count
+                if len(_mesh_of(ob, meshes).loops) != count
             ]
             if changed:
                 self.outcome = Outcome(
@@ -342,7 +346,12 @@ class Plan:
         if self.outcome is not None:
             self.outcome.notes = self.notes + self.outcome.notes
             return self.outcome
-        return _write(self.solved, self.settings, self.notes)
+        return _write(self.solved, self.settings, self.notes, meshes)
+
+
+def _mesh_of(ob, meshes: dict | None):
+    """The mesh to read or write for ``ob``: its copy, else its own."""
+    return meshes[ob] if meshes is not None else ob.data
 
 
 def unwrap_meshes(objects, settings: Settings, progress=None, cancel=None) -> Outcome:
@@ -378,7 +387,7 @@ def _turned_for_packer(s: _Solved, uv: np.ndarray, island_of_face: np.ndarray, c
     return layout.rotate_islands(uv, island_of_face, angles)
 
 
-def _write(solved: list[_Solved], settings: Settings, notes: list[str]) -> Outcome:
+def _write(solved: list[_Solved], settings: Settings, notes: list[str], meshes: dict | None) -> Outcome:
     axis_aligned = any("axis" in c for s in solved for c in s.cset.constraints)
     # Rotating islands would turn U-lines into V-lines (or tilt them).
     turn_here = settings.pack_islands and not axis_aligned and mesh_data.PACKER_TURNS_BY_BOX_FIT
@@ -408,6 +417,9 @@ def _write(solved: list[_Solved], settings: Settings, notes: list[str]) -> Outco
         uv32 = uv.astype(np.float32)  # what the UV layer will hold
         if not np.isfinite(uv32).all():
             return Outcome(error=f"{s.ob.name}: the solver returned non-finite UVs", notes=notes)
+        problem = mesh_data.missing_uv_layer_problem(_mesh_of(s.ob, meshes), settings.uv_map)
+        if problem:
+            return Outcome(error=f"{s.ob.name}: {problem}", notes=notes)
         # Flips as stored: the solver's list, plus any triangle that float32
         # rounding made degenerate.
         flipped = np.zeros(len(uv32), dtype=bool)
@@ -418,16 +430,16 @@ def _write(solved: list[_Solved], settings: Settings, notes: list[str]) -> Outco
     outcome = Outcome(notes=notes)
     outcome.axis_aligned = axis_aligned
     for s, uv32, flipped in stored:
-        mesh = s.ob.data
-        layer = mesh_data.write_corner_uvs(mesh, s.snapshot.tri_loops, uv32, settings.uv_map)
+        target = _mesh_of(s.ob, meshes)
+        layer = mesh_data.write_corner_uvs(target, s.snapshot.tri_loops, uv32, settings.uv_map)
         flipped_polygons = np.unique(s.snapshot.tri_polygons[flipped])
-        mesh_data.write_flipped(mesh, s.snapshot.polygons, flipped_polygons)
+        mesh_data.write_flipped(target, s.snapshot.polygons, flipped_polygons)
         pinned = np.isin(s.cut.island_of_triangle, list(s.cset.island_scale))
         reports = s.result.get("constraints", [])
         outcome.objects.append(
             ObjectOutcome(
                 name=s.ob.name,
-                mesh=mesh,
+                mesh=s.ob.data,
                 faces=s.snapshot.face_count,
                 triangles=len(s.snapshot.tri_vertices),
                 islands=len(s.result["islands"]),
@@ -451,23 +463,32 @@ def _write(solved: list[_Solved], settings: Settings, notes: list[str]) -> Outco
 def unwrap_edit_mode(context: bpy.types.Context, settings: Settings) -> Outcome:
     """Unwrap the selected faces of every object in Edit Mode.
 
-    Switches to Object Mode and back once for all objects, packs the islands
-    without pins with Blender's packer when asked, and leaves the flipped
-    faces (if any) as the face selection. On failure, the elements the error
-    names become the selection.
+    Reads and writes a copy of each mesh and loads the written copies back
+    into Edit Mode, packs the islands without pins with Blender's packer
+    when asked, and leaves the flipped faces (if any) as the face selection.
+    On failure, the elements the error names become the selection.
     """
     start = time.perf_counter()
     objects = [ob for ob in context.objects_in_mode_unique_data if ob.type == "MESH"]
     wm = context.window_manager
     wm.progress_begin(0, max(len(objects), 1))
     try:
-        with mesh_data.object_mode(context):  # one switch for reading and writing
-            plan = Plan(objects, settings)
+        with mesh_data.edit_mesh_copies(context, objects) as copies:  # one copy to read and write
+            plan = Plan(objects, settings, copies)
             plan.solve(progress=lambda done, _: wm.progress_update(done))
-            outcome = plan.write()
+            outcome = _write_edit_meshes(plan, copies)
     finally:
         wm.progress_end()
     return _after_write(context, outcome, settings, start)
+
+
+def _write_edit_meshes(plan: Plan, copies: dict) -> Outcome:
+    """``plan.write`` into the copies, then the written ones into Edit Mode."""
+    outcome = plan.write(copies)
+    if outcome.ok:
+        for s in plan.solved:
+            mesh_data.load_edit_mesh(s.ob, copies[s.ob])
+    return outcome
 
 
 class EditModeJob:
@@ -486,8 +507,8 @@ class EditModeJob:
         self.objects = [ob for ob in context.objects_in_mode_unique_data if ob.type == "MESH"]
         self.thread = None
         self.token = None
-        with mesh_data.object_mode(context):
-            self.plan = Plan(self.objects, settings)
+        with mesh_data.edit_mesh_copies(context, self.objects) as copies:
+            self.plan = Plan(self.objects, settings, copies)
         if self.plan.outcome is None:
             self.token = (
                 self.plan.cuv.CancelToken() if hasattr(self.plan.cuv, "CancelToken") else None
@@ -531,8 +552,10 @@ class EditModeJob:
         if self.thread is not None:
             self.thread.join()
         if self.plan.outcome is None:
-            with mesh_data.object_mode(context):
-                outcome = self.plan.write()
+            # Fresh copies: whatever changed in Edit Mode during the solve
+            # stays (or, when it changed the loops, stops the write).
+            with mesh_data.edit_mesh_copies(context, self.objects) as copies:
+                outcome = _write_edit_meshes(self.plan, copies)
         else:
             outcome = self.plan.write()  # the failure; writes nothing
         return _after_write(context, outcome, self.settings, self.start_time)

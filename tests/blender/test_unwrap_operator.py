@@ -3,6 +3,9 @@
 
 from __future__ import annotations
 
+import ctypes
+
+import bmesh
 import bpy
 import numpy as np
 import pytest
@@ -253,6 +256,39 @@ def test_undo_restores_the_uvs():
     assert uv_layer_bytes(ob.data) == before
 
 
+def test_undoing_an_unwrap_is_an_edit_mode_step(capfd):
+    """The unwrap adds no data-block (its mesh copies are ``Object.to_mesh``'s,
+    outside ``bpy.data``): with a ``Mesh.copy()`` every unwrap also pushed a
+    whole-file ("Global Undo") step, a write of the whole file to memory."""
+    ob = open_fixture("cylinder_seam.blend")
+    edit_faces(ob)
+    bpy.ops.ed.undo_push(message="before")
+    assert bpy.ops.uv.constrained_unwrap() == {"FINISHED"}
+    first = uv_layer_bytes_in_edit_mode(ob)
+    bpy.ops.ed.undo_push(message="first unwrap")
+    assert bpy.ops.uv.constrained_unwrap(uv_map="Second") == {"FINISHED"}
+    assert set(uv_layer_bytes_in_edit_mode(ob)) == set(first) | {"Second"}
+    bpy.ops.ed.undo_push(message="second unwrap")
+    capfd.readouterr()
+    bpy.context.window_manager.print_undo_steps()
+    ctypes.CDLL(None).fflush(None)  # Blender prints the steps with C's stdio
+    steps = [line for line in capfd.readouterr().out.splitlines() if "type=" in line]
+    after_before = steps[next(i for i, line in enumerate(steps) if "'before'" in line):]
+    assert [line.split("type=")[1].split(",")[0] for line in after_before] == ["'Edit Mesh'"] * 3, steps
+    bpy.ops.ed.undo()
+    assert bpy.context.mode == "EDIT_MESH"
+    assert uv_layer_bytes_in_edit_mode(ob) == first
+
+
+def uv_layer_bytes_in_edit_mode(ob) -> dict[str, bytes]:
+    """``uv_layer_bytes`` of the edit mesh (through a temporary copy)."""
+    ob.update_from_editmode()
+    try:
+        return uv_layer_bytes(ob.to_mesh(preserve_all_data_layers=True))
+    finally:
+        ob.to_mesh_clear()
+
+
 def test_operators_inside_the_unwrap_run_as_bpy_ops_runs_them():
     """The unwrap switches mode and packs through ``_bpy.ops.call``, without
     the view-layer updates of ``bpy.ops`` (mesh_data.call_operator): its
@@ -388,3 +424,114 @@ def test_named_uv_map_is_created_and_others_untouched():
     assert set(after) == {"UVMap", "Constrained"}
     assert ob.data.uv_layers.active.name == "UVMap"
     assert np.isfinite(loop_uvs(ob.data, "Constrained")).all()
+
+
+@pytest.mark.parametrize("script_holds_bmesh", [False, True])
+def test_edit_mode_state_comes_back_with_the_uvs(script_holds_bmesh):
+    """What was edited but not yet left, the select mode, the active face and
+    the hidden faces stay, whether the unwrap loads its written copy into
+    Edit Mode or (a script holding the edit BMesh) leaves it and comes back."""
+    ob = open_fixture("cylinder_seam.blend")
+    edit_faces(ob)
+    bm = bmesh.from_edit_mesh(ob.data)
+    bm.verts.ensure_lookup_table()
+    bm.faces.ensure_lookup_table()
+    moved = bm.verts[0].co.copy()
+    moved.z += 0.25
+    bm.verts[0].co = moved
+    bm.faces[-1].hide_set(True)
+    bm.faces.active = bm.faces[2]
+    bmesh.update_edit_mesh(ob.data)
+    if not script_holds_bmesh:
+        del bm
+    edges_mode = (False, True, False)
+    bpy.context.scene.tool_settings.mesh_select_mode = edges_mode
+    assert bpy.ops.uv.constrained_unwrap() == {"FINISHED"}
+
+    bm = bmesh.from_edit_mesh(ob.data)
+    bm.verts.ensure_lookup_table()
+    bm.faces.ensure_lookup_table()
+    assert bpy.context.mode == "EDIT_MESH"
+    assert tuple(bpy.context.scene.tool_settings.mesh_select_mode) == edges_mode
+    assert bm.select_mode == {"EDGE"}
+    assert (bm.verts[0].co - moved).length == 0.0
+    assert bm.faces[-1].hide
+    assert bm.faces.active is not None and bm.faces.active.index == 2
+    del bm
+    object_mode()
+    assert ob.data.vertices[0].co.z == pytest.approx(moved.z)
+    assert_valid_layout(ob.data, np.arange(len(ob.data.polygons) - 1))
+
+
+@pytest.mark.parametrize("script_holds_bmesh", [False, True])
+@pytest.mark.parametrize("editing_key", [0, 1])
+def test_shape_keys_and_the_edited_key_are_kept(editing_key, script_holds_bmesh):
+    ob = open_fixture("cylinder_seam.blend")
+    object_mode()
+    ob.shape_key_add(name="Basis")
+    raised = ob.shape_key_add(name="Raised")
+    lift = np.zeros((len(ob.data.vertices), 3), dtype=np.float32)
+    lift[:, 2] = 1.0
+    raised.data.foreach_set("co", (mesh_arrays(ob.data).positions + lift).ravel())
+    ob.active_shape_key_index = editing_key
+    edit_faces(ob)
+    bm = bmesh.from_edit_mesh(ob.data)
+    bm.verts.ensure_lookup_table()
+    bm.verts[0].co.x += 0.5  # an edit of the key being edited, not yet left
+    bmesh.update_edit_mesh(ob.data)
+    shown = np.array([v.co for v in bm.verts])
+    if not script_holds_bmesh:
+        del bm
+    assert bpy.ops.uv.constrained_unwrap() == {"FINISHED"}
+    # Edit Mode still shows the key being edited.
+    bm = bmesh.from_edit_mesh(ob.data)
+    np.testing.assert_array_equal(np.array([v.co for v in bm.verts]), shown)
+    del bm
+    object_mode()
+
+    keys = ob.data.shape_keys.key_blocks
+    assert [k.name for k in keys] == ["Basis", "Raised"]
+    assert ob.active_shape_key_index == editing_key
+    basis = np.array([k.co for k in keys["Basis"].data])
+    top = np.array([k.co for k in keys["Raised"].data])
+    np.testing.assert_allclose(top[1:, 2] - basis[1:, 2], 1.0, atol=1e-6)
+    # Editing the basis moves the keys relative to it too; editing "Raised" only it.
+    assert top[0, 0] - basis[0, 0] == pytest.approx(0.0 if editing_key == 0 else 0.5, abs=1e-6)
+    assert_valid_layout(ob.data)
+
+
+def test_the_unwrap_leaves_edit_mode_only_while_a_script_holds_the_edit_bmesh(monkeypatch):
+    """Loading the written copy clears the edit BMesh, which on 3.4 crashed
+    Blender later when a script held its Python object (mesh_data.edit_mesh_copies)."""
+    from constrained_uv import mesh_data
+
+    calls = []
+    real = mesh_data.call_operator
+    monkeypatch.setattr(mesh_data, "call_operator", lambda idname, **kw: calls.append(idname) or real(idname, **kw))
+    ob = open_fixture("cylinder_seam.blend")
+    edit_faces(ob)
+    assert bpy.ops.uv.constrained_unwrap() == {"FINISHED"}
+    assert "object.mode_set" not in calls
+
+    held = bmesh.from_edit_mesh(ob.data)
+    assert bpy.ops.uv.constrained_unwrap() == {"FINISHED"}
+    assert calls.count("object.mode_set") == 2
+    with pytest.raises(ReferenceError):  # retired by the mode switch, as Blender does
+        held.verts
+    del held
+    assert bpy.context.mode == "EDIT_MESH"
+    object_mode()
+    assert_valid_layout(ob.data)
+
+
+def test_a_mesh_full_of_uv_maps_gets_a_clear_error_and_keeps_its_uvs():
+    ob = open_fixture("grid.blend")
+    while len(ob.data.uv_layers) < 8:
+        ob.data.uv_layers.new(name=f"Map{len(ob.data.uv_layers)}")
+    before = uv_layer_bytes(ob.data)
+    edit_faces(ob)
+    with pytest.raises(RuntimeError, match=r"cannot add the UV map 'Constrained': the mesh has 8"):
+        bpy.ops.uv.constrained_unwrap(uv_map="Constrained")
+    assert bpy.context.mode == "EDIT_MESH"
+    object_mode()
+    assert uv_layer_bytes(ob.data) == before
