@@ -15,9 +15,9 @@ Conventions:
   Blender *loop*, which is where per-corner UVs and pins live.
 - The mesh arrays are only valid in Object Mode (or after
   ``Object.update_from_editmode``), and in Edit Mode the UV layers read as
-  empty: the unwrap reads and writes a copy of each mesh and loads the
-  written copy back into Edit Mode (:func:`edit_mesh_copies`); the tag list
-  leaves Edit Mode once per call (:func:`object_mode`).
+  empty: the unwrap and the tag list read a copy of each mesh, and the
+  unwrap loads its written copy back into Edit Mode
+  (:func:`edit_mesh_copies`).
 
 Version switches (the add-on runs on Blender 3.4 up to the newest ``bpy``):
 
@@ -460,10 +460,10 @@ def object_mode(context: bpy.types.Context):
     """Leave Edit Mode (every object in it, in one switch) and come back after.
 
     Mesh arrays are only current outside Edit Mode, and each mode switch
-    costs a full mesh conversion, so callers switch once per operator call.
+    costs a full mesh conversion, so this switches once for all objects.
     The same objects are in Edit Mode afterwards, with the same active
-    object and object selection. (The unwrap reads and writes copies
-    instead: :func:`edit_mesh_copies`.)
+    object and object selection. (:func:`edit_mesh_copies` needs it only
+    while a script holds an edit BMesh.)
     """
     if context.mode != "EDIT_MESH":
         yield

@@ -31,15 +31,15 @@ CHAIN_TYPE = {
 def snapshots(context: bpy.types.Context) -> list[tuple[bpy.types.Object, mesh_data.MeshSnapshot]]:
     """The whole mesh of every object in Edit Mode, with its edge selection.
 
-    Attributes read as empty in Edit Mode, so this leaves it once for all
-    objects (``mesh_data.object_mode``) and comes back.
+    Attributes read as empty in Edit Mode, so this reads a copy of each
+    mesh (``mesh_data.edit_mesh_copies``), as the unwrap does.
     """
     objects = [ob for ob in context.objects_in_mode_unique_data if ob.type == "MESH"]
     out = []
-    with mesh_data.object_mode(context):
+    with mesh_data.edit_mesh_copies(context, objects) as meshes:
         for ob in objects:
-            snapshot = mesh_data.read_mesh(ob, only_selected=False)
-            snapshot.edge_selected = mesh_data.read_edge_selection(ob.data)
+            snapshot = mesh_data.read_mesh(ob, only_selected=False, mesh=meshes[ob])
+            snapshot.edge_selected = mesh_data.read_edge_selection(meshes[ob])
             out.append((ob, snapshot))
     return out
 
