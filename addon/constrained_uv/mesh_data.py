@@ -504,9 +504,11 @@ def edit_mesh_copies(context: bpy.types.Context, objects):
     object: one that a script still holds then outlives the BMesh, and
     Blender crashed when it went. So while a script holds one, this leaves
     Edit Mode instead (:func:`object_mode`, whose switch retires those
-    objects as Blender always does) and yields the objects' own meshes.
+    objects as Blender always does) and yields the objects' own meshes; as
+    it does when an object is no longer in Edit Mode (left during a modal
+    unwrap's solve).
     """
-    if any(_edit_bmesh_held_by_python(ob) for ob in objects):
+    if any(not ob.data.is_editmode or _edit_bmesh_held_by_python(ob) for ob in objects):
         with object_mode(context):
             yield {ob: ob.data for ob in objects}
         return

@@ -524,6 +524,18 @@ def test_the_unwrap_leaves_edit_mode_only_while_a_script_holds_the_edit_bmesh(mo
     assert_valid_layout(ob.data)
 
 
+def test_mesh_copies_of_an_object_out_of_edit_mode_are_its_own_mesh():
+    """A modal unwrap writes through ``edit_mesh_copies`` after its solve, when
+    the object may have left Edit Mode: then it writes the mesh itself."""
+    from constrained_uv import mesh_data
+
+    ob = open_fixture("grid.blend")
+    object_mode()
+    with mesh_data.edit_mesh_copies(bpy.context, [ob]) as meshes:
+        assert meshes == {ob: ob.data}
+    assert bpy.context.mode == "OBJECT"
+
+
 def test_a_mesh_full_of_uv_maps_gets_a_clear_error_and_keeps_its_uvs():
     ob = open_fixture("grid.blend")
     while len(ob.data.uv_layers) < 8:
