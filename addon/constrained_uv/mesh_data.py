@@ -500,9 +500,9 @@ def edit_mesh_copies(context: bpy.types.Context, objects):
     0.140 s; armadillo, 52k, 0.077 against 0.102 s) and leaves modes,
     selection and the active object alone.
 
-    Loading clears the edit BMesh, which (3.4) also forgets its Python
-    object: one that a script still holds then outlives the BMesh, and
-    Blender crashed when it went. So while a script holds one, this leaves
+    Loading clears the edit BMesh, which (3.4) seems to drop the BMesh's
+    link to its Python object: one that a script still held outlived the
+    BMesh, and Blender crashed when it was released. So while a script holds one, this leaves
     Edit Mode instead (:func:`object_mode`, whose switch retires those
     objects as Blender always does) and yields the objects' own meshes; as
     it does when an object is no longer in Edit Mode (left during a modal
@@ -543,8 +543,7 @@ def load_edit_mesh(ob: bpy.types.Object, mesh: bpy.types.Mesh) -> None:
     elements, shape keys) comes back with it, and the shape key being
     edited gives the positions, as on entering Edit Mode (without it the
     basis showed while another key was edited). Clearing the BMesh also
-    clears its select mode (an empty one crashes Blender later), so that
-    is put back.
+    empties its select mode, so that is put back.
     """
     if mesh == ob.data:  # written outside Edit Mode
         return
