@@ -290,9 +290,10 @@ def uv_layer_bytes_in_edit_mode(ob) -> dict[str, bytes]:
 
 
 def test_operators_inside_the_unwrap_run_as_bpy_ops_runs_them():
-    """The unwrap switches mode and packs through ``_bpy.ops.call``, without
-    the view-layer updates of ``bpy.ops`` (mesh_data.call_operator): its
-    arguments must fit this Blender, or the unwrap falls back to bpy.ops."""
+    """The unwrap packs (and, while a script holds the edit BMesh, switches
+    mode) through ``_bpy.ops.call``, without the view-layer updates of
+    ``bpy.ops`` (mesh_data.call_operator): its arguments must fit this
+    Blender, or the unwrap falls back to bpy.ops."""
     from constrained_uv import mesh_data
 
     ob = open_fixture("cylinder_seam.blend")
