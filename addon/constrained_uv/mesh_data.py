@@ -463,7 +463,7 @@ def object_mode(context: bpy.types.Context):
     costs a full mesh conversion, so this switches once for all objects.
     The same objects are in Edit Mode afterwards, with the same active
     object and object selection. (:func:`edit_mesh_copies` needs it only
-    while a script holds an edit BMesh.)
+    where its copies cannot go back.)
     """
     if context.mode != "EDIT_MESH":
         yield
@@ -485,6 +485,15 @@ def object_mode(context: bpy.types.Context):
             ob.select_set(ob in selected)
 
 
+# Above this many faces (all objects together) the unwrap leaves Edit Mode
+# as before: the edit BMesh that stays through the solve, with the copy,
+# costs about 0.86 KB a face (a 1M-face grid: peak 2.85 against 1.99 GB
+# through the operator), and there it saved no time (9.4-12.5 against
+# 8.9-11.0 s over three calls); at 300k it saved 0.01-0.52 s of 2.6-2.8 s
+# (three calls) for 0.25 GB more.
+MAX_FACES_KEPT_IN_EDIT_MODE = 400_000
+
+
 @contextlib.contextmanager
 def edit_mesh_copies(context: bpy.types.Context, objects):
     """Meshes to read and write in bulk while ``objects`` are in Edit Mode,
@@ -500,15 +509,10 @@ def edit_mesh_copies(context: bpy.types.Context, objects):
     0.140 s; armadillo, 52k, 0.077 against 0.102 s) and leaves modes,
     selection and the active object alone.
 
-    Loading clears the edit BMesh, which (3.4) seems to drop the BMesh's
-    link to its Python object: one that a script still held outlived the
-    BMesh, and Blender crashed when it was released. So while a script holds one, this leaves
-    Edit Mode instead (:func:`object_mode`, whose switch retires those
-    objects as Blender always does) and yields the objects' own meshes; as
-    it does when an object is no longer in Edit Mode (left during a modal
-    unwrap's solve).
+    Otherwise (:func:`_copies_can_go_back`) this leaves Edit Mode instead
+    (:func:`object_mode`) and yields the objects' own meshes.
     """
-    if any(not ob.data.is_editmode or _edit_bmesh_held_by_python(ob) for ob in objects):
+    if not _copies_can_go_back(objects):
         with object_mode(context):
             yield {ob: ob.data for ob in objects}
         return
@@ -523,17 +527,29 @@ def edit_mesh_copies(context: bpy.types.Context, objects):
             ob.to_mesh_clear()
 
 
-def _edit_bmesh_held_by_python(ob: bpy.types.Object) -> bool:
-    """True when Python code still holds a ``bmesh.from_edit_mesh`` of ``ob``
-    (which hands out one object per edit mesh: it is held when references
-    other than this function's two, its name and ``getrefcount``'s own
-    argument, exist)."""
+def _copies_can_go_back(objects) -> bool:
+    """Whether :func:`edit_mesh_copies` can stay in Edit Mode: every object
+    is still in it (a modal unwrap writes after its solve, when the user may
+    have left), the faces are at most ``MAX_FACES_KEPT_IN_EDIT_MODE``, and
+    no script holds a ``bmesh.from_edit_mesh`` of them. Loading clears the
+    edit BMesh, which (3.4) seems to drop the BMesh's link to its Python
+    object: one that a script still held outlived the BMesh, and Blender
+    crashed when it was released. ``from_edit_mesh`` hands out one object
+    per edit mesh, so it is held when references other than this
+    function's two (its name and ``getrefcount``'s argument) exist."""
     import sys
 
     import bmesh
 
-    bm = bmesh.from_edit_mesh(ob.data)
-    return sys.getrefcount(bm) > 2
+    faces = 0
+    for ob in objects:
+        if not ob.data.is_editmode:
+            return False
+        bm = bmesh.from_edit_mesh(ob.data)
+        if sys.getrefcount(bm) > 2:
+            return False
+        faces += len(bm.faces)
+    return faces <= MAX_FACES_KEPT_IN_EDIT_MODE
 
 
 def load_edit_mesh(ob: bpy.types.Object, mesh: bpy.types.Mesh) -> None:

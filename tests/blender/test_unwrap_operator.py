@@ -501,9 +501,11 @@ def test_shape_keys_and_the_edited_key_are_kept(editing_key, script_holds_bmesh)
     assert_valid_layout(ob.data)
 
 
-def test_the_unwrap_leaves_edit_mode_only_while_a_script_holds_the_edit_bmesh(monkeypatch):
+def test_the_unwrap_leaves_edit_mode_only_for_a_held_edit_bmesh_or_a_large_mesh(monkeypatch):
     """Loading the written copy clears the edit BMesh, which on 3.4 crashed
-    Blender later when a script held its Python object (mesh_data.edit_mesh_copies)."""
+    Blender later when a script held its Python object; and above
+    ``MAX_FACES_KEPT_IN_EDIT_MODE`` faces the BMesh kept through the solve
+    costs more memory than the switch costs time (mesh_data.edit_mesh_copies)."""
     from constrained_uv import mesh_data
 
     calls = []
@@ -521,6 +523,11 @@ def test_the_unwrap_leaves_edit_mode_only_while_a_script_holds_the_edit_bmesh(mo
         held.verts
     del held
     assert bpy.context.mode == "EDIT_MESH"
+
+    # Large meshes leave Edit Mode too: the edit BMesh would stay through the solve.
+    monkeypatch.setattr(mesh_data, "MAX_FACES_KEPT_IN_EDIT_MODE", len(ob.data.polygons) - 1)
+    assert bpy.ops.uv.constrained_unwrap() == {"FINISHED"}
+    assert calls.count("object.mode_set") == 4
     object_mode()
     assert_valid_layout(ob.data)
 
