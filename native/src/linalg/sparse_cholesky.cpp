@@ -146,6 +146,15 @@ struct SparseCholesky::Impl {
     // bunny00, 0.106 -> 0.064 s on armadillo; constrained lion-head 0.078
     // -> 0.035 s, bear 0.134 -> 0.090 s; steps 1 and 2 unchanged.
     cc.supernodal = CHOLMOD_AUTO;
+    // Supernodal from 80 flops per factor entry, not CHOLMOD's 40: between
+    // the two (step 1 and the one-block step 2 on 15k-50k-face meshes,
+    // lion 52, armadillo 62) the simplicial factorisation was the faster.
+    // CLI, medians of 5 interleaved over the 16 real meshes: steps 1 to 3
+    // summed 1.69 -> 1.58 s without constraints (lion-head 0.043 -> 0.030
+    // s, diplodocus 0.285 -> 0.241 s), 7.23 -> 7.06 s with the constraint
+    // sets, the same iterations; at 120 the coupled [u; v; alpha] systems
+    // of lion (103) and mannequin-devil went simplicial and slower.
+    cc.supernodal_switch = 80;
     cc.final_ll = 1;  // a simplicial factor as LL^T too: LDL^T would accept an indefinite matrix
     cc.final_asis = 1;                   // keep L as CHOLMOD computed it
     cc.print = 0;                        // failures come back as exceptions, not stderr
