@@ -234,8 +234,8 @@ TEST(Refine, UntangleStoppedAndResumedGoesOnAsOneRun) {
   EXPECT_EQ(flipped(mesh, rest.uv), 0);
   EXPECT_EQ(first.iterations + rest.iterations, whole.iterations);
   // (the same steps from a re-projected start: equal to round-off, grown
-  // over the 8 steps that follow: 6e-7 of the diagonal with supernodal
-  // patch factorisations, 1.05e-6 with simplicial ones)
+  // over the 8 steps that follow: 6e-7 of the diagonal with CHOLMOD's
+  // switch to supernodal at 40 flops per factor entry, 1.05e-6 at 80)
   const double diagonal = (whole.uv.colwise().maxCoeff() - whole.uv.colwise().minCoeff()).norm();
   EXPECT_LT((rest.uv - whole.uv).cwiseAbs().maxCoeff(), 1e-5 * diagonal);
 }
