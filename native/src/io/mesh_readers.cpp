@@ -108,7 +108,8 @@ enum class Encoding { Ascii, Little, Big };
 class DataValues {
  public:
   DataValues(const std::string& text, size_t start, int line, Encoding encoding, const std::string& fail)
-      : text_(text), tokens_(text, start, line, false), pos_(start), encoding_(encoding), fail_(fail) {}
+      : text_(text), tokens_(text, start, line, false), pos_(start), encoding_(encoding), fail_(fail),
+        swap_(encoding != Encoding::Ascii && (encoding == Encoding::Big) != big_endian_host()) {}
 
   // Returns false at the end of the data.
   bool value(Scalar type, double& x) {
@@ -126,13 +127,7 @@ class DataValues {
     unsigned char b[8];
     std::memcpy(b, text_.data() + pos_, n);
     pos_ += n;
-    const bool big_host = [] {
-      const uint16_t one = 1;
-      unsigned char c;
-      std::memcpy(&c, &one, 1);
-      return c == 0;
-    }();
-    if ((encoding_ == Encoding::Big) != big_host) std::reverse(b, b + n);
+    if (swap_) std::reverse(b, b + n);
     switch (type) {
       case Scalar::Int8: { int8_t v; std::memcpy(&v, b, 1); x = v; break; }
       case Scalar::UInt8: { uint8_t v; std::memcpy(&v, b, 1); x = v; break; }
@@ -154,6 +149,14 @@ class DataValues {
   size_t pos_;
   Encoding encoding_;
   std::string fail_;
+  bool swap_;  // the file's byte order is not the host's
+
+  static bool big_endian_host() {
+    const uint16_t one = 1;
+    unsigned char c;
+    std::memcpy(&c, &one, 1);
+    return c == 0;
+  }
 };
 
 // ---- OFF --------------------------------------------------------------------
