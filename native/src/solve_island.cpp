@@ -99,6 +99,7 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
     profile["step2_changed_faces"] += s.changed_faces;
     profile["step2_updates"] += s.updated_solves;
     profile["step2_update"] += s.cholesky.update;
+    profile["step2_split_separator"] = std::max(profile["step2_split_separator"], double(s.split_separator));
     profile["step2_factor_nonzeros"] = std::max(profile["step2_factor_nonzeros"],
                                                 s.cholesky.factor_nonzeros);
   };

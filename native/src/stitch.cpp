@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "cuv/cancel.h"
 #include "cuv/edge_rows.h"
 #include "cuv/errors.h"
 
@@ -13,6 +14,18 @@ namespace cuv {
 namespace {
 
 constexpr double kExactTolerance = 1e-13;  // the rows at round-off
+
+// From this many unknowns the coupled [u; v; alpha] system is factorised
+// in two halves on two threads (SplitCholesky): each re-weighting iteration
+// refactorises it while the island's second thread would otherwise idle.
+// CLI, medians of 3 interleaved with the benchmark's constraint sets:
+// armadillo 1.27 -> 1.03 s, man 1.59 -> 1.25 s, mannequin-devil 0.41 ->
+// 0.33 s, diplodocus 0.88 -> 0.64 s, bunny00 0.75 -> 0.63 s, the same
+// iterations and flips; below it (lion-head, 17k unknowns) the split's
+// analysis (METIS's separator, two AMD orders) and its dearer solves ate
+// the gain. Without rows, the one-block system gained 6-8% on armadillo
+// and diplodocus and lost on man: its analysis does not fit beside step 1.
+constexpr Eigen::Index kSplitFrom = 20000;
 
 double since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -167,7 +180,46 @@ void Stitcher::add_face(int f, double delta, Terms terms) {
 StitchStats Stitcher::stats() const {
   StitchStats s = stats_;
   s.cholesky = cholesky_.stats();
+  if (split_) {
+    const CholeskyStats& t = split_->stats();
+    s.cholesky.analyse += t.analyse;
+    s.cholesky.factorize += t.factorize;
+    s.cholesky.solve += t.solve;
+    s.cholesky.factorizations += t.factorizations;
+    s.cholesky.solves += t.solves;
+    s.cholesky.factor_nonzeros = std::max(s.cholesky.factor_nonzeros, t.factor_nonzeros);
+    s.split_separator = split_->separator_size();
+  }
   return s;
+}
+
+bool Stitcher::split_wanted() const {
+  const IslandContext* island = current_island();
+  return blocks_ == 2 && M_.cols() >= kSplitFrom && island != nullptr && island->threads > 1;
+}
+
+bool Stitcher::split_ready() {
+  if (!split_tried_) {
+    split_tried_ = true;
+    if (split_wanted()) {
+      split_ = std::make_unique<SplitCholesky>("step 2");
+      if (!split_->analyse(M_)) split_.reset();  // no separator: one factorisation
+    }
+  }
+  return split_ != nullptr;
+}
+
+void Stitcher::factorize_coupled() {
+  if (!split_ready()) {
+    cholesky_.factorize(M_);
+    return;
+  }
+  if (!split_->try_factorize(M_))
+    throw SolverError("step 2: CHOLMOD could not factorise the matrix (not positive definite)");
+}
+
+Eigen::MatrixXd Stitcher::solve_system(const Eigen::MatrixXd& b) const {
+  return split_ ? split_->solve(b) : cholesky_.solve(b);
 }
 
 // Face f's matrix terms sum_k c_k d_k d_k^T (d_k = e_{k+1} - e_k, corner
@@ -202,6 +254,10 @@ bool Stitcher::face_update_columns(int f, double delta,
 
 void Stitcher::refactor_or_update(const std::vector<Eigen::Triplet<double>>& columns, int rank,
                                   bool can_update) {
+  if (split_) {  // (no low-rank update of a split factorisation)
+    factorize_coupled();
+    return;
+  }
   // A rank-k update costs about k sparse column passes over L; a
   // refactorisation, CHOLMOD's supernodal BLAS over all of it. Measured on
   // real meshes (15k-75k faces), the update wins up to about k = 2% of the
@@ -249,6 +305,7 @@ std::vector<int> Stitcher::order_by_vertices() {
 void Stitcher::analyse_ahead() {
   if (cholesky_.stats().factorizations > 0)
     throw SolverError("step 2: analyse_ahead only before the first solve");
+  if (split_ready()) return;  // (coupled only)
   cholesky_.analyse(M_);  // the pattern's: M_'s values are not read
 }
 
@@ -274,7 +331,7 @@ bool Stitcher::set_rotations(std::vector<double> theta) {
 StitchResult Stitcher::solve(const std::vector<double>& face_weight,
                              const std::vector<double>& scale_weight, Accuracy accuracy) {
   const auto start = std::chrono::steady_clock::now();
-  const bool first = cholesky_.stats().factorizations == 0;
+  const bool first = stats().cholesky.factorizations == 0;
   if (rhs_pending_) {  // factorize_ahead assembled the matrix only
     for (size_t f = 0; f < weight_.size(); ++f) add_face(static_cast<int>(f), weight_[f], Terms::rhs);
     rhs_pending_ = false;
@@ -308,7 +365,7 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
     stats_.assemble += since(start);
     if (first) cholesky_.factorize(M_);
     else if (changed) refactor_or_update(columns, rank, can_update);
-    const Eigen::MatrixXd x = cholesky_.solve(rhs_);
+    const Eigen::MatrixXd x = cholesky_.solve(rhs_);  // (never split)
     return expand(x.col(0), x.col(1), Eigen::VectorXd());
   }
 
@@ -323,7 +380,7 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
   double* values = M_.valuePtr();
   for (size_t k = 0; k < h_values_.size(); ++k) values[k] = h_values_[k] + rho_ * ctc_values_[k];
   stats_.assemble += since(start);
-  if (first) cholesky_.factorize(M_);
+  if (first) factorize_coupled();
   else refactor_or_update(columns, rank, can_update);
 
   draft_ = accuracy == Accuracy::draft;
@@ -340,7 +397,7 @@ StitchResult Stitcher::solve_multipliers(double tolerance, bool check) {
   Eigen::VectorXd x;
   double violation = 0;
   for (int it = 0; it < 100; ++it) {
-    x = cholesky_.solve(rhs_.col(0) + Ct_ * (rho_ * d_ - lambda_));
+    x = solve_system(rhs_.col(0) + Ct_ * (rho_ * d_ - lambda_));
     ++stats_.multiplier_solves;
     const Eigen::VectorXd r = C_ * x - d_;
     violation = r.cwiseAbs().maxCoeff();

@@ -42,7 +42,10 @@
 #include <Eigen/Geometry>
 #include <Eigen/SparseCore>
 
+#include <memory>
+
 #include "cuv/linalg/sparse_cholesky.h"
+#include "cuv/linalg/split_cholesky.h"
 #include "cuv/local_frames.h"
 #include "cuv/lower_constraints.h"
 #include "cuv/types.h"
@@ -65,6 +68,7 @@ struct StitchStats {
   int changed_faces = 0;       // faces re-assembled after the first solve, summed
   int multiplier_solves = 0;   // augmented-Lagrangian solves, summed over solve() calls
   int updated_solves = 0;      // solves after a low-rank update instead of a refactorisation
+  int split_separator = 0;     // unknowns on the separator where factorised in halves, else 0
   CholeskyStats cholesky;
 };
 
@@ -170,7 +174,16 @@ class Stitcher {
   double rho_ = 0;                          // augmented-Lagrangian weight, fixed at the first solve
   bool draft_ = false;                      // the last solve stopped at kDraftTolerance
   bool rhs_pending_ = false;                // factorize_ahead left the rhs to the first solve
+  // The coupled system from kSplitFrom unknowns, where the island has a
+  // second thread: factorised in two halves side by side (split_cholesky.h).
+  bool split_wanted() const;
+  bool split_ready();  // the split analysed (on the first call) and usable
+  void factorize_coupled();
+  Eigen::MatrixXd solve_system(const Eigen::MatrixXd& b) const;
+
   SparseCholesky cholesky_;
+  std::unique_ptr<SplitCholesky> split_;    // used instead of cholesky_ where it applies
+  bool split_tried_ = false;
   StitchStats stats_;
 };
 

@@ -214,8 +214,10 @@ void SparseCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
     if (order_.size() != static_cast<size_t>(A.rows()))
       throw SolverError(what_ + ": the given order does not list every row");
     cc->method[0].ordering = CHOLMOD_GIVEN;
+    cc->postorder = !exact_order_;
     impl_->L = cholmod_analyze_p(&s, order_.data(), nullptr, 0, cc);
     cc->method[0].ordering = CHOLMOD_AMD;
+    cc->postorder = 1;
   }
   stats_.analyse += since(start);
   if (!impl_->L || cc->status < CHOLMOD_OK)
@@ -237,9 +239,10 @@ void SparseCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
   }
 }
 
-void SparseCholesky::use_order(std::vector<int> order) {
+void SparseCholesky::use_order(std::vector<int> order, bool exactly) {
   if (impl_->L) throw SolverError(what_ + ": use_order after the analysis");
   order_ = std::move(order);
+  exact_order_ = exactly;
 }
 
 std::vector<int> SparseCholesky::amd_order(const Eigen::SparseMatrix<double>& A) {
@@ -319,35 +322,95 @@ bool SparseCholesky::update(const Eigen::SparseMatrix<double>& U) {
   return true;
 }
 
+namespace {
+
+// CHOLMOD's solve of system `sys` (CHOLMOD_A, _L, _Lt) with L.
+Eigen::MatrixXd cholmod_system(const cholmod_factor* L, int sys, const Eigen::MatrixXd& rhs,
+                               cholmod_common* cc, const std::string& what) {
+  cholmod_dense b{};
+  b.nrow = static_cast<size_t>(rhs.rows());
+  b.ncol = static_cast<size_t>(rhs.cols());
+  b.nzmax = b.nrow * b.ncol;
+  b.d = b.nrow;
+  b.x = const_cast<double*>(rhs.data());
+  b.z = nullptr;
+  b.xtype = CHOLMOD_REAL;
+  b.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense* x = cholmod_solve(sys, const_cast<cholmod_factor*>(L), &b, cc);
+  if (!x) throw SolverError(what + ": CHOLMOD's solve failed");
+  Eigen::MatrixXd out = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x->x), rhs.rows(), rhs.cols());
+  cholmod_free_dense(&x, cc);
+  return out;
+}
+
+}  // namespace
+
 Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& rhs) const {
   check_finite(rhs, what_ + " right-hand side");
   if (!impl_->L || static_cast<size_t>(rhs.rows()) != impl_->L->n)
     throw SolverError(what_ + ": solve without a matching factorisation");
   const auto start = std::chrono::steady_clock::now();
   const PermutedMatrix* permuted = impl_->permuted ? &*impl_->permuted : nullptr;
-  Eigen::MatrixXd permuted_rhs;
-  if (permuted) permuted_rhs = permuted->to_l * rhs;
-  cholmod_dense b{};
-  b.nrow = static_cast<size_t>(rhs.rows());
-  b.ncol = static_cast<size_t>(rhs.cols());
-  b.nzmax = b.nrow * b.ncol;
-  b.d = b.nrow;
-  b.x = const_cast<double*>(permuted ? permuted_rhs.data() : rhs.data());
-  b.z = nullptr;
-  b.xtype = CHOLMOD_REAL;
-  b.dtype = CHOLMOD_DOUBLE;
-  cholmod_dense* x = cholmod_solve(CHOLMOD_A, const_cast<cholmod_factor*>(impl_->current()), &b,
-                                   &impl_->cc);
-  if (!x) throw SolverError(what_ + ": CHOLMOD's solve failed");
-  const Eigen::Map<const Eigen::MatrixXd> solved(static_cast<const double*>(x->x), rhs.rows(), rhs.cols());
   Eigen::MatrixXd out;
-  if (permuted) out = permuted->to_l.transpose() * solved;
-  else out = solved;
-  cholmod_free_dense(&x, &impl_->cc);
+  if (permuted)
+    out = permuted->to_l.transpose() * cholmod_system(impl_->current(), CHOLMOD_A, permuted->to_l * rhs, &impl_->cc, what_);
+  else
+    out = cholmod_system(impl_->current(), CHOLMOD_A, rhs, &impl_->cc, what_);
   stats_.solve += since(start);
   ++stats_.solves;
   check_finite(out, what_ + " solution");
   return out;
+}
+
+Eigen::MatrixXd SparseCholesky::forward(const Eigen::MatrixXd& b) const {
+  if (!impl_->L || !impl_->permuted || impl_->updated || static_cast<size_t>(b.rows()) != impl_->L->n)
+    throw SolverError(what_ + ": forward solve without a matching symmetric factorisation");
+  const auto start = std::chrono::steady_clock::now();
+  Eigen::MatrixXd out = cholmod_system(impl_->L, CHOLMOD_L, impl_->permuted->to_l * b, &impl_->cc, what_);
+  stats_.solve += since(start);
+  return out;
+}
+
+Eigen::MatrixXd SparseCholesky::backward(const Eigen::MatrixXd& y) const {
+  if (!impl_->L || !impl_->permuted || impl_->updated || static_cast<size_t>(y.rows()) != impl_->L->n)
+    throw SolverError(what_ + ": backward solve without a matching symmetric factorisation");
+  const auto start = std::chrono::steady_clock::now();
+  Eigen::MatrixXd out = impl_->permuted->to_l.transpose() * cholmod_system(impl_->L, CHOLMOD_Lt, y, &impl_->cc, what_);
+  stats_.solve += since(start);
+  check_finite(out, what_ + " solution");
+  return out;
+}
+
+Eigen::MatrixXd SparseCholesky::trailing_block(int k) const {
+  const cholmod_factor* L = impl_->L;
+  if (!L || L->xtype == CHOLMOD_PATTERN || k < 0 || static_cast<size_t>(k) > L->n)
+    throw SolverError(what_ + ": trailing_block without a factorisation of that size");
+  const int n = static_cast<int>(L->n), first = n - k;
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(k, k);
+  const double* x = static_cast<const double*>(L->x);
+  if (L->is_super) {
+    // supernode s: columns super[s]..super[s+1]-1, its rows s[pi[s]..pi[s+1]),
+    // values column by column from px[s]
+    const int* super = static_cast<const int*>(L->super);
+    const int* pi = static_cast<const int*>(L->pi);
+    const int* px = static_cast<const int*>(L->px);
+    const int* rows = static_cast<const int*>(L->s);
+    for (size_t s = 0; s < L->nsuper; ++s) {
+      const int k1 = super[s], k2 = super[s + 1], height = pi[s + 1] - pi[s];
+      for (int c = std::max(k1, first); c < k2; ++c)
+        for (int r = 0; r < height; ++r) {
+          const int row = rows[pi[s] + r];
+          if (row >= c) T(row - first, c - first) = x[px[s] + (c - k1) * height + r];
+        }
+    }
+  } else {
+    const int* p = static_cast<const int*>(L->p);
+    const int* i = static_cast<const int*>(L->i);
+    const int* nz = static_cast<const int*>(L->nz);
+    for (int c = first; c < n; ++c)
+      for (int q = p[c]; q < p[c] + nz[c]; ++q) T(i[q] - first, c - first) = x[q];
+  }
+  return T;
 }
 
 }  // namespace cuv

@@ -52,8 +52,10 @@ class SparseCholesky {
   void analyse(const Eigen::SparseMatrix<double>& A);
   // The analysis orders A's rows (the columns of a symmetric A) as given
   // instead of by AMD: `order` lists them, first eliminated first. Only
-  // before the analysis.
-  void use_order(std::vector<int> order);
+  // before the analysis. CHOLMOD then postorders the elimination tree, which
+  // may move rows; `exactly` keeps the order as it is (L's rows are then
+  // A's in that order).
+  void use_order(std::vector<int> order, bool exactly = false);
   // AMD's order of a symmetric A's rows, from its pattern (the lower
   // triangle, as factorize takes it), for use_order.
   static std::vector<int> amd_order(const Eigen::SparseMatrix<double>& A);
@@ -62,6 +64,14 @@ class SparseCholesky {
   double rcond() const;
 
   Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const;
+
+  // The two halves of solve(), for a symmetric A's factorisation (no update
+  // on it): forward(b) = L^-1 P b, in L's row order; backward(y) =
+  // P^T L^-T y, in A's. (SplitCholesky works in between.)
+  Eigen::MatrixXd forward(const Eigen::MatrixXd& b) const;
+  Eigen::MatrixXd backward(const Eigen::MatrixXd& y) const;
+  // L's last k rows and columns, dense: lower triangular.
+  Eigen::MatrixXd trailing_block(int k) const;
 
   // The factorisation of A + U U^T from that of A (CHOLMOD's rank-k
   // update, on a simplicial LDL^T copy of the factor; the factor itself
@@ -79,6 +89,7 @@ class SparseCholesky {
   std::string what_;
   Kind kind_;
   std::vector<int> order_;  // use_order's (empty: AMD)
+  bool exact_order_ = false;  // use_order's `exactly`
   mutable CholeskyStats stats_;
 };
 

@@ -1,0 +1,69 @@
+#pragma once
+// A sparse symmetric positive definite system factorised in two halves,
+// side by side on two threads (a nested dissection's first level, by hand:
+// CHOLMOD runs one factorisation on one thread, BLAS aside).
+//
+// METIS's vertex separator S (through CHOLMOD) splits the unknowns into
+// two sides X with no entry between them. Each side factorises its own
+//   K_X = [H_XX  H_XS]   with S ordered last,
+//         [H_SX  H_SS]
+// so the last block T_X of its factor holds T_X T_X^T = H_SS - H_SX H_XX^-1 H_XS.
+// The system left on S is the sum of the two less H_SS, dense (S is a few
+// hundred unknowns), factorised here. A solve runs both sides forward, the
+// dense system, then both sides back: the same solution as one
+// factorisation of the whole, up to rounding.
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "cuv/linalg/sparse_cholesky.h"
+
+namespace cuv {
+
+class SplitCholesky {
+ public:
+  explicit SplitCholesky(std::string what);
+  ~SplitCholesky();
+  SplitCholesky(const SplitCholesky&) = delete;
+  SplitCholesky& operator=(const SplitCholesky&) = delete;
+
+  // The pattern's split and both sides' analyses, from A's lower triangle
+  // (compressed). False when the graph does not split in two (no
+  // separator, or a side left empty): factorise it whole instead.
+  bool analyse(const Eigen::SparseMatrix<double>& A);
+  // A with analyse()'s pattern; false when it is not positive definite.
+  bool try_factorize(const Eigen::SparseMatrix<double>& A);
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const;
+
+  // Seconds and counts of the whole (both sides and the dense system).
+  const CholeskyStats& stats() const { return stats_; }
+  int separator_size() const { return static_cast<int>(separator_.size()); }
+  int side_size(int side) const { return sides_[side].side_rows; }
+
+ private:
+  struct Side {
+    std::vector<int> rows;  // K's row -> A's row: the side's rows, then S's
+    int side_rows = 0;      // rows before S
+    std::vector<int> from;  // K's value k is A's value from[k]
+    Eigen::SparseMatrix<double> K;
+    std::unique_ptr<SparseCholesky> cholesky;
+    Eigen::MatrixXd T;  // the factor's last block, S x S (lower)
+    Eigen::MatrixXd G;  // T T^T
+  };
+  bool factorize_side(Side& side, const Eigen::SparseMatrix<double>& A);
+
+  std::string what_;
+  std::vector<int> separator_;                          // A's rows in S, ascending
+  std::vector<std::array<int, 3>> separator_entries_;   // (row, column in S, A's value index), lower
+  std::array<Side, 2> sides_;
+  Eigen::LLT<Eigen::MatrixXd> schur_;                   // the dense system on S
+  mutable CholeskyStats stats_;
+};
+
+}  // namespace cuv

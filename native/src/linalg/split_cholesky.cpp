@@ -1,0 +1,216 @@
+#include "cuv/linalg/split_cholesky.h"
+
+#include <algorithm>
+#include <chrono>
+#include <exception>
+#include <optional>
+#include <thread>
+#include <utility>
+
+#include <cholmod.h>
+
+#include "cuv/cancel.h"
+#include "cuv/errors.h"
+#include "cuv/parallel.h"
+
+namespace cuv {
+namespace {
+
+double since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// METIS's vertex separator of the graph of A (lower triangle): per row 0
+// or 1 for the sides, 2 for the separator; empty if it failed.
+std::vector<int> bisect(const Eigen::SparseMatrix<double>& A) {
+  cholmod_common cc;
+  cholmod_start(&cc);
+  cc.print = 0;
+  cholmod_sparse s{};
+  s.nrow = s.ncol = static_cast<size_t>(A.rows());
+  s.nzmax = static_cast<size_t>(A.nonZeros());
+  s.p = const_cast<int*>(A.outerIndexPtr());
+  s.i = const_cast<int*>(A.innerIndexPtr());
+  s.x = const_cast<double*>(A.valuePtr());
+  s.stype = -1;
+  s.itype = CHOLMOD_INT;
+  s.xtype = CHOLMOD_REAL;
+  s.dtype = CHOLMOD_DOUBLE;
+  s.sorted = 1;
+  s.packed = 1;
+  std::vector<int> part(static_cast<size_t>(A.rows()), 0);
+  const long separator = cholmod_bisect(&s, nullptr, 0, 0, part.data(), &cc);
+  const bool ok = separator >= 0 && cc.status >= CHOLMOD_OK;
+  cholmod_finish(&cc);
+  if (!ok) part.clear();
+  return part;
+}
+
+// job(1) on a second thread (in the caller's island scope) beside job(0)
+// here; rethrows the first side's error, else the second's.
+template <typename Job>
+void on_both_sides(const Job& job) {
+  const IslandContext* context = current_island();
+  std::exception_ptr error;
+  std::thread other([&] {
+    const SerialOpenMp serial_openmp;  // per thread (parallel.h)
+    std::optional<IslandScope> scope;
+    if (context) scope.emplace(*context);
+    try {
+      job(1);
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  try {
+    job(0);
+  } catch (...) {
+    other.join();
+    throw;
+  }
+  other.join();
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace
+
+SplitCholesky::SplitCholesky(std::string what) : what_(std::move(what)) {}
+SplitCholesky::~SplitCholesky() = default;
+
+bool SplitCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
+  const auto start = std::chrono::steady_clock::now();
+  const int n = static_cast<int>(A.rows());
+  const std::vector<int> part = bisect(A);
+  if (part.empty()) return false;
+  for (int r = 0; r < n; ++r) {
+    if (part[r] < 2) sides_[part[r]].rows.push_back(r);
+    else separator_.push_back(r);
+  }
+  if (separator_.empty() || sides_[0].rows.empty() || sides_[1].rows.empty()) return false;
+  const int k = static_cast<int>(separator_.size());
+  std::vector<int> in_separator(n, -1);
+  for (int s = 0; s < k; ++s) in_separator[separator_[s]] = s;
+  std::array<std::vector<int>, 2> local;  // A's row -> K's, -1 outside
+  for (int x = 0; x < 2; ++x) {
+    Side& side = sides_[x];
+    side.side_rows = static_cast<int>(side.rows.size());
+    side.rows.insert(side.rows.end(), separator_.begin(), separator_.end());
+    local[x].assign(n, -1);
+    for (size_t l = 0; l < side.rows.size(); ++l) local[x][side.rows[l]] = static_cast<int>(l);
+  }
+
+  // Each side's lower triangle by counting sort: (column, row) with A's
+  // value index. (K puts S last: an entry of A's lower triangle between a
+  // side's row and an earlier row of S lands in K's upper one, so it turns.)
+  std::array<std::vector<std::array<int, 3>>, 2> entries;
+  for (int c = 0; c < n; ++c)
+    for (int q = A.outerIndexPtr()[c]; q < A.outerIndexPtr()[c + 1]; ++q) {
+      const int r = A.innerIndexPtr()[q];
+      if (r < c) continue;
+      if (part[r] < 2 && part[c] < 2 && part[r] != part[c])
+        throw SolverError(what_ + ": the separator leaves an entry between the sides");
+      if (part[r] == 2 && part[c] == 2) separator_entries_.push_back({in_separator[r], in_separator[c], q});
+      for (int x = 0; x < 2; ++x)
+        if (local[x][r] >= 0 && local[x][c] >= 0)
+          entries[x].push_back({std::min(local[x][r], local[x][c]), std::max(local[x][r], local[x][c]), q});
+    }
+  for (int x = 0; x < 2; ++x) {
+    Side& side = sides_[x];
+    const int m = static_cast<int>(side.rows.size());
+    std::vector<int> outer(m + 1, 0);
+    for (const auto& e : entries[x]) ++outer[e[0] + 1];
+    for (int c = 0; c < m; ++c) outer[c + 1] += outer[c];
+    std::vector<int> next(outer.begin(), outer.end() - 1);
+    std::vector<std::pair<int, int>> slots(entries[x].size());  // (row, A's value index)
+    for (const auto& e : entries[x]) slots[next[e[0]]++] = {e[1], e[2]};
+    std::vector<int> inner(slots.size());
+    side.from.resize(slots.size());
+    for (int c = 0; c < m; ++c) {
+      std::sort(slots.begin() + outer[c], slots.begin() + outer[c + 1]);
+      for (int j = outer[c]; j < outer[c + 1]; ++j) inner[j] = slots[j].first, side.from[j] = slots[j].second;
+    }
+    const std::vector<double> zeros(slots.size(), 0.0);
+    side.K = Eigen::Map<const Eigen::SparseMatrix<double>>(m, m, static_cast<Eigen::Index>(slots.size()),
+                                                           outer.data(), inner.data(), zeros.data());
+    // AMD on the side alone, then S: exactly this order, so that S's rows
+    // are the factor's last.
+    std::vector<int> order = SparseCholesky::amd_order(side.K.topLeftCorner(side.side_rows, side.side_rows));
+    for (int s = 0; s < k; ++s) order.push_back(side.side_rows + s);
+    side.cholesky = std::make_unique<SparseCholesky>(what_);
+    side.cholesky->use_order(std::move(order), true);
+    side.cholesky->analyse(side.K);
+    stats_.estimated_bytes += side.cholesky->stats().estimated_bytes;
+  }
+  // Each side checked its own factor against the memory limit; both are
+  // held at once, with the dense blocks on S (T and T T^T per side, the
+  // system's factor).
+  stats_.estimated_bytes += 5.0 * 8.0 * double(k) * double(k);
+  check_memory(stats_.estimated_bytes, "its step 2 factorisation");
+  stats_.analyse += since(start);
+  return true;
+}
+
+bool SplitCholesky::factorize_side(Side& side, const Eigen::SparseMatrix<double>& A) {
+  double* values = side.K.valuePtr();
+  for (size_t j = 0; j < side.from.size(); ++j) values[j] = A.valuePtr()[side.from[j]];
+  if (!side.cholesky->try_factorize(side.K)) return false;
+  const int k = static_cast<int>(separator_.size());
+  side.T = side.cholesky->trailing_block(k);
+  side.G = Eigen::MatrixXd::Zero(k, k);
+  side.G.selfadjointView<Eigen::Lower>().rankUpdate(side.T);
+  return true;
+}
+
+bool SplitCholesky::try_factorize(const Eigen::SparseMatrix<double>& A) {
+  if (!sides_[0].cholesky) throw SolverError(what_ + ": factorisation in two halves before its analysis");
+  const auto start = std::chrono::steady_clock::now();
+  std::array<bool, 2> definite = {false, false};
+  on_both_sides([&](int x) { definite[x] = factorize_side(sides_[x], A); });
+  ++stats_.factorizations;
+  if (!definite[0] || !definite[1]) return false;
+  // H_SS - (H_SS - T_0 T_0^T) - (H_SS - T_1 T_1^T), its lower triangle
+  Eigen::MatrixXd S = sides_[0].G + sides_[1].G;
+  for (const auto& [i, j, q] : separator_entries_) S(i, j) -= A.valuePtr()[q];
+  schur_.compute(S);
+  if (schur_.info() != Eigen::Success) return false;
+  stats_.last_factorize = since(start);
+  stats_.factorize += stats_.last_factorize;
+  stats_.factor_nonzeros = sides_[0].cholesky->stats().factor_nonzeros +
+                           sides_[1].cholesky->stats().factor_nonzeros;
+  return true;
+}
+
+Eigen::MatrixXd SplitCholesky::solve(const Eigen::MatrixXd& rhs) const {
+  if (stats_.factorizations == 0) throw SolverError(what_ + ": solve without a factorisation");
+  const auto start = std::chrono::steady_clock::now();
+  const int k = static_cast<int>(separator_.size());
+  const Eigen::Index m = rhs.cols();
+  // Forward with [f_X; 0]: z = (L_XX^-1 f_X, t) where T t = -L_SX L_XX^-1 f_X,
+  // so H_SX H_XX^-1 f_X = -T t.
+  std::array<Eigen::MatrixXd, 2> z, moved;
+  on_both_sides([&](int x) {
+    const Side& side = sides_[x];
+    Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(side.rows.size()), m);
+    for (int l = 0; l < side.side_rows; ++l) b.row(l) = rhs.row(side.rows[l]);
+    z[x] = side.cholesky->forward(b);
+    moved[x] = side.T.triangularView<Eigen::Lower>() * z[x].bottomRows(k);
+  });
+  Eigen::MatrixXd on_separator(k, m);
+  for (int s = 0; s < k; ++s) on_separator.row(s) = rhs.row(separator_[s]);
+  const Eigen::MatrixXd xs = schur_.solve(on_separator + moved[0] + moved[1]);
+  // Back with S's part set to T^T x_S: the side's rows come out as
+  // H_XX^-1 (f_X - H_XS x_S).
+  Eigen::MatrixXd out(rhs.rows(), m);
+  for (int s = 0; s < k; ++s) out.row(separator_[s]) = xs.row(s);
+  on_both_sides([&](int x) {
+    const Side& side = sides_[x];
+    z[x].bottomRows(k) = side.T.triangularView<Eigen::Lower>().transpose() * xs;
+    const Eigen::MatrixXd y = side.cholesky->backward(z[x]);
+    for (int l = 0; l < side.side_rows; ++l) out.row(side.rows[l]) = y.row(l);
+  });
+  stats_.solve += since(start);
+  ++stats_.solves;
+  return out;
+}
+
+}  // namespace cuv

@@ -1,0 +1,163 @@
+// The factorisation in two halves (split_cholesky.h) and the pieces of
+// SparseCholesky it stands on: the same solutions as one factorisation.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "cuv/cancel.h"
+#include "cuv/frames.h"
+#include "cuv/islands.h"
+#include "cuv/linalg/sparse_cholesky.h"
+#include "cuv/linalg/split_cholesky.h"
+#include "cuv/lower_constraints.h"
+#include "cuv/rotations.h"
+#include "cuv/solve_island.h"
+#include "cuv/stitch.h"
+#include "mesh_fixtures.h"
+
+namespace cuv_test {
+namespace {
+
+// A g x g grid's Laplacian with uneven springs plus a small diagonal (lower
+// triangle), row by row.
+Eigen::SparseMatrix<double> springs(int g) {
+  std::vector<Eigen::Triplet<double>> t;
+  auto spring = [&](int a, int b, double w) {
+    t.emplace_back(a, a, w);
+    t.emplace_back(b, b, w);
+    t.emplace_back(std::max(a, b), std::min(a, b), -w);
+  };
+  for (int i = 0; i < g; ++i)
+    for (int j = 0; j < g; ++j) {
+      const int v = i * g + j;
+      t.emplace_back(v, v, 1e-2);
+      if (j + 1 < g) spring(v, v + 1, 1.0 + 0.1 * ((v * 7) % 5));
+      if (i + 1 < g) spring(v, v + g, 1.0 + 0.1 * ((v * 3) % 7));
+    }
+  Eigen::SparseMatrix<double> A(g * g, g * g);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+Eigen::MatrixXd right_hand_sides(Eigen::Index n) {
+  Eigen::MatrixXd b(n, 2);
+  for (Eigen::Index k = 0; k < n; ++k) b.row(k) << std::sin(0.3 * k), std::cos(0.7 * k);
+  return b;
+}
+
+// With an exact order that puts k rows last, forward and backward make up
+// the solve, and the factor's last block T has T T^T = the dense Schur
+// complement onto those rows; for a simplicial factor (small) and a
+// supernodal one (large).
+TEST(SplitCholesky, FactorPiecesMatchTheDenseAlgebra) {
+  for (int g : {8, 40}) {
+    const Eigen::SparseMatrix<double> A = springs(g);
+    const int n = g * g, k = 2 * g;  // the last two grid rows: a separator
+    std::vector<int> order;
+    for (int r = 0; r < n; ++r) order.push_back((r + k) % n);  // rows k.. first, then 0..k-1
+    cuv::SparseCholesky chol("test");
+    chol.use_order(order, true);
+    chol.factorize(A);
+    const Eigen::MatrixXd b = right_hand_sides(n);
+    EXPECT_LT((chol.backward(chol.forward(b)) - chol.solve(b)).cwiseAbs().maxCoeff(), 1e-12) << g;
+
+    const Eigen::MatrixXd dense = Eigen::MatrixXd(Eigen::SparseMatrix<double>(A.selfadjointView<Eigen::Lower>()));
+    const Eigen::MatrixXd H_SS = dense.topLeftCorner(k, k), H_SX = dense.topRightCorner(k, n - k);
+    const Eigen::MatrixXd H_XX = dense.bottomRightCorner(n - k, n - k);
+    const Eigen::MatrixXd schur = H_SS - H_SX * H_XX.llt().solve(H_SX.transpose());
+    const Eigen::MatrixXd T = chol.trailing_block(k);
+    EXPECT_EQ(T.triangularView<Eigen::StrictlyUpper>().toDenseMatrix().cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_LT((T * T.transpose() - schur).cwiseAbs().maxCoeff(), 1e-10 * schur.cwiseAbs().maxCoeff()) << g;
+  }
+}
+
+TEST(SplitCholesky, SolvesAsOneFactorisation) {
+  const Eigen::SparseMatrix<double> A = springs(60);
+  cuv::SplitCholesky split("test");
+  ASSERT_TRUE(split.analyse(A));
+  EXPECT_GT(split.separator_size(), 0);
+  EXPECT_LT(split.separator_size(), 200);  // about one grid row
+  EXPECT_GT(split.side_size(0), 1000);
+  EXPECT_GT(split.side_size(1), 1000);
+  ASSERT_TRUE(split.try_factorize(A));
+  const Eigen::MatrixXd b = right_hand_sides(A.rows());
+  const Eigen::MatrixXd x = split.solve(b);
+  const Eigen::SparseMatrix<double> symmetric = A.selfadjointView<Eigen::Lower>();
+  EXPECT_LT((symmetric * x - b).cwiseAbs().maxCoeff(), 1e-9);
+  cuv::SparseCholesky whole("test");
+  whole.factorize(A);
+  EXPECT_LT((whole.solve(b) - x).cwiseAbs().maxCoeff(), 1e-10);
+
+  // the same pattern with other values: a refactorisation
+  const Eigen::SparseMatrix<double> doubled = 2.0 * A;
+  ASSERT_TRUE(split.try_factorize(doubled));
+  EXPECT_LT((split.solve(b) - 0.5 * x).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_EQ(split.stats().factorizations, 2);
+}
+
+TEST(SplitCholesky, RefusesWhatDoesNotSplitOrIsIndefinite) {
+  Eigen::SparseMatrix<double> clique(40, 40);  // every row coupled to every other: no two sides
+  for (int c = 0; c < 40; ++c)
+    for (int r = c; r < 40; ++r) clique.insert(r, c) = r == c ? 100.0 : 1.0;
+  clique.makeCompressed();
+  cuv::SplitCholesky none("test");
+  EXPECT_FALSE(none.analyse(clique));
+
+  Eigen::SparseMatrix<double> A = springs(30);
+  A.coeffRef(450, 450) = -1e3;  // one negative pivot, wherever it lands
+  cuv::SplitCholesky split("test");
+  ASSERT_TRUE(split.analyse(A));
+  EXPECT_FALSE(split.try_factorize(A));
+}
+
+// Step 2 with constraint rows on 20k unknowns: with a second thread the
+// coupled system is factorised in halves, and the UVs (and scales) are the
+// one factorisation's, through a refactorisation too.
+TEST(SplitCholesky, CoupledStepTwoGivesTheSameUvs) {
+  cuv::MeshInput in = grid(100, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+  cuv::Constraint line;
+  line.type = cuv::ConstraintType::Line;
+  line.vertices = grid_row(100, 50, 10, 90);
+  cuv::Constraint circle;
+  circle.type = cuv::ConstraintType::Circle;
+  circle.closed = true;
+  circle.vertices = grid_hexagon(100, 20, 20, 6);
+  in.constraints = {line, circle};
+  std::vector<cuv::Island> islands = cuv::cut_along_seams(in);
+  const cuv::PreparedIsland prepared = cuv::prepare_island(islands.at(0));
+  const std::vector<cuv::IslandConstraints> lowered = cuv::lower_constraints(in, islands, {prepared});
+  const cuv::TriMesh& mesh = islands[0].mesh;
+  const std::vector<double> w = cuv::solve_rotations(
+      cuv::build_rotation_system(mesh, prepared.frames, prepared.topology, &lowered[0]), "test");
+  const std::vector<double> theta = cuv::propagate_frames(mesh, prepared.frames, w);
+
+  auto solve_with = [&](int threads, cuv::StitchStats& stats) {
+    const cuv::Options options;
+    const cuv::IslandContext context{&options, "test island", 0.0, threads};
+    const cuv::IslandScope scope(context);
+    cuv::Stitcher stitcher(mesh, prepared.frames, theta, &lowered[0], true);
+    std::vector<double> weight(mesh.n_faces(), 1.0);
+    std::vector<double> scale(stitcher.scale_unknowns(), 1.0);
+    stitcher.solve(weight, scale);
+    for (size_t f = 0; f < weight.size(); f += 3) weight[f] *= 4;
+    const cuv::StitchResult r = stitcher.solve(weight, scale);
+    stats = stitcher.stats();
+    return r;
+  };
+  cuv::StitchStats one_stats, split_stats;
+  const cuv::StitchResult one = solve_with(1, one_stats);
+  const cuv::StitchResult halves = solve_with(2, split_stats);
+  EXPECT_EQ(one_stats.split_separator, 0);
+  EXPECT_GT(split_stats.split_separator, 0);
+  // The rows hold to 1e-13 either way; the two factorisations round
+  // differently, which rho (1e4 x H's diagonal) amplifies to about 2e-9 on
+  // this island of size 1. A wrong solve misses by the weights' change.
+  EXPECT_LT((one.uv - halves.uv).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT((one.alpha - halves.alpha).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+}  // namespace
+}  // namespace cuv_test
