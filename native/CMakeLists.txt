@@ -5,7 +5,7 @@ add_library(cuv::cuv ALIAS cuv)
 target_include_directories(cuv PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cuv
   PUBLIC Eigen3::Eigen OpenMeshCore
-  PRIVATE SuiteSparse::SPQR SuiteSparse::CHOLMOD nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE SuiteSparse::SPQR SuiteSparse::CHOLMOD METIS::METIS nlohmann_json::nlohmann_json Threads::Threads)
 # OpenMesh's headers use M_PI and friends.
 target_compile_definitions(cuv PUBLIC _USE_MATH_DEFINES)
 target_compile_options(cuv PRIVATE -Wall -Wextra)

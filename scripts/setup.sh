@@ -6,6 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake            # Debian's CMake 3.25 (/usr/bin/cmake) is the one we use
   libopenmesh-dev libeigen3-dev libsuitesparse-dev
+  libmetis-dev                     # a balanced vertex separator (split_cholesky.cpp); CHOLMOD has the library
   pybind11-dev python3-dev python3-numpy python3-pytest
   libgtest-dev nlohmann-json3-dev
   clang libclang-rt-14-dev          # tests/fuzz: libFuzzer with ASan + UBSan (tests/fuzz/run.sh)

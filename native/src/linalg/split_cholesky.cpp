@@ -7,7 +7,7 @@
 #include <thread>
 #include <utility>
 
-#include <cholmod.h>
+#include <metis.h>
 
 #include "cuv/cancel.h"
 #include "cuv/errors.h"
@@ -21,29 +21,37 @@ double since(std::chrono::steady_clock::time_point start) {
 }
 
 // METIS's vertex separator of the graph of A (lower triangle): per row 0
-// or 1 for the sides, 2 for the separator; empty if it failed.
+// or 1 for the sides, 2 for the separator; empty if it failed. Called
+// directly, not through cholmod_bisect, for the balance: the sides run side
+// by side, and METIS's default lets one be 1.2 times the other (armadillo
+// with constraints: 31404 and 21228 rows). At 1.03 (ufactor 30) the
+// separator grows a little (138 -> 210 rows) and, CLI medians of 3 over the
+// 8 meshes that split with the benchmark's constraint sets, 4.19 -> 4.05 s
+// (armadillo 0.92 -> 0.86 s, bunny00 0.63 -> 0.60 s); at 1.001 4.09 s.
 std::vector<int> bisect(const Eigen::SparseMatrix<double>& A) {
-  cholmod_common cc;
-  cholmod_start(&cc);
-  cc.print = 0;
-  cholmod_sparse s{};
-  s.nrow = s.ncol = static_cast<size_t>(A.rows());
-  s.nzmax = static_cast<size_t>(A.nonZeros());
-  s.p = const_cast<int*>(A.outerIndexPtr());
-  s.i = const_cast<int*>(A.innerIndexPtr());
-  s.x = const_cast<double*>(A.valuePtr());
-  s.stype = -1;
-  s.itype = CHOLMOD_INT;
-  s.xtype = CHOLMOD_REAL;
-  s.dtype = CHOLMOD_DOUBLE;
-  s.sorted = 1;
-  s.packed = 1;
-  std::vector<int> part(static_cast<size_t>(A.rows()), 0);
-  const long separator = cholmod_bisect(&s, nullptr, 0, 0, part.data(), &cc);
-  const bool ok = separator >= 0 && cc.status >= CHOLMOD_OK;
-  cholmod_finish(&cc);
-  if (!ok) part.clear();
-  return part;
+  const int n = static_cast<int>(A.rows());
+  std::vector<idx_t> start(n + 1, 0);  // both triangles, no diagonal
+  for (int c = 0; c < n; ++c)
+    for (int q = A.outerIndexPtr()[c]; q < A.outerIndexPtr()[c + 1]; ++q)
+      if (A.innerIndexPtr()[q] != c) ++start[A.innerIndexPtr()[q] + 1], ++start[c + 1];
+  for (int v = 0; v < n; ++v) start[v + 1] += start[v];
+  std::vector<idx_t> next(start.begin(), start.end() - 1), neighbours(start[n]);
+  for (int c = 0; c < n; ++c)
+    for (int q = A.outerIndexPtr()[c]; q < A.outerIndexPtr()[c + 1]; ++q) {
+      const int r = A.innerIndexPtr()[q];
+      if (r == c) continue;
+      neighbours[next[r]++] = c;
+      neighbours[next[c]++] = r;
+    }
+  idx_t options[METIS_NOPTIONS];
+  METIS_SetDefaultOptions(options);
+  options[METIS_OPTION_UFACTOR] = 30;
+  idx_t vertices = n, separator = 0;
+  std::vector<idx_t> part(n, 0);
+  if (METIS_ComputeVertexSeparator(&vertices, start.data(), neighbours.data(), nullptr, options, &separator,
+                                   part.data()) != METIS_OK)
+    return {};
+  return std::vector<int>(part.begin(), part.end());
 }
 
 // job(1) on a second thread (in the caller's island scope) beside job(0)

@@ -3,8 +3,8 @@
 // side by side on two threads (a nested dissection's first level, by hand:
 // CHOLMOD runs one factorisation on one thread, BLAS aside).
 //
-// METIS's vertex separator S (through CHOLMOD) splits the unknowns into
-// two sides X with no entry between them. Each side factorises its own
+// METIS's vertex separator S splits the unknowns into two sides X with no
+// entry between them. Each side factorises its own
 //   K_X = [H_XX  H_XS]   with S ordered last,
 //         [H_SX  H_SS]
 // so the last block T_X of its factor holds T_X T_X^T = H_SS - H_SX H_XX^-1 H_XS.
