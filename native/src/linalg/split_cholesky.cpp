@@ -173,6 +173,7 @@ bool SplitCholesky::try_factorize(const Eigen::SparseMatrix<double>& A) {
   if (!sides_[0].cholesky) throw SolverError(what_ + ": factorisation in two halves before its analysis");
   const auto start = std::chrono::steady_clock::now();
   std::array<bool, 2> definite = {false, false};
+  const BlasThreads one_each(1);  // (unwrap() sets it too; two levels of threads only contend)
   on_both_sides([&](int x) { definite[x] = factorize_side(sides_[x], A); });
   ++stats_.factorizations;
   if (!definite[0] || !definite[1]) return false;
