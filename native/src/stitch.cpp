@@ -18,14 +18,17 @@ constexpr double kExactTolerance = 1e-13;  // the rows at round-off
 // From this many unknowns the coupled [u; v; alpha] system is factorised
 // in two halves on two threads (SplitCholesky): each re-weighting iteration
 // refactorises it while the island's second thread would otherwise idle.
-// CLI, medians of 3 interleaved with the benchmark's constraint sets:
-// armadillo 1.27 -> 1.03 s, man 1.59 -> 1.25 s, mannequin-devil 0.41 ->
-// 0.33 s, diplodocus 0.88 -> 0.64 s, bunny00 0.75 -> 0.63 s, the same
-// iterations and flips; below it (lion-head, 17k unknowns) the split's
-// analysis (METIS's separator, two AMD orders) and its dearer solves ate
-// the gain. Without rows, the one-block system gained 6-8% on armadillo
-// and diplodocus and lost on man: its analysis does not fit beside step 1.
-constexpr Eigen::Index kSplitFrom = 20000;
+// CLI, medians of 3 interleaved with the benchmark's constraint sets, from
+// 20k unknowns: armadillo 1.23 -> 0.94 s, man 1.60 -> 1.34 s,
+// mannequin-devil 0.39 -> 0.29 s, diplodocus 0.88 -> 0.66 s, bunny00 0.75
+// -> 0.61 s, the same iterations and flips. Lowered to 14k (medians of 7-9):
+// lion 0.202 -> 0.169 s, cylinder_locally_refined 0.396 -> 0.322 s,
+// lion-head 0.297 -> 0.285 s; at 12k fandisk (13k unknowns, no re-weighting)
+// lost 0.069 -> 0.086 s to the split's analysis (METIS's separator, two AMD
+// orders) and its dearer solves. Without rows the one-block system gained
+// 6-8% on armadillo and diplodocus and lost on man: there the analysis does
+// not fit beside step 1.
+constexpr Eigen::Index kSplitFrom = 14000;
 
 double since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
