@@ -19,7 +19,10 @@
 // place; then either a numeric refactorisation follows or, when few faces
 // changed, CHOLMOD's low-rank update of the factorisation (each face's
 // change is two rank-1 terms per block), by a fixed rule on the rank.
-// The multipliers lambda carry over as the next solve's starting point.
+// The coupled system of an island with a second thread is factorised in
+// two halves side by side from kSplitFrom unknowns (split_cholesky.h),
+// and then always refactorised. The multipliers lambda carry over as the
+// next solve's starting point.
 //
 // Accuracy::draft stops the multiplier iterations at kDraftTolerance
 // instead of round-off: re-weighting only needs the signs of the UV areas
@@ -37,12 +40,11 @@
 // (armadillo), 29 -> 18 (diplodocus); step 2 + repair 5.68 -> 5.54 s.
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseCore>
-
-#include <memory>
 
 #include "cuv/linalg/sparse_cholesky.h"
 #include "cuv/linalg/split_cholesky.h"
