@@ -18,6 +18,7 @@
 #include "cuv/solve_island.h"
 #include "cuv/stitch.h"
 #include "mesh_fixtures.h"
+#include "test_support.h"
 
 namespace cuv_test {
 namespace {
@@ -124,28 +125,6 @@ TEST(Linalg, ContradictoryRowsAreStillReported) {
   A.setFromTriplets(t.begin(), t.end());
   const Eigen::VectorXd b = Eigen::Vector2d(0.5, 0.25);
   EXPECT_THROW(cuv::solve_rotations(system_of(A, b), "test"), cuv::SolverError);
-}
-
-// A grid's Laplacian plus a small diagonal, g x g unknowns numbered row by
-// row (AMD reorders them); `upper_too` stores both triangles.
-Eigen::SparseMatrix<double> grid_laplacian(int g, bool upper_too) {
-  std::vector<Eigen::Triplet<double>> t;
-  auto spring = [&](int a, int b, double w) {
-    t.emplace_back(a, a, w);
-    t.emplace_back(b, b, w);
-    t.emplace_back(std::max(a, b), std::min(a, b), -w);
-    if (upper_too) t.emplace_back(std::min(a, b), std::max(a, b), -w);
-  };
-  for (int i = 0; i < g; ++i)
-    for (int j = 0; j < g; ++j) {
-      const int v = i * g + j;
-      t.emplace_back(v, v, 1e-2);
-      if (j + 1 < g) spring(v, v + 1, 1.0 + 0.1 * ((v * 7) % 5));
-      if (i + 1 < g) spring(v, v + g, 1.0 + 0.1 * ((v * 3) % 7));
-    }
-  Eigen::SparseMatrix<double> A(g * g, g * g);
-  A.setFromTriplets(t.begin(), t.end());
-  return A;
 }
 
 // CHOLMOD is handed the matrix already permuted (sparse_cholesky.cpp): the

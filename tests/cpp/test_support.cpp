@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -74,6 +75,26 @@ ObjFile read_obj(const std::string& path) {
 
 std::string unwrap_error(const cuv::MeshInput& in) {
   return input_error([&] { cuv::unwrap(in); });
+}
+
+Eigen::SparseMatrix<double> grid_laplacian(int g, bool upper_too) {
+  std::vector<Eigen::Triplet<double>> t;
+  auto spring = [&](int a, int b, double w) {
+    t.emplace_back(a, a, w);
+    t.emplace_back(b, b, w);
+    t.emplace_back(std::max(a, b), std::min(a, b), -w);
+    if (upper_too) t.emplace_back(std::min(a, b), std::max(a, b), -w);
+  };
+  for (int i = 0; i < g; ++i)
+    for (int j = 0; j < g; ++j) {
+      const int v = i * g + j;
+      t.emplace_back(v, v, 1e-2);
+      if (j + 1 < g) spring(v, v + 1, 1.0 + 0.1 * ((v * 7) % 5));
+      if (i + 1 < g) spring(v, v + g, 1.0 + 0.1 * ((v * 3) % 7));
+    }
+  Eigen::SparseMatrix<double> A(g * g, g * g);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
 }
 
 }  // namespace cuv_test

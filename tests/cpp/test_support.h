@@ -1,13 +1,14 @@
 #pragma once
 // What several test files need besides meshes: a scratch folder per test,
 // text files in and out, the `cuv` executable run with its output captured,
-// and the message of an InputError.
+// the message of an InputError, and a sparse positive definite matrix.
 
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 
 #include "cuv/errors.h"
 #include "cuv/unwrap.h"
@@ -58,5 +59,10 @@ ObjFile read_obj(const std::string& path);
 
 // The InputError of unwrapping `in` with default options, or "".
 std::string unwrap_error(const cuv::MeshInput& in);
+
+// A g x g grid's Laplacian with uneven springs plus a small diagonal, g x g
+// unknowns numbered row by row: positive definite. The lower triangle, or
+// both with `upper_too`.
+Eigen::SparseMatrix<double> grid_laplacian(int g, bool upper_too = false);
 
 }  // namespace cuv_test
