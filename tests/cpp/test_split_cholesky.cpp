@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "cuv/cancel.h"
+#include "cuv/errors.h"
 #include "cuv/frames.h"
 #include "cuv/islands.h"
 #include "cuv/linalg/sparse_cholesky.h"
@@ -17,30 +18,10 @@
 #include "cuv/solve_island.h"
 #include "cuv/stitch.h"
 #include "mesh_fixtures.h"
+#include "test_support.h"
 
 namespace cuv_test {
 namespace {
-
-// A g x g grid's Laplacian with uneven springs plus a small diagonal (lower
-// triangle), row by row.
-Eigen::SparseMatrix<double> springs(int g) {
-  std::vector<Eigen::Triplet<double>> t;
-  auto spring = [&](int a, int b, double w) {
-    t.emplace_back(a, a, w);
-    t.emplace_back(b, b, w);
-    t.emplace_back(std::max(a, b), std::min(a, b), -w);
-  };
-  for (int i = 0; i < g; ++i)
-    for (int j = 0; j < g; ++j) {
-      const int v = i * g + j;
-      t.emplace_back(v, v, 1e-2);
-      if (j + 1 < g) spring(v, v + 1, 1.0 + 0.1 * ((v * 7) % 5));
-      if (i + 1 < g) spring(v, v + g, 1.0 + 0.1 * ((v * 3) % 7));
-    }
-  Eigen::SparseMatrix<double> A(g * g, g * g);
-  A.setFromTriplets(t.begin(), t.end());
-  return A;
-}
 
 Eigen::MatrixXd right_hand_sides(Eigen::Index n) {
   Eigen::MatrixXd b(n, 2);
@@ -54,7 +35,7 @@ Eigen::MatrixXd right_hand_sides(Eigen::Index n) {
 // supernodal one (large).
 TEST(SplitCholesky, FactorPiecesMatchTheDenseAlgebra) {
   for (int g : {8, 40}) {
-    const Eigen::SparseMatrix<double> A = springs(g);
+    const Eigen::SparseMatrix<double> A = grid_laplacian(g);
     const int n = g * g, k = 2 * g;  // the last two grid rows: a separator
     std::vector<int> order;
     for (int r = 0; r < n; ++r) order.push_back((r + k) % n);  // rows k.. first, then 0..k-1
@@ -75,7 +56,7 @@ TEST(SplitCholesky, FactorPiecesMatchTheDenseAlgebra) {
 }
 
 TEST(SplitCholesky, SolvesAsOneFactorisation) {
-  const Eigen::SparseMatrix<double> A = springs(60);
+  const Eigen::SparseMatrix<double> A = grid_laplacian(60);
   cuv::SplitCholesky split("test");
   ASSERT_TRUE(split.analyse(A));
   EXPECT_GT(split.separator_size(), 0);
@@ -98,7 +79,7 @@ TEST(SplitCholesky, SolvesAsOneFactorisation) {
   EXPECT_EQ(split.stats().factorizations, 2);
 }
 
-TEST(SplitCholesky, RefusesWhatDoesNotSplitOrIsIndefinite) {
+TEST(SplitCholesky, RefusesWhatDoesNotSplitOrIsIndefiniteOrASecondAnalysis) {
   Eigen::SparseMatrix<double> clique(40, 40);  // every row coupled to every other: no two sides
   for (int c = 0; c < 40; ++c)
     for (int r = c; r < 40; ++r) clique.insert(r, c) = r == c ? 100.0 : 1.0;
@@ -106,11 +87,12 @@ TEST(SplitCholesky, RefusesWhatDoesNotSplitOrIsIndefinite) {
   cuv::SplitCholesky none("test");
   EXPECT_FALSE(none.analyse(clique));
 
-  Eigen::SparseMatrix<double> A = springs(30);
+  Eigen::SparseMatrix<double> A = grid_laplacian(30);
   A.coeffRef(450, 450) = -1e3;  // one negative pivot, wherever it lands
   cuv::SplitCholesky split("test");
   ASSERT_TRUE(split.analyse(A));
   EXPECT_FALSE(split.try_factorize(A));
+  EXPECT_THROW(split.analyse(A), cuv::SolverError);  // its sides are taken
 }
 
 // Step 2 with constraint rows on 20k unknowns: with a second thread the

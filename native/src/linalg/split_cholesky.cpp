@@ -86,6 +86,8 @@ SplitCholesky::SplitCholesky(std::string what) : what_(std::move(what)) {}
 SplitCholesky::~SplitCholesky() = default;
 
 bool SplitCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
+  if (analysed_) throw SolverError(what_ + ": a factorisation in two halves is analysed once");
+  analysed_ = true;
   const auto start = std::chrono::steady_clock::now();
   const int n = static_cast<int>(A.rows());
   const std::vector<int> part = bisect(A);

@@ -35,7 +35,7 @@ class SplitCholesky {
 
   // The pattern's split and both sides' analyses, from A's lower triangle
   // (compressed). False when the graph does not split in two (no
-  // separator, or a side left empty): factorise it whole instead.
+  // separator, or a side left empty): factorise it whole instead. Once.
   bool analyse(const Eigen::SparseMatrix<double>& A);
   // A with analyse()'s pattern; false when it is not positive definite.
   bool try_factorize(const Eigen::SparseMatrix<double>& A);
@@ -59,6 +59,7 @@ class SplitCholesky {
   bool factorize_side(Side& side, const Eigen::SparseMatrix<double>& A);
 
   std::string what_;
+  bool analysed_ = false;
   std::vector<int> separator_;                          // A's rows in S, ascending
   std::vector<std::array<int, 3>> separator_entries_;   // (row, column in S, A's value index), lower
   std::array<Side, 2> sides_;
