@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <set>
 
 #include "cuv/cancel.h"
 #include "cuv/edge_rows.h"
 #include "cuv/errors.h"
+#include "cuv/parallel.h"
 
 namespace cuv {
 
@@ -15,19 +17,24 @@ namespace {
 
 constexpr double kExactTolerance = 1e-13;  // the rows at round-off
 
-// From this many unknowns the coupled [u; v; alpha] system is factorised
-// in two halves on two threads (SplitCholesky): each re-weighting iteration
-// refactorises it while the island's second thread would otherwise idle.
-// CLI, medians of 3 interleaved with the benchmark's constraint sets, from
-// 20k unknowns: armadillo 1.23 -> 0.94 s, man 1.60 -> 1.34 s,
-// mannequin-devil 0.39 -> 0.29 s, diplodocus 0.88 -> 0.66 s, bunny00 0.75
-// -> 0.61 s, the same iterations and flips. Lowered to 14k (medians of 7-9):
-// lion 0.202 -> 0.169 s, cylinder_locally_refined 0.396 -> 0.322 s,
-// lion-head 0.297 -> 0.285 s; at 12k fandisk (13k unknowns, no re-weighting)
-// lost 0.069 -> 0.086 s to the split's analysis (METIS's separator, two AMD
-// orders) and its dearer solves. Without rows the one-block system gained
-// 6-8% on armadillo and diplodocus and lost on man: there the analysis does
-// not fit beside step 1.
+// From this many unknowns step 2's system is factorised in two halves on
+// two threads (SplitCholesky): each re-weighting iteration refactorises it
+// while the island's second thread would otherwise idle. The coupled
+// [u; v; alpha] system, CLI, medians of 3 interleaved with the benchmark's
+// constraint sets, from 20k unknowns: armadillo 1.23 -> 0.94 s, man 1.60
+// -> 1.34 s, mannequin-devil 0.39 -> 0.29 s, diplodocus 0.88 -> 0.66 s,
+// bunny00 0.75 -> 0.61 s, the same iterations and flips. Lowered to 14k
+// (medians of 7-9): lion 0.202 -> 0.169 s, cylinder_locally_refined 0.396
+// -> 0.322 s, lion-head 0.297 -> 0.285 s; at 12k fandisk (13k unknowns, no
+// re-weighting) lost 0.069 -> 0.086 s to the split's analysis (METIS's
+// separator, two AMD orders) and its dearer solves.
+// The one-block system (no rows): its analysis cannot run beside step 1
+// (the worker factorises the system whole there; analysed before the first
+// solve it lost 3% on man) and is wasted where no re-weighting follows, so
+// it runs on the spare thread from the first re-weighting iteration, and
+// the factorisations after it take the split. CLI, medians of 5
+// interleaved: armadillo 0.295 -> 0.264 s, diplodocus 0.230 -> 0.206 s,
+// man 0.251 -> 0.248 s, the same iterations; from 10k the same.
 constexpr Eigen::Index kSplitFrom = 14000;
 
 double since(std::chrono::steady_clock::time_point start) {
@@ -198,13 +205,35 @@ StitchStats Stitcher::stats() const {
 
 bool Stitcher::split_wanted() const {
   const IslandContext* island = current_island();
-  return blocks_ == 2 && M_.cols() >= kSplitFrom && island != nullptr && island->threads > 1;
+  return M_.cols() >= kSplitFrom && island != nullptr && island->threads > 1;
+}
+
+void Stitcher::start_split_analysis() {
+  split_tried_ = true;
+  if (!split_wanted()) return;
+  const IslandContext* island = current_island();
+  split_analysis_ = std::async(std::launch::async, [island, pattern = M_] {
+    const SerialOpenMp serial_openmp;  // per thread (parallel.h)
+    const IslandScope scope(*island);
+    auto split = std::make_unique<SplitCholesky>("step 2");
+    try {
+      if (split->analyse(pattern)) return split;
+    } catch (const SolverError&) {  // (its memory check): the whole factorisation serves
+    }
+    return std::unique_ptr<SplitCholesky>();
+  });
+}
+
+void Stitcher::take_split_if_ready() {
+  if (split_analysis_.valid() &&
+      split_analysis_.wait_for(std::chrono::seconds(0)) == std::future_status::ready)
+    split_ = split_analysis_.get();
 }
 
 bool Stitcher::split_ready() {
   if (!split_tried_) {
     split_tried_ = true;
-    if (split_wanted()) {
+    if (blocks_ == 2 && split_wanted()) {  // (the one-block system's is analysed aside)
       split_ = std::make_unique<SplitCholesky>("step 2");
       if (!split_->analyse(M_)) split_.reset();  // no separator: one factorisation
     }
@@ -212,7 +241,7 @@ bool Stitcher::split_ready() {
   return split_ != nullptr;
 }
 
-void Stitcher::factorize_coupled() {
+void Stitcher::factorize_system() {
   if (!split_ready()) {
     cholesky_.factorize(M_);
     return;
@@ -257,8 +286,9 @@ bool Stitcher::face_update_columns(int f, double delta,
 
 void Stitcher::refactor_or_update(const std::vector<Eigen::Triplet<double>>& columns, int rank,
                                   bool can_update) {
+  take_split_if_ready();
   if (split_) {  // (no low-rank update of a split factorisation)
-    factorize_coupled();
+    factorize_system();
     return;
   }
   // A rank-k update costs about k sparse column passes over L; a
@@ -366,9 +396,11 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
   }
   if (blocks_ == 1) {  // u and v decouple: one matrix, two right-hand sides
     stats_.assemble += since(start);
+    // Re-weighting has begun: its later factorisations may take the split.
+    if (!first && changed && !split_tried_) start_split_analysis();
     if (first) cholesky_.factorize(M_);
     else if (changed) refactor_or_update(columns, rank, can_update);
-    const Eigen::MatrixXd x = cholesky_.solve(rhs_);  // (never split)
+    const Eigen::MatrixXd x = solve_system(rhs_);
     return expand(x.col(0), x.col(1), Eigen::VectorXd());
   }
 
@@ -383,7 +415,7 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
   double* values = M_.valuePtr();
   for (size_t k = 0; k < h_values_.size(); ++k) values[k] = h_values_[k] + rho_ * ctc_values_[k];
   stats_.assemble += since(start);
-  if (first) factorize_coupled();
+  if (first) factorize_system();
   else refactor_or_update(columns, rank, can_update);
 
   draft_ = accuracy == Accuracy::draft;

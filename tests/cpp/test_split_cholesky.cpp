@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <optional>
+#include <thread>
 
 #include <Eigen/Dense>
 
@@ -139,6 +142,45 @@ TEST(SplitCholesky, CoupledStepTwoGivesTheSameUvs) {
   // this island of size 1. A wrong solve misses by the weights' change.
   EXPECT_LT((one.uv - halves.uv).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_LT((one.alpha - halves.alpha).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+// Step 2 without rows on 17k unknowns: with a second thread the one-block
+// system is analysed for the split from the first re-weighting iteration
+// on, the solves go on meanwhile, and the factorisations after it take the
+// split; the UVs are the one factorisation's at every solve.
+TEST(SplitCholesky, OneBlockStepTwoTakesTheSplitOnceAnalysed) {
+  const cuv::MeshInput in = grid(130, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+  std::vector<cuv::Island> islands = cuv::cut_along_seams(in);
+  const cuv::PreparedIsland prepared = cuv::prepare_island(islands.at(0));
+  const cuv::TriMesh& mesh = islands[0].mesh;
+  const std::vector<double> w =
+      cuv::solve_rotations(cuv::build_rotation_system(mesh, prepared.frames, prepared.topology), "test");
+  const std::vector<double> theta = cuv::propagate_frames(mesh, prepared.frames, w);
+  auto weights = [&](int solve) {  // a different re-weighting at each solve
+    std::vector<double> weight(mesh.n_faces(), 1.0);
+    for (size_t f = 0; f < weight.size(); f += 3 + solve) weight[f] = 1.0 + solve;
+    return weight;
+  };
+  const cuv::Options options;
+  const cuv::IslandContext one_thread{&options, "test island", 0.0, 1};
+  const cuv::IslandContext two_threads{&options, "test island", 0.0, 2};
+  std::optional<cuv::IslandScope> scope(std::in_place, one_thread);
+  cuv::Stitcher one(mesh, prepared.frames, theta, nullptr, true);
+  scope.emplace(two_threads);
+  cuv::Stitcher halves(mesh, prepared.frames, theta, nullptr, true);
+  int split_from = -1;
+  for (int solve = 0; solve < 30 && split_from < 0; ++solve) {
+    scope.emplace(one_thread);
+    const cuv::StitchResult a = one.solve(weights(solve), {});
+    scope.emplace(two_threads);
+    const cuv::StitchResult b = halves.solve(weights(solve), {});
+    EXPECT_LT((a.uv - b.uv).cwiseAbs().maxCoeff(), 1e-9) << solve;
+    if (halves.stats().split_separator > 0) split_from = solve;
+    if (solve >= 1) std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the analysis's turn
+  }
+  EXPECT_GE(split_from, 2);  // not before the first re-weighting's factorisation
+  EXPECT_EQ(one.stats().split_separator, 0);
+  EXPECT_EQ(halves.stats().cholesky.factorizations, one.stats().cholesky.factorizations);
 }
 
 }  // namespace

@@ -19,9 +19,9 @@
 // place; then either a numeric refactorisation follows or, when few faces
 // changed, CHOLMOD's low-rank update of the factorisation (each face's
 // change is two rank-1 terms per block), by a fixed rule on the rank.
-// The coupled system of an island with a second thread is factorised in
-// two halves side by side from kSplitFrom unknowns (split_cholesky.h),
-// and then always refactorised. The multipliers lambda carry over as the
+// The system of an island with a second thread is factorised in two
+// halves side by side from kSplitFrom unknowns (split_cholesky.h), and
+// then always refactorised. The multipliers lambda carry over as the
 // next solve's starting point.
 //
 // Accuracy::draft stops the multiplier iterations at kDraftTolerance
@@ -40,6 +40,7 @@
 // (armadillo), 29 -> 18 (diplodocus); step 2 + repair 5.68 -> 5.54 s.
 
 #include <array>
+#include <future>
 #include <memory>
 #include <vector>
 
@@ -176,16 +177,22 @@ class Stitcher {
   double rho_ = 0;                          // augmented-Lagrangian weight, fixed at the first solve
   bool draft_ = false;                      // the last solve stopped at kDraftTolerance
   bool rhs_pending_ = false;                // factorize_ahead left the rhs to the first solve
-  // The coupled system from kSplitFrom unknowns, where the island has a
-  // second thread: factorised in two halves side by side (split_cholesky.h).
+  // From kSplitFrom unknowns, where the island has a second thread, the
+  // system is factorised in two halves side by side (split_cholesky.h).
+  // The coupled one is analysed for it at once; the one-block one on the
+  // spare thread from the first re-weighting iteration, which goes on
+  // without waiting: the factorisations after the analysis take it.
   bool split_wanted() const;
-  bool split_ready();  // the split analysed (on the first call) and usable
-  void factorize_coupled();
+  bool split_ready();  // the coupled system's split analysed (on the first call) and usable
+  void start_split_analysis();
+  void take_split_if_ready();
+  void factorize_system();  // in halves where split_, else whole
   Eigen::MatrixXd solve_system(const Eigen::MatrixXd& b) const;
 
   SparseCholesky cholesky_;
   std::unique_ptr<SplitCholesky> split_;    // used instead of cholesky_ where it applies
   bool split_tried_ = false;
+  std::future<std::unique_ptr<SplitCholesky>> split_analysis_;  // the one-block system's
   StitchStats stats_;
 };
 
