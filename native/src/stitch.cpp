@@ -34,7 +34,7 @@ constexpr double kExactTolerance = 1e-13;  // the rows at round-off
 // it runs on the spare thread from the first re-weighting iteration, and
 // the factorisations after it take the split. CLI, medians of 5
 // interleaved: armadillo 0.295 -> 0.264 s, diplodocus 0.230 -> 0.206 s,
-// man 0.251 -> 0.248 s, the same iterations; from 10k the same.
+// man 0.251 -> 0.248 s, the same iterations (from 10k instead: the same).
 constexpr Eigen::Index kSplitFrom = 14000;
 
 double since(std::chrono::steady_clock::time_point start) {
@@ -218,16 +218,18 @@ void Stitcher::start_split_analysis() {
     auto split = std::make_unique<SplitCholesky>("step 2");
     try {
       if (split->analyse(pattern)) return split;
-    } catch (const SolverError&) {  // (its memory check): the whole factorisation serves
+    } catch (const MemoryLimitError&) {  // the whole factorisation serves
     }
     return std::unique_ptr<SplitCholesky>();
   });
 }
 
 void Stitcher::take_split_if_ready() {
-  if (split_analysis_.valid() &&
-      split_analysis_.wait_for(std::chrono::seconds(0)) == std::future_status::ready)
-    split_ = split_analysis_.get();
+  if (!split_analysis_.valid() ||
+      split_analysis_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+    return;
+  split_ = split_analysis_.get();
+  if (split_) cholesky_.release();  // (the split's factors take its place in memory)
 }
 
 bool Stitcher::split_ready() {

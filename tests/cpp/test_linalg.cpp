@@ -127,6 +127,22 @@ TEST(Linalg, ContradictoryRowsAreStillReported) {
   EXPECT_THROW(cuv::solve_rotations(system_of(A, b), "test"), cuv::SolverError);
 }
 
+// release() gives the factor's memory back: no solve on it, and a later
+// factorisation analyses anew and solves as before; the counts stay.
+TEST(Linalg, CholeskyReleasedFactorisesAnew) {
+  const Eigen::SparseMatrix<double> A = grid_laplacian(20);
+  const Eigen::MatrixXd b = Eigen::MatrixXd::Ones(A.rows(), 2);
+  cuv::SparseCholesky chol("test");
+  chol.factorize(A);
+  const Eigen::MatrixXd x = chol.solve(b);
+  chol.release();
+  EXPECT_THROW(chol.solve(b), cuv::SolverError);
+  EXPECT_EQ(chol.stats().factorizations, 1);
+  chol.factorize(A);
+  EXPECT_LT((chol.solve(b) - x).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(chol.stats().factorizations, 2);
+}
+
 // CHOLMOD is handed the matrix already permuted (sparse_cholesky.cpp): the
 // solves, the refactorisations and the low-rank updates still answer in
 // the caller's order, for a simplicial factor (small) and a supernodal one

@@ -179,6 +179,8 @@ SparseCholesky::SparseCholesky(std::string what, Kind kind)
 
 SparseCholesky::~SparseCholesky() = default;
 
+void SparseCholesky::release() { impl_ = std::make_unique<Impl>(); }
+
 void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
   if (!try_factorize(A))
     throw SolverError(what_ + ": CHOLMOD could not factorise the matrix (status " +

@@ -81,6 +81,10 @@ class SparseCholesky {
   // and the caller should then factorize() the updated matrix.
   bool update(const Eigen::SparseMatrix<double>& U);
 
+  // Frees the analysis and the factorisation (another has taken over);
+  // the stats stay. A later factorize() analyses again.
+  void release();
+
   const CholeskyStats& stats() const { return stats_; }
 
  private:
