@@ -5,6 +5,7 @@
 
 #include "cuv/cancel.h"
 #include "cuv/metrics.h"
+#include "cuv/timer.h"
 
 namespace cuv {
 
@@ -72,7 +73,7 @@ void Reweighting::take(Step step, bool polish) {
   for (Eigen::Index a = 0; a < r.alpha.size(); ++a)
     if (!(r.alpha(a) > 0)) bad_.push_back(static_cast<int>(a));
   out_.bad_scales = static_cast<int>(bad_.size());
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = seconds_since(start);
   if (polish) out_.seconds.back() += seconds;
   else out_.seconds.push_back(seconds);
 }

@@ -9,6 +9,7 @@
 #include "cuv/fan_walk.h"
 #include "cuv/linalg/sparse_cholesky.h"
 #include "cuv/linalg/sparse_qr.h"
+#include "cuv/timer.h"
 
 namespace cuv {
 namespace {
@@ -260,7 +261,7 @@ std::vector<double> solve_rotations(const RotationSystem& sys, const std::string
   if (!normal) {
     const auto start = std::chrono::steady_clock::now();
     x = min_norm_solve(sys.A, sys.b, "step 1 of " + where);
-    how.spqr += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    how.spqr += seconds_since(start);
   }
   how.method = normal ? "normal equations" : "spqr";
   const Eigen::VectorXd r = sys.A * x - sys.b;

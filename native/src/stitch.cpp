@@ -10,6 +10,7 @@
 #include "cuv/edge_rows.h"
 #include "cuv/errors.h"
 #include "cuv/parallel.h"
+#include "cuv/timer.h"
 
 namespace cuv {
 
@@ -37,10 +38,6 @@ constexpr double kExactTolerance = 1e-13;  // the rows at round-off
 // man 0.251 -> 0.248 s, the same iterations (from 10k instead: the same).
 constexpr Eigen::Index kSplitFrom = 14000;
 
-double since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 }  // namespace
 
 Stitcher::Stitcher(const TriMesh& mesh, const LocalFrames& frames, std::vector<double> theta,
@@ -66,7 +63,7 @@ Stitcher::Stitcher(const TriMesh& mesh, const LocalFrames& frames, std::vector<d
   if (constraints) build_constraint_rows(*constraints);
   blocks_ = C_.rows() == 0 ? 1 : 2;
   build_pattern();
-  stats_.setup = since(start);
+  stats_.setup = seconds_since(start);
 }
 
 // The island's edge rows (edge_rows.h) on the free unknowns: the fixed
@@ -244,12 +241,8 @@ bool Stitcher::split_ready() {
 }
 
 void Stitcher::factorize_system() {
-  if (!split_ready()) {
-    cholesky_.factorize(M_);
-    return;
-  }
-  if (!split_->try_factorize(M_))
-    throw SolverError("step 2: CHOLMOD could not factorise the matrix (not positive definite)");
+  if (split_ready()) split_->factorize(M_);
+  else cholesky_.factorize(M_);
 }
 
 Eigen::MatrixXd Stitcher::solve_system(const Eigen::MatrixXd& b) const {
@@ -323,7 +316,7 @@ void Stitcher::factorize_ahead(const std::vector<double>& face_weight) {
     weight_[f] = face_weight[f];
   }
   rhs_pending_ = true;
-  stats_.assemble += since(start);
+  stats_.assemble += seconds_since(start);
   cholesky_.factorize(M_);
 }
 
@@ -359,7 +352,7 @@ bool Stitcher::set_rotations(std::vector<double> theta) {
                     std::equal(before.innerIndexPtr(), before.innerIndexPtr() + before.nonZeros(),
                                C_.innerIndexPtr());
   if (same) fill_ctc_values(lower_ctc());
-  stats_.setup += since(start);
+  stats_.setup += seconds_since(start);
   return same;
 }
 
@@ -397,7 +390,7 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
     else can_update = false;
   }
   if (blocks_ == 1) {  // u and v decouple: one matrix, two right-hand sides
-    stats_.assemble += since(start);
+    stats_.assemble += seconds_since(start);
     // Re-weighting has begun: its later factorisations may take the split.
     if (!first && changed && !split_tried_) start_split_analysis();
     if (first) cholesky_.factorize(M_);
@@ -416,7 +409,7 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
   }
   double* values = M_.valuePtr();
   for (size_t k = 0; k < h_values_.size(); ++k) values[k] = h_values_[k] + rho_ * ctc_values_[k];
-  stats_.assemble += since(start);
+  stats_.assemble += seconds_since(start);
   if (first) factorize_system();
   else refactor_or_update(columns, rank, can_update);
 

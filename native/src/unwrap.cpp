@@ -131,7 +131,7 @@ Result unwrap(const MeshInput& input, const Options& options) {
   }
   result.profile["island_threads"] = threads;
   result.profile["islands_solve_wall"] =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_start).count();
+      seconds_since(solve_start);
   timer.skip();  // the islands' own stage timings are added below
   lay_out_in_a_row(solutions);
 

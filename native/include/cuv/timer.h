@@ -1,11 +1,16 @@
 #pragma once
-// Wall-clock stage timings for the report.
+// Wall-clock timings: seconds since a point, and stage timings for the report.
 
 #include <chrono>
 #include <map>
 #include <string>
 
 namespace cuv {
+
+// Seconds from `start` to now.
+inline double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 class StageTimer {
  public:

@@ -9,13 +9,10 @@
 
 #include "cuv/cancel.h"
 #include "cuv/linalg/checks.h"
+#include "cuv/timer.h"
 
 namespace cuv {
 namespace {
-
-double since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // Bytes the numeric factorisation will allocate, known from the symbolic
 // analysis: the factor's values and indices, and the supernodal update
@@ -221,7 +218,7 @@ void SparseCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
     cc->method[0].ordering = CHOLMOD_AMD;
     cc->postorder = 1;
   }
-  stats_.analyse += since(start);
+  stats_.analyse += seconds_since(start);
   if (!impl_->L || cc->status < CHOLMOD_OK)
     throw SolverError(what_ + ": CHOLMOD's symbolic analysis failed (status " +
                       std::to_string(cc->status) + ")");
@@ -280,7 +277,7 @@ bool SparseCholesky::try_factorize(const Eigen::SparseMatrix<double>& A) {
   cholmod_free_factor(&impl_->updated, cc);  // a refactorisation supersedes the updates
   const auto start = std::chrono::steady_clock::now();
   const int ok = cholmod_factorize(&s, impl_->L, cc);
-  stats_.last_factorize = since(start);
+  stats_.last_factorize = seconds_since(start);
   stats_.factorize += stats_.last_factorize;
   ++stats_.factorizations;
   if (cc->status == CHOLMOD_NOT_POSDEF || impl_->L->minor < impl_->L->n) return false;
@@ -314,7 +311,7 @@ bool SparseCholesky::update(const Eigen::SparseMatrix<double>& U) {
     if (!impl_->updated) return false;
   }
   const int ok = cholmod_updown(1, &u, impl_->updated, cc);
-  stats_.update += since(start);
+  stats_.update += seconds_since(start);
   if (!ok || cc->status < CHOLMOD_OK || impl_->updated->minor < impl_->updated->n) {
     cholmod_free_factor(&impl_->updated, cc);
     return false;
@@ -358,7 +355,7 @@ Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& rhs) const {
     out = permuted->to_l.transpose() * cholmod_system(impl_->current(), CHOLMOD_A, permuted->to_l * rhs, &impl_->cc, what_);
   else
     out = cholmod_system(impl_->current(), CHOLMOD_A, rhs, &impl_->cc, what_);
-  stats_.solve += since(start);
+  stats_.solve += seconds_since(start);
   ++stats_.solves;
   check_finite(out, what_ + " solution");
   return out;
@@ -369,7 +366,7 @@ Eigen::MatrixXd SparseCholesky::forward(const Eigen::MatrixXd& b) const {
     throw SolverError(what_ + ": forward solve without a matching symmetric factorisation");
   const auto start = std::chrono::steady_clock::now();
   Eigen::MatrixXd out = cholmod_system(impl_->L, CHOLMOD_L, impl_->permuted->to_l * b, &impl_->cc, what_);
-  stats_.solve += since(start);
+  stats_.solve += seconds_since(start);
   return out;
 }
 
@@ -378,7 +375,7 @@ Eigen::MatrixXd SparseCholesky::backward(const Eigen::MatrixXd& y) const {
     throw SolverError(what_ + ": backward solve without a matching symmetric factorisation");
   const auto start = std::chrono::steady_clock::now();
   Eigen::MatrixXd out = impl_->permuted->to_l.transpose() * cholmod_system(impl_->L, CHOLMOD_Lt, y, &impl_->cc, what_);
-  stats_.solve += since(start);
+  stats_.solve += seconds_since(start);
   check_finite(out, what_ + " solution");
   return out;
 }

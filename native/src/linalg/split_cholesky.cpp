@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
-#include <exception>
-#include <optional>
-#include <thread>
+#include <functional>
 #include <utility>
 
 #include <metis.h>
@@ -12,13 +10,10 @@
 #include "cuv/cancel.h"
 #include "cuv/errors.h"
 #include "cuv/parallel.h"
+#include "cuv/timer.h"
 
 namespace cuv {
 namespace {
-
-double since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // METIS's vertex separator of the graph of A (lower triangle): per row 0
 // or 1 for the sides, 2 for the separator; empty if it failed. Called
@@ -54,31 +49,9 @@ std::vector<int> bisect(const Eigen::SparseMatrix<double>& A) {
   return std::vector<int>(part.begin(), part.end());
 }
 
-// job(1) on a second thread (in the caller's island scope) beside job(0)
-// here; rethrows the first side's error, else the second's.
-template <typename Job>
-void on_both_sides(const Job& job) {
-  const IslandContext* context = current_island();
-  std::exception_ptr error;
-  std::thread other([&] {
-    const SerialOpenMp serial_openmp;  // per thread (parallel.h)
-    std::optional<IslandScope> scope;
-    if (context) scope.emplace(*context);
-    try {
-      job(1);
-    } catch (...) {
-      error = std::current_exception();
-    }
-  });
-  try {
-    job(0);
-  } catch (...) {
-    other.join();
-    throw;
-  }
-  other.join();
-  if (error) std::rethrow_exception(error);
-}
+// job(0) and job(1) side by side, in the caller's island scope; the first
+// side's error first.
+void on_both_sides(const std::function<void(int)>& job) { parallel_for({0, 1}, 2, job); }
 
 }  // namespace
 
@@ -156,7 +129,7 @@ bool SplitCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
   // system's factor).
   stats_.estimated_bytes += 5.0 * 8.0 * double(k) * double(k);
   check_memory(stats_.estimated_bytes, "its step 2 factorisation");
-  stats_.analyse += since(start);
+  stats_.analyse += seconds_since(start);
   return true;
 }
 
@@ -184,11 +157,16 @@ bool SplitCholesky::try_factorize(const Eigen::SparseMatrix<double>& A) {
   for (const auto& [i, j, q] : separator_entries_) S(i, j) -= A.valuePtr()[q];
   schur_.compute(S);
   if (schur_.info() != Eigen::Success) return false;
-  stats_.last_factorize = since(start);
+  stats_.last_factorize = seconds_since(start);
   stats_.factorize += stats_.last_factorize;
   stats_.factor_nonzeros = sides_[0].cholesky->stats().factor_nonzeros +
                            sides_[1].cholesky->stats().factor_nonzeros;
   return true;
+}
+
+void SplitCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
+  if (!try_factorize(A))
+    throw SolverError(what_ + ": CHOLMOD could not factorise the matrix (not positive definite)");
 }
 
 Eigen::MatrixXd SplitCholesky::solve(const Eigen::MatrixXd& rhs) const {
@@ -219,7 +197,7 @@ Eigen::MatrixXd SplitCholesky::solve(const Eigen::MatrixXd& rhs) const {
     const Eigen::MatrixXd y = side.cholesky->backward(z[x]);
     for (int l = 0; l < side.side_rows; ++l) out.row(side.rows[l]) = y.row(l);
   });
-  stats_.solve += since(start);
+  stats_.solve += seconds_since(start);
   ++stats_.solves;
   return out;
 }

@@ -39,6 +39,8 @@ class SplitCholesky {
   bool analyse(const Eigen::SparseMatrix<double>& A);
   // A with analyse()'s pattern; false when it is not positive definite.
   bool try_factorize(const Eigen::SparseMatrix<double>& A);
+  // The same, throwing SolverError (naming `what`) instead of false.
+  void factorize(const Eigen::SparseMatrix<double>& A);
   Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const;
 
   // Seconds and counts of the whole (both sides and the dense system).
