@@ -39,6 +39,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from budget import budget_table  # noqa: E402
 import constraint_sets  # noqa: E402
 import native_stages  # noqa: E402
 import synthetic  # noqa: E402
@@ -346,6 +347,9 @@ def main():
 
 def finish(info, rows, args):
     text = table(rows, args)
+    budget = budget_table(rows)
+    if budget:
+        text += "\nWhere the operator's time goes against the targets (tests/bench/budget.py):\n\n" + budget
     extra = igl_table(rows)
     with open(os.path.join(args.out, "table.md"), "w") as f:
         f.write(text + ("\n" + extra if extra else ""))
