@@ -2,13 +2,13 @@
 0.25x Blender Conformal unconstrained, 0.5x with the constraint set), per
 benchmark mesh of 10k faces or more, from a run's results.json rows:
 
-  Blender calls   the operator's time outside cuv_native.unwrap (reading
-                  the Edit Mode mesh, cutting, writing it back, packing,
-                  undo), / Conformal
-  flip removal    the CLI's re-weighting iterations after the first step-2
-                  solve plus its refine stage (the local repair), seconds
-  without it      (operator time - flip removal) / Conformal: what the
-                  ratio would be if the first solve came out flip-free
+  around the solve  the operator's time outside cuv_native.unwrap (Blender's
+                    Edit Mode mesh copy and reload, the add-on's reads, cut
+                    and writes, Blender's packer, the undo step), / Conformal
+  flip removal      the CLI's re-weighting iterations after the first step-2
+                    solve plus its refine stage (the local repair), seconds
+  without it        (operator time - flip removal) / Conformal: what the
+                    ratio would be if the first solve came out flip-free
 
 The flip removal is the CLI's (the same mesh, case and solver, run beside
 the operator's), so "without it" is an estimate, not a measurement.
@@ -32,21 +32,21 @@ def _flip_removal(cli):
 
 
 def _columns(method, cli, conformal):
-    """ours / C, Blender calls / C, flip removal s, without it / C."""
+    """ours / C, around the solve / C, flip removal s, without it / C."""
     ours, native = _median(method.get("runs", [])), _median(method.get("native", []))
     if ours is None or not conformal:
         return ["-"] * 4
     flips = _flip_removal(cli)
-    calls = "-" if native is None else f"{(ours - native) / conformal:.2f}x"
+    around = "-" if native is None else f"{(ours - native) / conformal:.2f}x"
     without = "-" if flips is None else f"{(ours - flips) / conformal:.2f}x"
-    return [f"{ours / conformal:.2f}x", calls, "-" if flips is None else f"{flips:.3f}", without]
+    return [f"{ours / conformal:.2f}x", around, "-" if flips is None else f"{flips:.3f}", without]
 
 
 def budget_table(rows):
     """Markdown table of the targets' budget; empty if no row has Conformal."""
-    lines = [f"| mesh | faces | Conformal s | ours / C (target {PLAIN_TARGET}x) | Blender calls / C "
+    lines = [f"| mesh | faces | Conformal s | ours / C (target {PLAIN_TARGET}x) | around the solve / C "
              f"| flip removal s | without it / C | constrained / C (target {CONSTRAINED_TARGET}x) "
-             f"| Blender calls / C | flip removal s | without it / C |",
+             f"| around the solve / C | flip removal s | without it / C |",
              "|" + "---|" * 11]
     for r in rows:
         methods = r.get("blender", {}).get("methods", {})
