@@ -11,6 +11,7 @@
 #include "cuv/io/constraints_json.h"
 #include "cuv/io/mesh_file.h"
 #include "cuv/io/report_file.h"
+#include "cuv/timer.h"
 #include "cuv/triangulate.h"
 #include "cuv/unwrap.h"
 
@@ -134,10 +135,6 @@ std::string in_input_terms(const std::string& message, const cuv::Triangulation&
   return out;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 int run(const Arguments& args) {
   auto start = std::chrono::steady_clock::now();
   const cuv::PolygonMesh mesh = cuv::read_mesh(args.input);
@@ -159,7 +156,7 @@ int run(const Arguments& args) {
       throw cuv::InputError(cuv::describe_constraint(static_cast<int>(i), c) + ": " + e.what());
     }
   }
-  const double read_seconds = seconds_since(start);
+  const double read_seconds = cuv::seconds_since(start);
 
   cuv::Result result;
   try {
@@ -182,7 +179,7 @@ int run(const Arguments& args) {
   nlohmann::json report = cuv::report_json(result, tri, faces, static_cast<int>(mesh.vertices.rows()));
   report["timings"]["read"] = read_seconds;
   // The report's own write comes after this figure; it is small next to the OBJ.
-  report["timings"]["write"] = seconds_since(start);
+  report["timings"]["write"] = cuv::seconds_since(start);
   // Finer figures for the benchmark, outside `timings` (whose stages add up
   // to the run): the solver's profile, each re-weighting solve, peak memory.
   nlohmann::json profile = nlohmann::json::object();
