@@ -230,9 +230,11 @@ void Stitcher::take_split_if_ready() {
 }
 
 bool Stitcher::split_ready() {
-  if (!split_tried_) {
+  // (the one-block system's split is tried aside, start_split_analysis:
+  // marking it tried here would keep a pinned island's from ever starting)
+  if (blocks_ == 2 && !split_tried_) {
     split_tried_ = true;
-    if (blocks_ == 2 && split_wanted()) {  // (the one-block system's is analysed aside)
+    if (split_wanted()) {
       split_ = std::make_unique<SplitCholesky>("step 2");
       if (!split_->analyse(M_)) split_.reset();  // no separator: one factorisation
     }

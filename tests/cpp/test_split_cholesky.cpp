@@ -147,11 +147,14 @@ TEST(SplitCholesky, CoupledStepTwoGivesTheSameUvs) {
 // Step 2 without rows on 17k unknowns: with a second thread the one-block
 // system is analysed for the split from the first re-weighting iteration
 // on, the solves go on meanwhile, and the factorisations after it take the
-// split; the UVs are the one factorisation's at every solve.
-TEST(SplitCholesky, OneBlockStepTwoTakesTheSplitOnceAnalysed) {
-  const cuv::MeshInput in = grid(130, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+// split; the UVs are the one factorisation's at every solve. With pins the
+// Stitcher is analysed ahead first, as StitchAhead does with rows or pins.
+void expect_one_block_split(const std::vector<cuv::Constraint>& pins) {
+  cuv::MeshInput in = grid(130, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+  in.constraints = pins;
   std::vector<cuv::Island> islands = cuv::cut_along_seams(in);
   const cuv::PreparedIsland prepared = cuv::prepare_island(islands.at(0));
+  const std::vector<cuv::IslandConstraints> lowered = cuv::lower_constraints(in, islands, {prepared});
   const cuv::TriMesh& mesh = islands[0].mesh;
   const std::vector<double> w =
       cuv::solve_rotations(cuv::build_rotation_system(mesh, prepared.frames, prepared.topology), "test");
@@ -161,13 +164,16 @@ TEST(SplitCholesky, OneBlockStepTwoTakesTheSplitOnceAnalysed) {
     for (size_t f = 0; f < weight.size(); f += 3 + solve) weight[f] = 1.0 + solve;
     return weight;
   };
+  const cuv::IslandConstraints* constraints = pins.empty() ? nullptr : &lowered[0];
   const cuv::Options options;
   const cuv::IslandContext one_thread{&options, "test island", 0.0, 1};
   const cuv::IslandContext two_threads{&options, "test island", 0.0, 2};
   std::optional<cuv::IslandScope> scope(std::in_place, one_thread);
-  cuv::Stitcher one(mesh, prepared.frames, theta, nullptr, true);
+  cuv::Stitcher one(mesh, prepared.frames, theta, constraints, true);
   scope.emplace(two_threads);
-  cuv::Stitcher halves(mesh, prepared.frames, theta, nullptr, true);
+  cuv::Stitcher halves(mesh, prepared.frames, theta, constraints, true);
+  ASSERT_FALSE(halves.has_rows());
+  if (constraints) halves.analyse_ahead();
   int split_from = -1;
   for (int solve = 0; solve < 30 && split_from < 0; ++solve) {
     scope.emplace(one_thread);
@@ -181,6 +187,20 @@ TEST(SplitCholesky, OneBlockStepTwoTakesTheSplitOnceAnalysed) {
   EXPECT_GE(split_from, 2);  // not before the first re-weighting's factorisation
   EXPECT_EQ(one.stats().split_separator, 0);
   EXPECT_EQ(halves.stats().cholesky.factorizations, one.stats().cholesky.factorizations);
+}
+
+TEST(SplitCholesky, OneBlockStepTwoTakesTheSplitOnceAnalysed) { expect_one_block_split({}); }
+
+// Pins without rows leave one block (the pinned vertices are not unknowns):
+// its split is still tried from the first re-weighting iteration.
+TEST(SplitCholesky, PinnedOneBlockStepTwoTakesTheSplitToo) {
+  std::vector<cuv::Constraint> pins(2);
+  for (int k = 0; k < 2; ++k) {
+    pins[k].type = cuv::ConstraintType::Pin;
+    pins[k].vertex = k == 0 ? 0 : 131 * 131 - 1;  // opposite corners, where they lie in the plane
+    pins[k].uv = Eigen::Vector2d(k, k);
+  }
+  expect_one_block_split(pins);
 }
 
 }  // namespace
