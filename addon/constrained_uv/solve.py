@@ -12,7 +12,10 @@ by side and scaled into the UV square (then packed by Blender's packer if
 asked). An island with pins keeps the texel density its faces have now
 (``tags.island_uv_scale``): the pins go to the solver divided by that scale
 and the result comes back multiplied by it, so pinned UVs stay where they
-are; such islands are neither moved by the layout nor packed.
+are; such islands are neither moved by the layout nor packed. Two pins or
+more fix the island's scale themselves (the solver fits the whole map to
+them, as Blender's own unwrap does), so there the density is only the
+units the solver works in.
 """
 
 from __future__ import annotations

@@ -359,7 +359,8 @@ def island_uv_scale(snapshot, cut, island: int, copies: np.ndarray, uv: np.ndarr
     The island keeps the texel density its faces have in the UV layer now
     (UV area / 3D area); without a usable area (fresh layer), the pins'
     spread over their 3D distance; with a single pin and no area, the
-    island's 3D size maps to 1.
+    island's 3D size maps to 1. (Two pins or more fix the scale in the
+    solver, which fits the map to them: then this only sets its units.)
     """
     triangles = np.flatnonzero(cut.island_of_triangle == island)
     corners = snapshot.positions[snapshot.tri_vertices[triangles]]

@@ -30,21 +30,51 @@ void align_to_axis(const TriMesh& mesh, const LocalFrames& frames, const AxisEdg
   rotate_all(theta, std::remainder(want - now, M_PI));
 }
 
-// The rotation that best maps the free solution's pinned vertices onto the
-// pins (complex least squares about their centroids).
-double pin_rotation(const MatX2d& uv, const std::vector<PinTarget>& pins) {
-  std::complex<double> cu, cp;
+// Two pins or more fix the island's rotation and scale (method.md): the
+// similarity that best maps a free solution's pinned vertices onto the
+// pins (complex least squares about their centroids); where an axis fixes
+// the rotation, the scale alone and which way along the axis. From step 2
+// on the island is solved in the pins' frame, pins at (p - centre) /
+// scale, which a map of the mesh's own size meets, and the UVs come back
+// as centre + scale * uv. Held at their UVs in the mesh's own units
+// instead, two pins 0.54 apart on armadillo (its map puts them 152 apart)
+// took 12.9 s, 12.5 of them untangling and refining the crushed island.
+struct PinFrame {
+  double angle = 0, scale = 1;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+};
+
+PinFrame fit_pins(const MatX2d& uv, const std::vector<PinTarget>& pins, bool turn) {
+  using C = std::complex<double>;
+  C cu, cp;
   for (const auto& p : pins) {
-    cu += std::complex<double>(uv(p.vertex, 0), uv(p.vertex, 1));
-    cp += std::complex<double>(p.uv.x(), p.uv.y());
+    cu += C(uv(p.vertex, 0), uv(p.vertex, 1));
+    cp += C(p.uv.x(), p.uv.y());
   }
   cu /= double(pins.size());
   cp /= double(pins.size());
-  std::complex<double> z;
-  for (const auto& p : pins)
-    z += std::conj(std::complex<double>(uv(p.vertex, 0), uv(p.vertex, 1)) - cu) *
-         (std::complex<double>(p.uv.x(), p.uv.y()) - cp);
-  return std::abs(z) > 0 ? std::arg(z) : 0.0;
+  C z;
+  double spread = 0;
+  for (const auto& p : pins) {
+    const C from = C(uv(p.vertex, 0), uv(p.vertex, 1)) - cu;
+    z += std::conj(from) * (C(p.uv.x(), p.uv.y()) - cp);
+    spread += std::norm(from);
+  }
+  PinFrame frame;
+  frame.centre = Eigen::Vector2d(cp.real(), cp.imag());
+  const C similarity = z / spread;
+  // (an axis holds its direction modulo pi: the pins may reverse it)
+  const double scale = turn ? std::abs(similarity) : std::abs(similarity.real());
+  if (!(scale > 0) || !std::isfinite(scale)) return frame;  // (pins all in one place)
+  frame.angle = turn ? std::arg(similarity) : similarity.real() < 0 ? M_PI : 0.0;
+  frame.scale = scale;
+  return frame;
+}
+
+IslandConstraints in_pin_frame(const IslandConstraints& constraints, const PinFrame& frame) {
+  IslandConstraints out = constraints;
+  for (PinTarget& p : out.pins) p.uv = (p.uv - frame.centre) / frame.scale;
+  return out;
 }
 
 }  // namespace
@@ -60,6 +90,7 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   const IslandContext context{&options, where, outer ? outer->base_bytes : 0.0, outer ? outer->threads : 1};
   const IslandScope scope(context);  // cancel polls and the memory limit inside the stages
 
+  std::optional<IslandConstraints> framed;  // the pins in their frame (PinFrame), outliving step2
   StitchAhead step2(mesh, frames, constraints, context);  // may start step 2 on another thread
 
   std::map<std::string, double>& profile = out.profile;
@@ -103,15 +134,19 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
     profile["step2_factor_nonzeros"] = std::max(profile["step2_factor_nonzeros"],
                                                 s.cholesky.factor_nonzeros);
   };
-  if (constraints.pins.size() >= 2 && constraints.axes.empty()) {
+  PinFrame pin_frame;
+  if (constraints.pins.size() >= 2) {
     Stitcher free(mesh, frames, theta, &constraints, false);
     const StitchResult r = free.solve(std::vector<double>(mesh.n_faces(), 1.0),
                                       std::vector<double>(free.scale_unknowns(), 1.0));
-    rotate_all(theta, pin_rotation(r.uv, constraints.pins));
+    pin_frame = fit_pins(r.uv, constraints.pins, constraints.axes.empty());
+    rotate_all(theta, pin_frame.angle);
+    framed.emplace(in_pin_frame(constraints, pin_frame));
     add_stats(free.stats());
     detail.lap("step2_free");
   }
-  Stitcher& stitcher = step2.with_rotations(theta);
+  const IslandConstraints& held = framed ? *framed : constraints;  // from step 2 on
+  Stitcher& stitcher = step2.with_rotations(theta, framed ? &*framed : nullptr);
   // With rows the local repair is tried early (kEarlyFewFlips, injectivity.h);
   // if it fails, re-weighting goes on from there to kFewFlips.
   Reweighting reweighting(stitcher, mesh, options);
@@ -125,7 +160,7 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
       stitched.iterations < options.max_iterations) {
     timer.lap("step2");
     // (on failure the local scope leaves stitched's map and flips as they were)
-    const StageReport local = refine_stage(mesh, frames, prepared.topology, theta, constraints, options,
+    const StageReport local = refine_stage(mesh, frames, prepared.topology, theta, held, options,
                                            stitched.uv, stitched.flipped, RepairScope::local);
     timer.lap("refine");
     if (stitched.flipped.empty()) {
@@ -147,7 +182,7 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   timer.lap("step2");
   throw_if_cancelled(options);
   if (!repaired) {
-    repaired = refine_stage(mesh, frames, prepared.topology, theta, constraints, options, stitched.uv,
+    repaired = refine_stage(mesh, frames, prepared.topology, theta, held, options, stitched.uv,
                             stitched.flipped);
     repaired->refine_iterations += early_iterations;
   }
@@ -155,8 +190,9 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   timer.lap("refine");
   throw_if_cancelled(options);
 
-  out.distortion = distortion_sums(mesh, frames, stitched.uv);
-  out.uv = stitched.uv * prepared.scale;
+  const MatX2d uv = (pin_frame.scale * stitched.uv).rowwise() + pin_frame.centre.transpose();
+  out.distortion = distortion_sums(mesh, frames, uv);
+  out.uv = uv * prepared.scale;
   out.iterations = stitched.iterations;
   out.flipped = std::move(stitched.flipped);
   out.placed = !constraints.pins.empty();

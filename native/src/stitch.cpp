@@ -47,11 +47,10 @@ Stitcher::Stitcher(const TriMesh& mesh, const LocalFrames& frames, std::vector<d
   const int n = static_cast<int>(mesh.n_vertices());
   fixed_uv_ = MatX2d::Zero(n, 2);
   free_index_.assign(n, 0);
-  if (use_pins && constraints && !constraints->pins.empty()) {
-    for (const PinTarget& p : constraints->pins) {
-      free_index_[p.vertex] = -1;
-      fixed_uv_.row(p.vertex) = p.uv.transpose();
-    }
+  pinned_ = use_pins && constraints && !constraints->pins.empty();
+  if (pinned_) {
+    for (const PinTarget& p : constraints->pins) free_index_[p.vertex] = -1;
+    place_pins();
   } else {
     free_index_[0] = -1;  // gauge: vertex 0 at the origin
   }
@@ -339,10 +338,21 @@ void Stitcher::analyse_ahead() {
   cholesky_.analyse(M_);  // the pattern's: M_'s values are not read
 }
 
-bool Stitcher::set_rotations(std::vector<double> theta) {
+void Stitcher::place_pins() {
+  for (const PinTarget& p : constraints_->pins) {
+    if (free_index_[p.vertex] != -1) throw SolverError("step 2: the pins moved to other vertices");
+    fixed_uv_.row(p.vertex) = p.uv.transpose();
+  }
+}
+
+bool Stitcher::set_rotations(std::vector<double> theta, const IslandConstraints* moved_pins) {
   if (!rhs_pending_ && cholesky_.stats().factorizations > 0)
     throw SolverError("step 2: set_rotations only after factorize_ahead or analyse_ahead");
   theta_ = std::move(theta);
+  if (moved_pins) {  // (the face terms read the pins at the first solve, the rows below)
+    constraints_ = moved_pins;
+    if (pinned_) place_pins();
+  }
   if (rhs_pending_ || blocks_ == 1) return true;  // the rows alone depend on theta before a solve
   const auto start = std::chrono::steady_clock::now();
   const Eigen::SparseMatrix<double> before = C_;

@@ -54,14 +54,14 @@ StitchAhead::~StitchAhead() {
   if (worker_.joinable()) worker_.join();
 }
 
-Stitcher& StitchAhead::with_rotations(const std::vector<double>& theta) {
+Stitcher& StitchAhead::with_rotations(const std::vector<double>& theta, const IslandConstraints* moved_pins) {
   if (ahead_ || analysed_) {
     worker_.join();
     blas_.reset();
     if (error_) std::rethrow_exception(error_);
-    if (stitcher_->set_rotations(theta)) return *stitcher_;
+    if (stitcher_->set_rotations(theta, moved_pins)) return *stitcher_;
   }
-  return stitcher_.emplace(mesh_, frames_, theta, &constraints_, true);
+  return stitcher_.emplace(mesh_, frames_, theta, moved_pins ? moved_pins : &constraints_, true);
 }
 
 }  // namespace cuv

@@ -191,6 +191,22 @@ def test_moved_pins_are_reproduced_and_ignored_without_use_pins():
     assert np.abs(uv[loops] - moved[loops]).max() > 1e-3
 
 
+def test_pins_spread_apart_scale_the_whole_island():
+    """Two pins or more fix the island's scale as well as its turn, as in
+    Blender's own unwrap: pinned UVs spread twice as far about their centre
+    give the same island twice the size, not one stretched between them."""
+    ob = open_fixture("pins.blend")
+    loops = pinned_loops(ob.data)
+    _, first = unwrap_all(ob)
+    centre = first[loops].mean(axis=0)
+    spread = first.copy()
+    spread[loops] = centre + 2 * (first[loops] - centre)
+    ob.data.uv_layers.active.data.foreach_set("uv", spread.astype(np.float32).reshape(-1))
+    arrays, uv = unwrap_all(ob)
+    assert np.abs(uv[loops] - spread[loops]).max() < 2 * TOLERANCE
+    assert np.abs(uv - (centre + 2 * (first - centre))).max() < 4 * TOLERANCE
+
+
 def test_several_objects_each_keep_their_constraints():
     ob = open_fixture("two_objects.blend", "Sheet")
     washer = bpy.data.objects["Washer"]

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 
 #include "cuv/errors.h"
 #include "geometry_checks.h"
@@ -191,6 +192,73 @@ TEST(Constraints, PinsAreReproducedExactly) {
   EXPECT_LT((uv.row(vid(N, N)) - Eigen::RowVector2d(0.9, 0.85)).norm(), 1e-12);
   EXPECT_LT((uv.row(vid(N, 0)) - Eigen::RowVector2d(0.95, 0.1)).norm(), 1e-12);
   EXPECT_EQ(count_flipped(r), 0);
+}
+
+// Largest vertex distance between `to` and the best similarity image of
+// `from` (complex least squares), relative to `to`'s diameter.
+double similarity_fit_error(const Eigen::MatrixXd& from, const Eigen::MatrixXd& to) {
+  using C = std::complex<double>;
+  const Eigen::RowVector2d cf = from.colwise().mean(), ct = to.colwise().mean();
+  C z, spread;
+  for (int v = 0; v < from.rows(); ++v) {
+    const C a(from(v, 0) - cf.x(), from(v, 1) - cf.y()), b(to(v, 0) - ct.x(), to(v, 1) - ct.y());
+    z += std::conj(a) * b;
+    spread += std::norm(a);
+  }
+  const C s = z / spread;
+  double worst = 0;
+  for (int v = 0; v < from.rows(); ++v) {
+    const C a(from(v, 0) - cf.x(), from(v, 1) - cf.y()), b(to(v, 0) - ct.x(), to(v, 1) - ct.y());
+    worst = std::max(worst, std::abs(s * a - b));
+  }
+  const Eigen::RowVector2d size = to.colwise().maxCoeff() - to.colwise().minCoeff();
+  return worst / size.norm();
+}
+
+double uv_area(const cuv::Result& r) {
+  double a = 0;
+  for (int t = 0; t < r.uv.rows() / 3; ++t) a += signed_area(r, t);
+  return a;
+}
+
+// Two pins fix the map's scale as well as its turn (method.md): wherever
+// they are, the map is the unpinned one moved, turned and scaled, not one
+// stretched between them.
+TEST(Constraints, TwoPinsScaleAndTurnTheWholeMap) {
+  cuv::MeshInput in = bumpy_grid();
+  const Eigen::MatrixXd free = vertex_uv(in, cuv::unwrap(in));
+  for (const double apart : {0.01, 40.0}) {  // the free map puts the two about 1 apart
+    const Eigen::Vector2d a(5, -3), b = a + apart * Eigen::Vector2d(std::cos(2.0), std::sin(2.0));
+    in.constraints = {pin(vid(0, 0), a.x(), a.y()), pin(vid(N, 0), b.x(), b.y())};
+    const cuv::Result r = cuv::unwrap(in);
+    const Eigen::MatrixXd uv = vertex_uv(in, r);
+    EXPECT_LT((uv.row(vid(0, 0)).transpose() - a).norm(), 1e-12 * apart) << apart;
+    EXPECT_LT((uv.row(vid(N, 0)).transpose() - b).norm(), 1e-12 * apart) << apart;
+    EXPECT_EQ(count_flipped(r), 0) << apart;
+    EXPECT_LT(similarity_fit_error(free, uv), 1e-9) << apart;
+  }
+}
+
+// With an axis fixing the turn (modulo pi), two pins along it still fix
+// the scale, and which way the map runs along the axis.
+TEST(Constraints, PinsAlongAnAxisScaleTheMap) {
+  cuv::MeshInput in = bumpy_grid();
+  const auto across = row_chain(N / 2, 1, N - 1);
+  in.constraints = {line(across, 'u')};
+  const cuv::Result unpinned = cuv::unwrap(in);
+  const Eigen::MatrixXd free = vertex_uv(in, unpinned);
+  const double border = std::abs(free(vid(N, 0), 0) - free(vid(0, 0), 0));  // along u
+  in.constraints.push_back(pin(vid(0, 0), 1, 2));
+  in.constraints.push_back(pin(vid(N, 0), 4, 2));
+  const cuv::Result r = cuv::unwrap(in);
+  const Eigen::MatrixXd uv = vertex_uv(in, r);
+  EXPECT_LT((uv.row(vid(0, 0)) - Eigen::RowVector2d(1, 2)).norm(), 1e-12);
+  EXPECT_LT((uv.row(vid(N, 0)) - Eigen::RowVector2d(4, 2)).norm(), 1e-12);
+  EXPECT_LT(line_residual(uv, across), 1e-9);
+  EXPECT_LT(std::abs(uv(across.back(), 1) - uv(across.front(), 1)), 1e-9);  // along u
+  EXPECT_EQ(count_flipped(r), 0);
+  const double scale = 3 / border;
+  EXPECT_NEAR(uv_area(r) / (scale * scale * uv_area(unpinned)), 1.0, 0.02);
 }
 
 TEST(Constraints, EverythingTogether) {

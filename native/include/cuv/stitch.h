@@ -110,7 +110,10 @@ class Stitcher {
   // Step 1's rotations, after factorize_ahead or analyse_ahead and before
   // the first solve. False (the Stitcher unusable) if the rows' pattern came
   // out different, which it should not: the caller then makes a new one.
-  bool set_rotations(std::vector<double> theta);
+  // moved_pins: the constructor's constraints with the pins (on the same
+  // vertices) moved, used from here on (solve_island fits the pins' scale
+  // after step 1, the pattern analysed ahead meanwhile); must outlive this.
+  bool set_rotations(std::vector<double> theta, const IslandConstraints* moved_pins = nullptr);
 
   // True when the last solve left the constraint rows at a draft's miss.
   bool needs_polish() const { return draft_; }
@@ -125,6 +128,7 @@ class Stitcher {
 
  private:
   void build_constraint_rows(const IslandConstraints& constraints);
+  void place_pins();  // fixed_uv_ from constraints_'s pins
   void build_pattern();
   // Ct_ from C_, and C^T C's lower triangle.
   Eigen::SparseMatrix<double> lower_ctc();
@@ -160,6 +164,7 @@ class Stitcher {
   std::vector<int> free_index_;             // vertex -> unknown, -1 if fixed
   std::vector<int> free_vertex_;            // unknown -> vertex
   MatX2d fixed_uv_;                         // value of each fixed vertex
+  bool pinned_ = false;                     // the pins fix vertices (else the gauge vertex 0)
   int n_free_ = 0, n_alpha_ = 0;
   int blocks_ = 1;                          // 1: one L for u and v; 2: [u; v; alpha] coupled by C
   Eigen::SparseMatrix<double> C_;           // rows over [u_free, v_free, alpha]

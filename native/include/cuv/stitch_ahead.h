@@ -54,8 +54,9 @@ class StitchAhead {
   StitchAhead& operator=(const StitchAhead&) = delete;
 
   // The Stitcher with step 1's rotations: the one factorised ahead (the
-  // worker joined, its error rethrown) or a new one.
-  Stitcher& with_rotations(const std::vector<double>& theta);
+  // worker joined, its error rethrown) or a new one. moved_pins: as
+  // Stitcher::set_rotations.
+  Stitcher& with_rotations(const std::vector<double>& theta, const IslandConstraints* moved_pins = nullptr);
 
   // Where step 2 is factorised ahead, the order its analysis takes, as
   // island vertices (Stitcher::order_by_vertices; the worker's first job,
