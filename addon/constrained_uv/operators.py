@@ -90,7 +90,7 @@ class UV_OT_constrained_unwrap(bpy.types.Operator):
     )
     use_pins: BoolProperty(
         name="Use Pins",
-        description="Pinned UVs stay where they are; their islands keep their scale and are not packed",
+        description="Pinned UVs stay where they are (two or more also set their island's turn and scale); pinned islands are not packed",
         default=True,
     )
     pack_islands: BoolProperty(
