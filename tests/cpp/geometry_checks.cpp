@@ -102,6 +102,27 @@ double uv_angle(const Eigen::MatrixXd& uv, int a, int b, int c, int d) {
 
 namespace cuv_test {
 
+double similarity_residual(const Eigen::MatrixXd& reference, const Eigen::MatrixXd& points) {
+  using C = std::complex<double>;
+  const Eigen::RowVector2d cr = reference.colwise().mean(), cp = points.colwise().mean();
+  auto at = [](const Eigen::MatrixXd& m, const Eigen::RowVector2d& c, int k) {
+    return C(m(k, 0) - c.x(), m(k, 1) - c.y());
+  };
+  const int n = static_cast<int>(points.rows());
+  C num, den;  // complex least squares: points ~ z reference
+  for (int k = 0; k < n; ++k) {
+    num += std::conj(at(reference, cr, k)) * at(points, cp, k);
+    den += std::norm(at(reference, cr, k));
+  }
+  const C z = num / den;
+  double worst = 0, diameter = 0;
+  for (int k = 0; k < n; ++k) {
+    worst = std::max(worst, std::abs(at(points, cp, k) - z * at(reference, cr, k)));
+    for (int j = 0; j < k; ++j) diameter = std::max(diameter, (points.row(k) - points.row(j)).norm());
+  }
+  return worst / diameter;
+}
+
 double shape_residual(const cuv::MeshInput& in, const Eigen::MatrixXd& uv, const std::vector<int>& chain) {
   const int n = static_cast<int>(chain.size());
   Eigen::MatrixXd X(n, 3), P(n, 2);
@@ -110,30 +131,11 @@ double shape_residual(const cuv::MeshInput& in, const Eigen::MatrixXd& uv, const
     P.row(k) = uv.row(chain[k]);
   }
   X.rowwise() -= X.colwise().mean().eval();
-  P.rowwise() -= P.colwise().mean().eval();
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(X, Eigen::ComputeThinV);
-  const Eigen::MatrixXd Q = X * svd.matrixV().leftCols(2);  // plane coordinates
-  double diameter = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < i; ++j) diameter = std::max(diameter, (P.row(i) - P.row(j)).norm());
-  double best = 1e300;
-  for (double mirror : {1.0, -1.0}) {
-    Eigen::MatrixXd A = Q;
-    A.col(1) *= mirror;
-    // complex least squares: P ~ z A
-    std::complex<double> num, den;
-    for (int k = 0; k < n; ++k) {
-      const std::complex<double> a(A(k, 0), A(k, 1)), p(P(k, 0), P(k, 1));
-      num += std::conj(a) * p;
-      den += std::conj(a) * a;
-    }
-    const std::complex<double> z = num / den;
-    double worst = 0;
-    for (int k = 0; k < n; ++k)
-      worst = std::max(worst, std::abs(std::complex<double>(P(k, 0), P(k, 1)) - z * std::complex<double>(A(k, 0), A(k, 1))));
-    best = std::min(best, worst);
-  }
-  return best / diameter;
+  Eigen::MatrixXd plane = X * svd.matrixV().leftCols(2);  // plane coordinates
+  const double as_is = similarity_residual(plane, P);
+  plane.col(1) *= -1;  // the plane seen from its other side
+  return std::min(as_is, similarity_residual(plane, P));
 }
 
 double region_residual(const cuv::MeshInput& in, const cuv::Result& r, const std::vector<int>& faces) {

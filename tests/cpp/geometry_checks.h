@@ -65,6 +65,10 @@ double uv_angle(const Eigen::MatrixXd& uv, int a, int b, int c, int d);
 
 namespace cuv_test {
 
+// The best similarity (no mirror) from 2D `reference` onto `points`, row
+// for row: its largest miss, relative to the points' diameter.
+double similarity_residual(const Eigen::MatrixXd& reference, const Eigen::MatrixXd& points);
+
 // Largest distance between the UV chain and the chain's 3D points projected
 // on their best-fit plane, after the best similarity (either orientation of
 // the plane), relative to the UV chain's diameter.

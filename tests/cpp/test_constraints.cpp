@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <complex>
 
 #include "cuv/errors.h"
 #include "geometry_checks.h"
@@ -194,27 +193,6 @@ TEST(Constraints, PinsAreReproducedExactly) {
   EXPECT_EQ(count_flipped(r), 0);
 }
 
-// Largest vertex distance between `to` and the best similarity image of
-// `from` (complex least squares), relative to `to`'s diameter.
-double similarity_fit_error(const Eigen::MatrixXd& from, const Eigen::MatrixXd& to) {
-  using C = std::complex<double>;
-  const Eigen::RowVector2d cf = from.colwise().mean(), ct = to.colwise().mean();
-  C z, spread;
-  for (int v = 0; v < from.rows(); ++v) {
-    const C a(from(v, 0) - cf.x(), from(v, 1) - cf.y()), b(to(v, 0) - ct.x(), to(v, 1) - ct.y());
-    z += std::conj(a) * b;
-    spread += std::norm(a);
-  }
-  const C s = z / spread;
-  double worst = 0;
-  for (int v = 0; v < from.rows(); ++v) {
-    const C a(from(v, 0) - cf.x(), from(v, 1) - cf.y()), b(to(v, 0) - ct.x(), to(v, 1) - ct.y());
-    worst = std::max(worst, std::abs(s * a - b));
-  }
-  const Eigen::RowVector2d size = to.colwise().maxCoeff() - to.colwise().minCoeff();
-  return worst / size.norm();
-}
-
 double uv_area(const cuv::Result& r) {
   double a = 0;
   for (int t = 0; t < r.uv.rows() / 3; ++t) a += signed_area(r, t);
@@ -235,7 +213,7 @@ TEST(Constraints, TwoPinsScaleAndTurnTheWholeMap) {
     EXPECT_LT((uv.row(vid(0, 0)).transpose() - a).norm(), 1e-12 * apart) << apart;
     EXPECT_LT((uv.row(vid(N, 0)).transpose() - b).norm(), 1e-12 * apart) << apart;
     EXPECT_EQ(count_flipped(r), 0) << apart;
-    EXPECT_LT(similarity_fit_error(free, uv), 1e-9) << apart;
+    EXPECT_LT(similarity_residual(free, uv), 1e-9) << apart;
   }
 }
 
