@@ -6,15 +6,16 @@ namespace cuv {
 
 EdgeRows build_edge_rows(const TriMesh& mesh, const LocalFrames& frames,
                          const std::vector<double>& theta, const IslandConstraints& constraints,
-                         bool with_pins) {
+                         bool with_pins, LineScales lines) {
   const int n = static_cast<int>(mesh.n_vertices());
   std::vector<Eigen::Triplet<double>> triplets;
   std::vector<double> d;
   EdgeRows rows;
   for (const EdgeGroup& g : constraints.groups) {
+    const bool per_edge = g.alpha_per_edge && lines == LineScales::per_edge;
     for (size_t k = 0; k < g.halfedges.size(); ++k) {
       const auto h = g.halfedges[k];
-      const int alpha = 2 * n + rows.scales + (g.alpha_per_edge ? static_cast<int>(k) : 0);
+      const int alpha = 2 * n + rows.scales + (per_edge ? static_cast<int>(k) : 0);
       const double length = g.factor[k] * mesh.calc_edge_length(h);
       const double dir = uv_direction(mesh, frames, theta, h);
       const double t[2] = {length * std::cos(dir), length * std::sin(dir)};
@@ -28,7 +29,7 @@ EdgeRows build_edge_rows(const TriMesh& mesh, const LocalFrames& frames,
         rows.owner.push_back(g.owner);
       }
     }
-    rows.scales += g.alpha_per_edge ? static_cast<int>(g.halfedges.size()) : 1;
+    rows.scales += per_edge ? static_cast<int>(g.halfedges.size()) : 1;
   }
   if (with_pins) {
     for (const PinTarget& p : constraints.pins)

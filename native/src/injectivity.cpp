@@ -58,7 +58,7 @@ Reweighting::Reweighting(Stitcher& stitcher, const TriMesh& mesh, const Options&
       mesh_(mesh),
       options_(options),
       face_weight_(mesh.n_faces(), 1.0),
-      scale_weight_(stitcher.scale_unknowns(), 1.0),
+      scale_weight_(stitcher.initial_scale_weights()),
       mark_(mesh.n_faces(), 0) {}
 
 // One step-2 solve: records its UVs, flipped faces, bad scales and time (a

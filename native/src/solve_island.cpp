@@ -138,7 +138,7 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   if (constraints.pins.size() >= 2) {
     Stitcher free(mesh, frames, theta, &constraints, false);
     const StitchResult r = free.solve(std::vector<double>(mesh.n_faces(), 1.0),
-                                      std::vector<double>(free.scale_unknowns(), 1.0));
+                                      free.initial_scale_weights());
     pin_frame = fit_pins(r.uv, constraints.pins, constraints.axes.empty());
     rotate_all(theta, pin_frame.angle);
     framed.emplace(in_pin_frame(constraints, pin_frame));

@@ -68,7 +68,7 @@ Stitcher::Stitcher(const TriMesh& mesh, const LocalFrames& frames, std::vector<d
 // The island's edge rows (edge_rows.h) on the free unknowns: the fixed
 // vertices' columns move to the right-hand side.
 void Stitcher::build_constraint_rows(const IslandConstraints& constraints) {
-  const EdgeRows rows = build_edge_rows(mesh_, frames_, theta_, constraints, false);
+  const EdgeRows rows = build_edge_rows(mesh_, frames_, theta_, constraints, false, LineScales::shared);
   const int n = static_cast<int>(mesh_.n_vertices()), a0 = 2 * n_free_;
   n_alpha_ = rows.scales;
   row_owner_ = rows.owner;
@@ -336,6 +336,12 @@ void Stitcher::analyse_ahead() {
     throw SolverError("step 2: analyse_ahead only before the first solve");
   if (split_ready()) return;  // (coupled only)
   cholesky_.analyse(M_);  // the pattern's: M_'s values are not read
+}
+
+std::vector<double> Stitcher::initial_scale_weights() const {
+  std::vector<double> w(n_alpha_);
+  for (int a = 0; a < n_alpha_; ++a) w[a] = kScaleStiffness * C_.col(2 * n_free_ + a).squaredNorm();
+  return w;
 }
 
 void Stitcher::place_pins() {

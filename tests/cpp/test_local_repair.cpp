@@ -183,7 +183,7 @@ TEST(LocalRepair, LocalScopeLeavesTheMapAsItCameWhereTheRepairFails) {
 // succeeds. Either way the map is the one the two rounds give in turn on
 // one thread (with the BLAS on one thread, as it is meanwhile). Below: a
 // cap with a line whose one cluster, with few Newton steps allowed, fails
-// at 4 rings and is repaired at 8; and the plain cap, repaired at 2.
+// at 2 rings and is repaired at 4; and the plain cap, repaired at 2.
 TEST(LocalRepair, RoundRunAheadGivesTheMapOfRoundsInTurn) {
   cuv::Constraint line;
   const cuv::MeshInput lined = cap_with_meridian(&line, 32);
@@ -191,7 +191,7 @@ TEST(LocalRepair, RoundRunAheadGivesTheMapOfRoundsInTurn) {
     cuv::MeshInput in;
     int untangle_iterations, rings;
   };
-  for (const Case& c : {Case{lined, 16, 8}, Case{sphere_with_hole(32, 64, 0.2), 200, 2}}) {
+  for (const Case& c : {Case{lined, 16, 4}, Case{sphere_with_hole(32, 64, 0.2), 200, 2}}) {
     const FirstSolve p = first_solve(c.in);
     const cuv::TriMesh& mesh = p.islands[0].mesh;
     const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);

@@ -52,7 +52,7 @@ TEST(Refine, TutteStartIsFlipFreeWithHoles) {
 }
 
 TEST(Refine, RemovesTheFlipsReweightingCannot) {
-  cuv::MeshInput in = sphere_with_hole(16, 32, 0.08);  // nearly closed: +5 re-weighting stalls
+  cuv::MeshInput in = sphere_with_hole(16, 32, 0.06);  // nearly closed: +5 re-weighting stalls
   Prepared p = step1(in);
   const cuv::TriMesh& mesh = p.islands[0].mesh;
   const auto& frames = p.prepared[0].frames;
@@ -100,7 +100,7 @@ namespace cuv_test {
 namespace {
 
 TEST(Refine, UnwrapIsFlipFreeWhereReweightingStalls) {
-  const cuv::MeshInput in = sphere_with_hole(16, 32, 0.08);
+  const cuv::MeshInput in = sphere_with_hole(16, 32, 0.06);
   cuv::Options reweighting_only;
   reweighting_only.refine = false;
   EXPECT_GT(count_flipped(cuv::unwrap(in, reweighting_only)), 0);
@@ -137,7 +137,7 @@ namespace {
 // row exact.
 cuv::MeshInput constrained_nearly_closed_sphere(cuv::Constraint* circle, cuv::Constraint* line1,
                                                 cuv::Constraint* line2) {
-  cuv::MeshInput in = sphere_with_hole(16, 32, 0.08);
+  cuv::MeshInput in = sphere_with_hole(16, 32, 0.06);
   circle->type = cuv::ConstraintType::Circle;
   circle->closed = true;
   for (int s = 0; s < 32; ++s) circle->vertices.push_back(s);

@@ -20,8 +20,14 @@ struct EdgeRows {
   int scales = 0;                 // number of alpha unknowns
 };
 
+// How a line's edges take their scales: step 2 gives each line one (its
+// edges in their 3D proportions, stitch.h says why), the repair and the
+// refinement each edge its own (the line stays straight, its edges may
+// change length).
+enum class LineScales { per_edge, shared };
+
 EdgeRows build_edge_rows(const TriMesh& mesh, const LocalFrames& frames,
                          const std::vector<double>& theta, const IslandConstraints& constraints,
-                         bool with_pins);
+                         bool with_pins, LineScales lines = LineScales::per_edge);
 
 }  // namespace cuv

@@ -5,6 +5,9 @@
 //       + sum_g W_g (alpha_g - 1)^2
 //   subject to  u_j - u_i = alpha_g R_t (x_j - x_i) on every constrained edge,
 //               u_p = pin_p.
+// W_g starts at kScaleStiffness times the squared length of g's edges,
+// and a line's edges share one alpha here (edge_rows.h: the repair frees
+// them again).
 // Without constraint rows that is L u = b for both coordinates (L the
 // weighted cotangent Laplacian). With them the KKT system is solved by the
 // augmented Lagrangian: (H + rho C^T C) x = f + C^T (rho d - lambda), with
@@ -64,6 +67,24 @@ struct StitchResult {
 // the island (whose bounding-box diagonal is 1, solve_island.cpp).
 constexpr double kDraftTolerance = 1e-5;
 
+// How hard the regularisation holds a scale multiplier at 1, against its
+// edges' squared length (an edge's own energy is of that order, so the
+// scales hold about as firmly as the mesh around them, at any
+// resolution). It was a fixed W = 1 in the island's normalised units,
+// where an edge's energy is about 1e-5 (man): every constrained edge kept
+// its 3D length all but exactly, and the mesh around the chains folded
+// instead. Each edge of a line its own free scale turned some of them
+// back (alpha <= 0, 51 after man's first solve), which blocks the repair;
+// one scale per line in step 2 does not. The 13 constrained benchmark
+// meshes of 10k faces or more, CLI, medians of 3 interleaved: 6.08 ->
+// 3.44 s (man 1.44 -> 0.56 s, 30 -> 9 re-weighting iterations; armadillo
+// 1.09 -> 0.60; diplodocus 0.74 -> 0.36; lion 0.21 -> 0.11), all
+// flip-free, and the isometric distortion lower on all 13 (man 2.68 ->
+// 0.86, diplodocus 1.24 -> 0.51, lion 1.06 -> 0.71,
+// cylinder_locally_refined 0.21 -> 0.045). At 2, mannequin-devil's repair
+// took 2.6 s; at 5 the 13 summed 4.09 s.
+constexpr double kScaleStiffness = 3.0;
+
 // Where step 2's time goes, accumulated over a Stitcher's solves (seconds).
 struct StitchStats {
   double setup = 0;     // constraint rows, pattern, C^T C (constructor)
@@ -122,6 +143,8 @@ class Stitcher {
   StitchResult polish();
 
   int scale_unknowns() const { return n_alpha_; }
+  // Each scale's regularisation weight W to start from (kScaleStiffness).
+  std::vector<double> initial_scale_weights() const;
   // True with constraint rows (or pins): u, v and the scales solved coupled.
   bool has_rows() const { return blocks_ == 2; }
   StitchStats stats() const;
