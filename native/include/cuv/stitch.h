@@ -76,13 +76,13 @@ constexpr double kDraftTolerance = 1e-5;
 // instead. Each edge of a line its own free scale turned some of them
 // back (alpha <= 0, 51 after man's first solve), which blocks the repair;
 // one scale per line in step 2 does not. The 13 constrained benchmark
-// meshes of 10k faces or more, CLI, medians of 3 interleaved: 6.08 ->
-// 3.44 s (man 1.44 -> 0.56 s, 30 -> 9 re-weighting iterations; armadillo
-// 1.09 -> 0.60; diplodocus 0.74 -> 0.36; lion 0.21 -> 0.11), all
+// meshes of 10k faces or more, CLI, medians of 3 interleaved: 4.83 ->
+// 2.91 s (man 1.15 -> 0.46 s, 30 -> 9 re-weighting iterations; armadillo
+// 0.85 -> 0.56; diplodocus 0.62 -> 0.34; lion 0.17 -> 0.08), all
 // flip-free, and the isometric distortion lower on all 13 (man 2.68 ->
 // 0.86, diplodocus 1.24 -> 0.51, lion 1.06 -> 0.71,
-// cylinder_locally_refined 0.21 -> 0.045). At 2, mannequin-devil's repair
-// took 2.6 s; at 5 the 13 summed 4.09 s.
+// cylinder_locally_refined 0.21 -> 0.045). In a run where 3 gave 3.44 s
+// against 6.08: 2 gave 6.09 (mannequin-devil's repair 2.6 s), 5 gave 4.09.
 constexpr double kScaleStiffness = 3.0;
 
 // Where step 2's time goes, accumulated over a Stitcher's solves (seconds).
