@@ -22,10 +22,10 @@ import statistics
 import subprocess
 import sys
 import tempfile
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import constraint_sets  # noqa: E402
+import native_stages  # noqa: E402
 from cgal_meshes import read_off  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -46,19 +46,6 @@ def pinned_case(mesh, case_path, out_path):
         json.dump(case, handle)
 
 
-def run(cuv, mesh, case, tmp):
-    out, report = os.path.join(tmp, "out.obj"), os.path.join(tmp, "report.json")
-    env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
-    start = time.perf_counter()
-    p = subprocess.run([cuv, "unwrap", mesh, "--constraints", case, "-o", out, "--report", report],
-                       capture_output=True, text=True, env=env)
-    seconds = time.perf_counter() - start
-    if p.returncode != 0:
-        raise RuntimeError(f"{cuv} on {case}: exit {p.returncode}: {p.stderr.strip()[-300:]}")
-    r = json.load(open(report))
-    return seconds, r["iterations"], len(r["flipped_faces"]), r["distortion"]["isometric"]
-
-
 def selected(name):
     """The benchmark's mesh and seams case for a CGAL mesh (cgal_meshes.py)."""
     path = os.path.join(BENCH, "selected.json")
@@ -76,6 +63,7 @@ def main():
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("meshes", nargs="*", default=MESHES)
     args = parser.parse_args()
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"  # (the CLI runs inherit it)
     binaries = [b for b in (args.before, args.cuv) if b]
     print("| mesh | case | " + " | ".join(f"{name} s / it. / flips / isometric" for name in
                                          (["before", "after"] if args.before else ["cuv"])) + " |")
@@ -89,12 +77,13 @@ def main():
                 runs = {b: [] for b in binaries}
                 for _ in range(args.repeat):
                     for b in binaries:
-                        runs[b].append(run(b, mesh, case, tmp))
+                        runs[b].append(native_stages.run_once(b, mesh, case, tmp))
                 cells = []
                 for b in binaries:
-                    seconds = statistics.median(r[0] for r in runs[b])
-                    _, iterations, flips, isometric = runs[b][0]
-                    cells.append(f"{seconds:.3f} / {iterations} / {flips} / {isometric:.3g}")
+                    seconds = statistics.median(r["wall"] for r in runs[b])
+                    first = runs[b][0]
+                    cells.append(f"{seconds:.3f} / {first['iterations']} / {len(first['flipped_faces'])} / "
+                                 f"{first['distortion']['isometric']:.3g}")
                 print(f"| {name} | {kind} | " + " | ".join(cells) + " |", flush=True)
 
 
