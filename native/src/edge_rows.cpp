@@ -13,12 +13,15 @@ EdgeRows build_edge_rows(const TriMesh& mesh, const LocalFrames& frames,
   EdgeRows rows;
   for (const EdgeGroup& g : constraints.groups) {
     const bool per_edge = g.alpha_per_edge && lines == LineScales::per_edge;
+    if (!per_edge) rows.sized.push_back(g.implied_squared_length);
     for (size_t k = 0; k < g.halfedges.size(); ++k) {
       const auto h = g.halfedges[k];
       const int alpha = 2 * n + rows.scales + (per_edge ? static_cast<int>(k) : 0);
       const double length = g.factor[k] * mesh.calc_edge_length(h);
       const double dir = uv_direction(mesh, frames, theta, h);
       const double t[2] = {length * std::cos(dir), length * std::sin(dir)};
+      if (per_edge) rows.sized.push_back(0.0);
+      rows.sized.back() += length * length;
       const int i = mesh.from_vertex_handle(h).idx(), j = mesh.to_vertex_handle(h).idx();
       for (int axis = 0; axis < 2; ++axis) {
         const int row = static_cast<int>(d.size());

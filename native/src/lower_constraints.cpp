@@ -262,7 +262,9 @@ class Lowering {
       for (size_t k = 0; k < interior.size(); ++k) left[k] = inside_left ? interior[k] : kTwoPi - interior[k];
       add_chain_rows(ci, side, true, left);
       std::vector<Halfedge> hs(side.halfedges.begin(), side.halfedges.end() - 1);  // closing edge follows
-      add_group(side.island, EdgeGroup{hs, std::vector<double>(hs.size(), 1.0), false, ci});
+      EdgeGroup g{hs, std::vector<double>(hs.size(), 1.0), false, ci};
+      g.implied_squared_length = std::pow(lengths.back(), 2);
+      add_group(side.island, std::move(g));
     }
   }
 
@@ -336,6 +338,7 @@ class Lowering {
         g.halfedges.push_back(side.halfedges[k]);
         g.factor.push_back((q[(k + 1) % n] - q[k]).norm() / (p[(k + 1) % n] - p[k]).norm());
       }
+      if (c.closed) g.implied_squared_length = (q[0] - q[n - 1]).squaredNorm();  // (its closing edge)
       add_group(side.island, std::move(g));
     }
   }
@@ -441,11 +444,16 @@ class Lowering {
     UnionFind forest(static_cast<int>(mesh.n_vertices()));
     EdgeGroup g;
     g.owner = ci;
+    std::vector<char> seen(mesh.n_edges(), 0);
     for (auto f : mesh.faces()) {
       if (!in_region[f.idx()]) continue;
       for (Halfedge h : mesh.fh_range(f)) {
+        if (seen[mesh.edge_handle(h).idx()]++) continue;
         const int a = mesh.from_vertex_handle(h).idx(), b = mesh.to_vertex_handle(h).idx();
-        if (forest.find(a) == forest.find(b)) continue;
+        if (forest.find(a) == forest.find(b)) {
+          g.implied_squared_length += std::pow(mesh.calc_edge_length(h), 2);
+          continue;
+        }
         forest.unite(a, b);
         g.halfedges.push_back(h);
         g.factor.push_back(1.0);

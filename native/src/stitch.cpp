@@ -72,6 +72,7 @@ void Stitcher::build_constraint_rows(const IslandConstraints& constraints) {
   const int n = static_cast<int>(mesh_.n_vertices()), a0 = 2 * n_free_;
   n_alpha_ = rows.scales;
   row_owner_ = rows.owner;
+  scale_sized_ = rows.sized;
   d_ = rows.d;
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(static_cast<size_t>(rows.C.nonZeros()));
@@ -340,7 +341,7 @@ void Stitcher::analyse_ahead() {
 
 std::vector<double> Stitcher::initial_scale_weights() const {
   std::vector<double> w(n_alpha_);
-  for (int a = 0; a < n_alpha_; ++a) w[a] = kScaleStiffness * C_.col(2 * n_free_ + a).squaredNorm();
+  for (int a = 0; a < n_alpha_; ++a) w[a] = kScaleStiffness * scale_sized_[a];
   return w;
 }
 

@@ -97,6 +97,26 @@ TEST(Constraints, HexagonLoopBecomesACircle) {
   EXPECT_EQ(count_flipped(r), 0);
 }
 
+// Where the user's loop starts is no part of the constraint: its closing
+// edge has no row of its own (it would be dependent), but its length
+// still counts in the scale's stiffness. Without it, each start held the
+// scale a little differently: the map moved by up to 4e-5 here.
+TEST(Constraints, CircleMapDoesNotDependOnWhereTheLoopStarts) {
+  cuv::MeshInput in = bumpy_grid();
+  const auto loop = hexagon(5, 5, 3);
+  in.constraints = {circle(loop)};
+  const Eigen::MatrixXd first = vertex_uv(in, cuv::unwrap(in));
+  for (size_t start : {size_t(1), loop.size() / 2, loop.size() - 1}) {
+    std::vector<int> turned(loop.begin() + start, loop.end());
+    turned.insert(turned.end(), loop.begin(), loop.begin() + start);
+    in.constraints = {circle(turned)};
+    const cuv::Result r = cuv::unwrap(in);
+    const Eigen::MatrixXd uv = vertex_uv(in, r);
+    EXPECT_LT(circle_residual(uv, turned), 1e-9);
+    EXPECT_LT((uv - first).cwiseAbs().maxCoeff(), 1e-9 * first.cwiseAbs().maxCoeff()) << "start " << start;
+  }
+}
+
 TEST(Constraints, CircleOnAHoleAndOnTheOuterBoundary) {
   cuv::MeshInput in = spherical_band(5, 24);
   // perturb the rings so that nothing is round by symmetry

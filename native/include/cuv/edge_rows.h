@@ -18,6 +18,9 @@ struct EdgeRows {
   Eigen::VectorXd d;
   std::vector<int> owner;         // constraint index per row
   int scales = 0;                 // number of alpha unknowns
+  // per scale: the squared target lengths of every edge it sizes, its
+  // group's implied edges included (EdgeGroup::implied_squared_length)
+  std::vector<double> sized;
 };
 
 // How a line's edges take their scales: step 2 gives each line one (its

@@ -39,6 +39,12 @@ struct EdgeGroup {
   std::vector<double> factor;  // target length / 3D length, per halfedge
   bool alpha_per_edge = false;  // lines and angle edges: each edge its own scale
   int owner = -1;
+  // Squared target lengths of the edges the scale sizes without a row of
+  // their own, since their rows would be dependent: a closed chain's
+  // closing edge, a region's edges off its spanning forest. They count in
+  // the scale's stiffness (Stitcher::initial_scale_weights), which then
+  // does not depend on where a loop starts or how the forest was grown.
+  double implied_squared_length = 0;
 };
 
 struct PinTarget {

@@ -143,7 +143,8 @@ class Stitcher {
   StitchResult polish();
 
   int scale_unknowns() const { return n_alpha_; }
-  // Each scale's regularisation weight W to start from (kScaleStiffness).
+  // Each scale's regularisation weight W to start from: kScaleStiffness
+  // times the squared length of every edge it sizes (EdgeRows::sized).
   std::vector<double> initial_scale_weights() const;
   // True with constraint rows (or pins): u, v and the scales solved coupled.
   bool has_rows() const { return blocks_ == 2; }
@@ -194,6 +195,7 @@ class Stitcher {
   Eigen::SparseMatrix<double> Ct_;          // C^T, kept
   Eigen::VectorXd d_;
   std::vector<int> row_owner_;
+  std::vector<double> scale_sized_;  // per scale: EdgeRows::sized
 
   Eigen::SparseMatrix<double> M_;           // lower triangle, fixed pattern
   std::vector<double> h_values_;            // H's share of M_'s values (blocks_ == 2)
