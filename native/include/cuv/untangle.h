@@ -13,7 +13,8 @@
 // back. Each step is a projected Newton step (per-face Hessian made positive
 // semi-definite) restricted to C dx = 0 (augmented Lagrangian
 // on CHOLMOD, then an exact projection with C C^T), so the rows stay exact;
-// the scale multipliers alpha stay positive (the step is capped).
+// the scale multipliers alpha stay positive (the step is capped). The
+// unknowns a row holds alone (pins) stay out of the factorised system.
 
 #include <vector>
 
