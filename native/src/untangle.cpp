@@ -7,7 +7,7 @@
 #include <Eigen/LU>
 
 #include "cuv/cancel.h"
-#include "cuv/linalg/sparse_cholesky.h"
+#include "cuv/linalg/lagged_cholesky.h"
 #include "cuv/metrics.h"
 #include "cuv/untangle_energy.h"
 
@@ -131,6 +131,19 @@ class StepSystem {
   Eigen::SparseMatrix<double> C_, M_;
 };
 
+// A Newton step's system of 2000 unknowns or more solved with the
+// factorisation of one or two steps back as CG's preconditioner
+// (lagged_cholesky.h), to half its residual, else factorised: rougher
+// steps, fewer factorisations. On smaller patches the rougher steps cost
+// more than the factorisations they save. CLI, tests/bench/ab.py over the 8
+// benchmark meshes of 15k faces or more, plain and constrained, each also
+// renumbered twice, medians of 2: repair 2.00 -> 1.73 s, the solves 7.25
+// -> 7.01 s (man 0.160 -> 0.136 s, bunny00 0.155 -> 0.142 s; armadillo
+// 0.168 -> 0.176 s), the same flips (none), isometric distortion within
+// 0.005. At a lag of 4 without the refresh, armadillo took 9-12% longer
+// instead.
+constexpr LaggedCholesky::Settings kNewtonSolves{2, 0.5, 20, 8, 2000};
+
 MatX2d to_uv(const Eigen::VectorXd& x, int n) {
   MatX2d uv(n, 2);
   uv.col(0) = x.head(n);
@@ -198,7 +211,9 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
   FaceSystem system(faces, n, rows);
   StepSystem step(rows, system.matrix());
   const Eigen::SparseMatrix<double>& Cs = step.C();
-  SparseCholesky cholesky("untangling");
+  if (!plan.solver || !plan.solver->serves(step.matrix(system.matrix())))
+    plan.solver = std::make_shared<LaggedCholesky>("untangling", kNewtonSolves);
+  LaggedCholesky& solver = *plan.solver;
   double mindet = state.min_det(x);
   double eps = plan.eps > 0 ? plan.eps : std::sqrt(1e-20 + 0.04 * std::pow(std::min(mindet, 0.0), 2));
   const Eigen::VectorXd zero_target = Eigen::VectorXd::Zero(rows.C.rows());
@@ -247,17 +262,20 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
     // free unknowns, then exact projection)
     const Eigen::VectorXd gs = step.restrict(g);
     Eigen::VectorXd lambda = Eigen::VectorXd::Zero(Cs.rows()), dx = Eigen::VectorXd::Zero(gs.size());
-    if (!step.empty() && !cholesky.try_factorize(step.matrix(system.matrix()))) break;
+    if (!step.empty() && !solver.set_matrix(step.matrix(system.matrix()))) break;
+    bool solved = true;
     for (int k = 0; k < 20 && !step.empty(); ++k) {
-      dx = cholesky.solve(-gs - (Cs.rows() ? Eigen::VectorXd(Cs.transpose() * lambda)
-                                           : Eigen::VectorXd::Zero(gs.size())));
-      if (Cs.rows() == 0) break;
+      solved = solver.solve(-gs - (Cs.rows() ? Eigen::VectorXd(Cs.transpose() * lambda)
+                                             : Eigen::VectorXd::Zero(gs.size())),
+                            dx);
+      if (!solved || Cs.rows() == 0) break;
       const Eigen::VectorXd r = Cs * dx;
       // (loose: the exact projection below takes dx onto C dx = 0; at 1e-13
       // constrained armadillo's largest patch took 119 solves, here 53)
       if (r.cwiseAbs().maxCoeff() < 1e-6 * std::max(1e-300, dx.cwiseAbs().maxCoeff())) break;
       lambda += rho * r;
     }
+    if (!solved) break;
     dx = projector.project(step.expand(dx), zero_target);
     // line search: Armijo on the smooth energy, alphas kept positive
     double t = 1;

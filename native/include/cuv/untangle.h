@@ -14,14 +14,18 @@
 // semi-definite) restricted to C dx = 0 (augmented Lagrangian
 // on CHOLMOD, then an exact projection with C C^T), so the rows stay exact;
 // the scale multipliers alpha stay positive (the step is capped). The
-// unknowns a row holds alone (pins) stay out of the factorised system.
+// unknowns a row holds alone (pins) stay out of the factorised system, and
+// a large system is mostly solved by CG on an earlier step's factorisation
+// (lagged_cholesky.h).
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "cuv/edge_rows.h"
 #include "cuv/face_system.h"
+#include "cuv/linalg/lagged_cholesky.h"
 #include "cuv/local_frames.h"
 #include "cuv/row_projector.h"
 #include "cuv/types.h"
@@ -49,6 +53,10 @@ struct UntangleSchedule {
   int stop_share = 0;  // or up to 1/stop_share of those short at the start, if more
   bool stopped = false;          // out: it stopped there
   std::vector<int> short_faces;  // out, when stopped: the faces short of min_det
+  // in/out: the Newton steps' solver with its factor (lagged_cholesky.h),
+  // so that a run resumed on the same faces and rows takes the steps the
+  // run would have taken without the stop (another system gets its own)
+  std::shared_ptr<LaggedCholesky> solver;
 };
 
 UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
