@@ -83,19 +83,27 @@ constexpr double kMaxFaceWeight = 1000.0;
 // s), the isometric distortion within -4% .. +4% (bunny00 0.250 -> 0.260,
 // lion 0.555 -> 0.531), all flip-free.
 constexpr double kFewFlips = 0.01;
-// With constraint rows the repair is tried first at 2% (solve_island.cpp):
+// With constraint rows the repair is tried first at 3% (solve_island.cpp):
 // it leaves the map as it came if it fails, and re-weighting then goes on
-// to kFewFlips (Reweighting::run resumes). The 12 real constrained
-// benchmark meshes of 10k faces or more, step 2 + repair, best of 2
-// interleaved: 7.00 s at 1% alone, 6.15 s at 2%, 6.73 s at 3% (cylinder
-// 0.73 -> 0.48 s, bear 0.35 -> 0.23 s, diplodocus 1.40 -> 1.16 s; bunny00
-// 0.76 -> 0.87 s, whose early try meets a cluster the rows hold and fails;
-// bear_bis 0.30 -> 0.38 s, a larger cluster to untangle), and the
-// isometric distortion is lower or the same on 10 of them (fewer
-// re-weighting solves stiffen less: cylinder 0.219 -> 0.207). Without rows
-// a re-weighting solve costs less than a larger repair: 2% and 3% were no
-// faster on the 8 meshes that flip.
-constexpr double kEarlyFewFlips = 0.02;
+// to kFewFlips (Reweighting::run resumes). Before the repair's lagged
+// Newton solves, the 12 real constrained benchmark meshes of 10k faces or
+// more, step 2 + repair, best of 2 interleaved: 7.00 s at 1% alone, 6.15 s
+// at 2%, 6.73 s at 3% (2% against 1%: cylinder 0.73 -> 0.48 s, bear 0.35
+// -> 0.23 s, diplodocus 1.40 -> 1.16 s; bunny00 0.76 -> 0.87 s, whose
+// early try meets a cluster the rows hold and fails; bear_bis 0.30 ->
+// 0.38 s, a larger cluster to untangle), and the isometric distortion was
+// lower or the same on 10 of them (fewer re-weighting solves stiffen less:
+// cylinder 0.219 -> 0.207). Without rows a re-weighting solve costs less
+// than a larger repair: 2% and 3% were no faster on the 8 meshes that
+// flip. With the lagged solves (untangle.cpp) 3% is the faster:
+// tests/bench/ab.py, the 13 constrained meshes of 10k faces or more, each
+// also renumbered twice, medians of 2: 6.02 -> 5.71 s (armadillo 0.368 ->
+// 0.310 s, mannequin-devil 0.164 -> 0.143 s, diplodocus 0.233 -> 0.220 s;
+// bear 0.079 -> 0.084 s), the isometric distortion up to 3% higher
+// (mannequin-devil 1.25 -> 1.29, armadillo 0.749 -> 0.756) or lower
+// (diplodocus 0.512 -> 0.508); at 4% and 5% lion-head's early try fails
+// (0.07 -> 0.12 s), at 5% diplodocus's too.
+constexpr double kEarlyFewFlips = 0.03;
 constexpr size_t kStallIterations = 4;
 constexpr double kProgress = 0.9;
 // Without constraint rows the stall is judged over 3 iterations: on man the
