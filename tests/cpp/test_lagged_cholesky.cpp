@@ -34,35 +34,30 @@ Eigen::VectorXd right_hand_side(Eigen::Index n, double phase) {
   return b;
 }
 
-TEST(LaggedCholesky, SlowlyChangingMatricesShareFactorisations) {
-  const int g = 30;
-  const cuv::LaggedCholesky::Settings settings{4, 1e-3, 30, 30, 0};
-  cuv::LaggedCholesky solver("test", settings);
-  for (int k = 0; k < 10; ++k) {
+// Solves `count` matrices moved(g, 0.01 k) in turn, each to `accuracy`.
+void solve_slowly_moving(cuv::LaggedCholesky& solver, int g, int count, double accuracy) {
+  for (int k = 0; k < count; ++k) {
     const Eigen::SparseMatrix<double> A = moved(g, 0.01 * k);
     ASSERT_TRUE(solver.set_matrix(A));
     const Eigen::VectorXd b = right_hand_side(A.rows(), k);
     Eigen::VectorXd x;
     ASSERT_TRUE(solver.solve(b, x));
-    EXPECT_LT(relative_residual(A, b, x), settings.tolerance) << k;
+    EXPECT_LT(relative_residual(A, b, x), accuracy) << k;
   }
+}
+
+TEST(LaggedCholesky, SlowlyChangingMatricesShareFactorisations) {
+  const cuv::LaggedCholesky::Settings settings{4, 1e-3, 30, 30, 0};
+  cuv::LaggedCholesky solver("test", settings);
+  solve_slowly_moving(solver, 30, 10, settings.tolerance);
   // one factorisation, then four matrices on it, and again: 0, 5 (the lag), ...
   EXPECT_EQ(solver.factorizations(), 2);
   EXPECT_GT(solver.cg_iterations(), 0);
 }
 
 TEST(LaggedCholesky, ASolveThatTookLongFactorisesTheNextMatrix) {
-  const int g = 30;
-  const cuv::LaggedCholesky::Settings settings{4, 1e-10, 50, 2, 0};  // tight: CG takes more than 2
-  cuv::LaggedCholesky solver("test", settings);
-  for (int k = 0; k < 6; ++k) {
-    const Eigen::SparseMatrix<double> A = moved(g, 0.01 * k);
-    ASSERT_TRUE(solver.set_matrix(A));
-    const Eigen::VectorXd b = right_hand_side(A.rows(), k);
-    Eigen::VectorXd x;
-    ASSERT_TRUE(solver.solve(b, x));
-    EXPECT_LT(relative_residual(A, b, x), 1e-9) << k;
-  }
+  cuv::LaggedCholesky solver("test", {4, 1e-10, 50, 2, 0});  // tight: CG takes more than 2
+  solve_slowly_moving(solver, 30, 6, 1e-9);
   EXPECT_EQ(solver.factorizations(), 3);  // matrices 0, 2 and 4; each next one on CG
 }
 
@@ -84,14 +79,7 @@ TEST(LaggedCholesky, AMatrixFarFromTheFactorisedOneIsFactorised) {
 TEST(LaggedCholesky, SmallMatricesAreAllFactorised) {
   const int g = 10;  // 100 rows
   cuv::LaggedCholesky solver("test", {4, 0.5, 20, 8, 101});
-  Eigen::VectorXd x;
-  for (int k = 0; k < 3; ++k) {
-    const Eigen::SparseMatrix<double> A = moved(g, 0.01 * k);
-    ASSERT_TRUE(solver.set_matrix(A));
-    const Eigen::VectorXd b = right_hand_side(A.rows(), k);
-    ASSERT_TRUE(solver.solve(b, x));
-    EXPECT_LT(relative_residual(A, b, x), 1e-12);
-  }
+  solve_slowly_moving(solver, g, 3, 1e-12);  // each its own factorisation: exact
   EXPECT_EQ(solver.factorizations(), 3);
   EXPECT_EQ(solver.cg_iterations(), 0);
   EXPECT_TRUE(solver.serves(moved(g, 0.5)));
