@@ -47,6 +47,8 @@ class FaceSystem {
   int size() const { return static_cast<int>(M_.rows()); }
 
  private:
+  std::vector<int> build_pattern(const std::vector<int>& row, const std::vector<int>& col, int size);
+
   Eigen::SparseMatrix<double> M_;
   std::vector<std::array<int, 21>> face_index_;
   std::vector<int> diagonal_index_;
