@@ -84,6 +84,16 @@ TEST(LaggedCholesky, SmallMatricesAreAllFactorised) {
   EXPECT_EQ(solver.cg_iterations(), 0);
   EXPECT_TRUE(solver.serves(moved(g, 0.5)));
   EXPECT_FALSE(solver.serves(moved(g + 1, 0)));
+  // the same size and count of entries, another pattern: the rows renumbered
+  const Eigen::SparseMatrix<double> A = moved(g, 0);
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> shuffle(A.rows());
+  for (int k = 0; k < A.rows(); ++k) shuffle.indices()[k] = (7 * k) % static_cast<int>(A.rows());
+  const Eigen::SparseMatrix<double> full = A.selfadjointView<Eigen::Lower>();
+  Eigen::SparseMatrix<double> other = Eigen::SparseMatrix<double>(shuffle * full * shuffle.transpose())
+                                          .triangularView<Eigen::Lower>();
+  other.makeCompressed();
+  ASSERT_EQ(other.nonZeros(), A.nonZeros());
+  EXPECT_FALSE(solver.serves(other));
 }
 
 TEST(LaggedCholesky, AMatrixNotPositiveDefiniteIsReportedWhenFactorised) {

@@ -1,5 +1,6 @@
 #include "cuv/linalg/lagged_cholesky.h"
 
+#include <algorithm>
 #include <utility>
 
 #include <Eigen/IterativeLinearSolvers>
@@ -36,14 +37,23 @@ bool LaggedCholesky::factorize_current() {
 
 bool LaggedCholesky::set_matrix(const Eigen::SparseMatrix<double>& lower) {
   matrix_ = &lower;
-  rows_ = lower.rows();
-  nonzeros_ = lower.nonZeros();
+  if (outer_.empty()) {
+    outer_.assign(lower.outerIndexPtr(), lower.outerIndexPtr() + lower.outerSize() + 1);
+    inner_.assign(lower.innerIndexPtr(), lower.innerIndexPtr() + lower.nonZeros());
+  }
   current_ = false;
   if (factorized_ && lag_ < settings_.max_lag && lower.rows() >= settings_.min_rows) {
     ++lag_;
     return true;
   }
   return factorize_current();
+}
+
+bool LaggedCholesky::serves(const Eigen::SparseMatrix<double>& lower) const {
+  return lower.isCompressed() && static_cast<size_t>(lower.outerSize()) + 1 == outer_.size() &&
+         static_cast<size_t>(lower.nonZeros()) == inner_.size() &&
+         std::equal(outer_.begin(), outer_.end(), lower.outerIndexPtr()) &&
+         std::equal(inner_.begin(), inner_.end(), lower.innerIndexPtr());
 }
 
 bool LaggedCholesky::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {

@@ -14,6 +14,7 @@
 // definite system gives a descent direction at every iteration.
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -44,11 +45,9 @@ class LaggedCholesky {
   // needed after all found the matrix not positive definite.
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
 
-  // Whether it has taken matrices of this size and pattern (by count), so
+  // Whether it has taken matrices of exactly this pattern (compressed), so
   // that it may go on with this one.
-  bool serves(const Eigen::SparseMatrix<double>& lower) const {
-    return rows_ == lower.rows() && nonzeros_ == lower.nonZeros();
-  }
+  bool serves(const Eigen::SparseMatrix<double>& lower) const;
 
   int factorizations() const { return factorizations_; }
   int cg_iterations() const { return cg_iterations_; }
@@ -59,7 +58,7 @@ class LaggedCholesky {
   SparseCholesky factor_;
   Settings settings_;
   const Eigen::SparseMatrix<double>* matrix_ = nullptr;  // the current one
-  Eigen::Index rows_ = -1, nonzeros_ = -1;              // its size
+  std::vector<int> outer_, inner_;  // the pattern every matrix shares (the first one's)
   bool factorized_ = false;  // some matrix has been factorised
   bool current_ = false;     // the factor is the current matrix's own
   int lag_ = 0;              // matrices served since the factor's own
