@@ -11,6 +11,7 @@
 #include "cuv/io/constraints_json.h"
 #include "cuv/io/mesh_file.h"
 #include "cuv/io/report_file.h"
+#include "cuv/parallel.h"
 #include "cuv/timer.h"
 #include "cuv/triangulate.h"
 #include "cuv/unwrap.h"
@@ -217,6 +218,7 @@ int fail(int status, std::string message) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cuv::stop_blas_thread_pool();  // (parallel.h: its idle threads spin through a small unwrap)
   try {
     const Arguments args = parse_arguments(std::vector<std::string>(argv + 1, argv + argc));
     if (args.help) {

@@ -87,7 +87,8 @@ RuntimeSetting::RuntimeSetting(const char* getter, const char* setter,
     return;
   }
   saved_ = get();
-  set_(value);
+  if (saved_ == value) set_ = nullptr;  // (nothing to set or restore)
+  else set_(value);
 }
 
 RuntimeSetting::~RuntimeSetting() {
@@ -96,6 +97,17 @@ RuntimeSetting::~RuntimeSetting() {
 
 BlasThreads::BlasThreads(int threads) {
   if (threads >= 1) threads_.emplace("openblas_get_num_threads", "openblas_set_num_threads", kBlas, threads);
+}
+
+void stop_blas_thread_pool() {
+  // 1: the pthreads build (2 would be OpenMP's, whose threads are libgomp's)
+  const auto parallel = reinterpret_cast<int (*)()>(loaded_function("openblas_get_parallel", kBlas));
+  const auto set = reinterpret_cast<void (*)(int)>(loaded_function("openblas_set_num_threads", kBlas));
+  // (OpenBLAS's own fork handler calls it; the pool comes back on demand)
+  const auto shutdown = reinterpret_cast<int (*)()>(loaded_function("blas_thread_shutdown_", kBlas));
+  if (!parallel || parallel() != 1 || !set || !shutdown) return;
+  set(1);  // (before the shutdown: setting the threads restarts a stopped pool)
+  shutdown();
 }
 
 SerialOpenMp::SerialOpenMp()

@@ -1,6 +1,7 @@
 // The OpenMP setting the solve's threads run under (parallel.h): libgomp
 // keeps max-active-levels per thread, so a setting made on the calling
 // thread alone leaves the solve's other threads opening regions of 4.
+#include <dirent.h>
 #include <dlfcn.h>
 #include <gtest/gtest.h>
 
@@ -40,6 +41,63 @@ TEST(Parallel, EveryWorkerThreadRunsOpenMpRegionsOnItsOwn) {
   ASSERT_EQ(seen.size(), 8u);
   for (int levels : seen) EXPECT_EQ(levels, 0);
   EXPECT_EQ(get(), before);  // restored
+}
+
+// The threads of this process.
+int process_threads() {
+  int n = 0;
+  DIR* tasks = opendir("/proc/self/task");
+  if (!tasks) return -1;
+  while (const dirent* entry = readdir(tasks)) n += entry->d_name[0] != '.';
+  closedir(tasks);
+  return n;
+}
+
+using Dgemm = void (*)(const char*, const char*, const int*, const int*, const int*, const double*,
+                       const double*, const int*, const double*, const int*, const double*, double*,
+                       const int*);
+
+// C = A B through the process's BLAS, A (n x n) all ones and B = 2 I: every
+// entry of C should be 2.
+bool blas_multiplies(Dgemm dgemm, int n) {
+  std::vector<double> a(n * n, 1.0), b(n * n, 0.0), c(n * n, -1.0);
+  for (int i = 0; i < n; ++i) b[i * n + i] = 2.0;
+  const double one = 1.0, zero = 0.0;
+  dgemm("N", "N", &n, &n, &n, &one, a.data(), &n, b.data(), &n, &zero, c.data(), &n);
+  for (double x : c)
+    if (x != 2.0) return false;
+  return true;
+}
+
+// The CLI stops OpenBLAS's idle pool (its threads spin through a small
+// unwrap); BLAS still works on one thread, and a BlasThreads of two starts
+// the pool again, for as long as it lives.
+TEST(Parallel, StoppedBlasPoolRunsOnOneThreadAndComesBackWhenAsked) {
+  const auto get = reinterpret_cast<Getter>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  const auto dgemm = reinterpret_cast<Dgemm>(dlsym(RTLD_DEFAULT, "dgemm_"));
+  const auto parallel = reinterpret_cast<Getter>(dlsym(RTLD_DEFAULT, "openblas_get_parallel"));
+  if (!get || !parallel || parallel() != 1 || !dlsym(RTLD_DEFAULT, "blas_thread_shutdown_") || !dgemm)
+    GTEST_SKIP() << "not OpenBLAS's pthreads build";
+  const int blas_threads = get();
+  if (blas_threads < 2) GTEST_SKIP() << "OpenBLAS runs on one thread here (no pool to stop)";
+  const int threads = process_threads();
+  cuv::stop_blas_thread_pool();
+  EXPECT_EQ(get(), 1);
+  EXPECT_EQ(process_threads(), threads - (blas_threads - 1));  // the pool's workers are gone
+  EXPECT_TRUE(blas_multiplies(dgemm, 300));
+  EXPECT_EQ(process_threads(), threads - (blas_threads - 1));  // and stay gone on one thread
+  {
+    const cuv::BlasThreads one(1);  // as unwrap() sets it on two cores: no restart
+    EXPECT_EQ(process_threads(), threads - (blas_threads - 1));
+  }
+  {
+    const cuv::BlasThreads two(2);
+    EXPECT_EQ(get(), 2);
+    EXPECT_GT(process_threads(), threads - (blas_threads - 1));
+    EXPECT_TRUE(blas_multiplies(dgemm, 300));
+  }
+  EXPECT_EQ(get(), 1);
+  EXPECT_TRUE(blas_multiplies(dgemm, 300));
 }
 
 }  // namespace

@@ -31,7 +31,9 @@ void parallel_for(const std::vector<int>& order, int threads_wanted,
 // An int setting of a runtime library already in the process (the BLAS,
 // OpenMP), found at run time by its getter and setter: set to `value`
 // while this lives, restored after; a no-op where the library or the
-// functions are missing.
+// functions are missing. A value the setting already has is not set again
+// (setting OpenBLAS's threads restarts its thread pool if stopped, see
+// stop_blas_thread_pool).
 class RuntimeSetting {
  public:
   RuntimeSetting(const char* getter, const char* setter, std::initializer_list<const char*> libraries,
@@ -63,6 +65,21 @@ class BlasThreads {
  private:
   std::optional<RuntimeSetting> threads_;
 };
+
+// For a process of its own (the CLI): OpenBLAS to one thread and its idle
+// worker threads stopped. OpenBLAS starts them when it loads, and each
+// spins (sched_yield) for about 0.1 s before it sleeps: through most of
+// a small unwrap, on the core that step 2's worker and the repair's second
+// thread need (fandisk, perf: the spinning thread took as many samples as
+// the main one, and step 1's and step 2's factorisations side by side
+// each took twice their time alone). A BlasThreads of more than one
+// thread starts the pool again. Measured through the CLI, the solve,
+// medians of 7 interleaved, against OPENBLAS_NUM_THREADS unset: the same
+// as with it at 1. Inside Blender the pool has long been asleep by the
+// time the add-on runs (the operator's time the same with
+// OPENBLAS_NUM_THREADS=1), so the module leaves it alone. A no-op without
+// OpenBLAS's pthreads build.
+void stop_blas_thread_pool();
 
 // CHOLMOD (Debian's build) runs small loops of its supernodal factorisation
 // and its updates as OpenMP regions of 4 threads, whatever the machine; on
