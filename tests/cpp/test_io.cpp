@@ -12,8 +12,10 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -251,7 +253,7 @@ TEST(IoObjWriter, ReReadGivesTheSameFacesAndCornerUvs) {
 
   const cuv::PolygonMesh again = cuv::read_mesh(out);
   EXPECT_EQ(again.faces, mesh.faces);
-  EXPECT_EQ(again.vertices, mesh.vertices);  // %.17g round-trips doubles exactly
+  EXPECT_EQ(again.vertices, mesh.vertices);  // the shortest form round-trips doubles exactly
   const cuv_test::ObjFile written = cuv_test::read_obj(out);
   ASSERT_EQ(static_cast<int>(written.vt.size()), corners);
   int c = 0;
@@ -413,6 +415,27 @@ TEST(IoRead, OffWithCommentsBeforeTheHeader) {
   ASSERT_EQ(mesh.faces.size(), 1u);
   EXPECT_EQ(mesh.faces[0], (std::vector<int>{0, 1, 2}));
   EXPECT_EQ(mesh.vertices(1, 0), 1.0);
+}
+
+// Numbers std::from_chars leaves to strtod (a leading '+', hex, a value past
+// the double range) read as strtod reads them; the others as the nearest
+// double, as strtod would.
+TEST(IoRead, NumbersInEveryFormStrtodReads) {
+  const std::string path = write_text(
+      "forms.off", "OFF\n+3 1 0\n+0.5 0x1p-1 -2.5e-3\n1e400 -1e400 4.9e-324\n0.1 1e-5 -0\n+3 0 1 2\n");
+  const cuv::PolygonMesh mesh = cuv::read_mesh(path);
+  ASSERT_EQ(mesh.vertices.rows(), 3);
+  EXPECT_EQ(mesh.vertices(0, 0), 0.5);
+  EXPECT_EQ(mesh.vertices(0, 1), 0.5);
+  EXPECT_EQ(mesh.vertices(0, 2), -2.5e-3);
+  EXPECT_EQ(mesh.vertices(1, 0), std::numeric_limits<double>::infinity());  // (validation names it)
+  EXPECT_EQ(mesh.vertices(1, 1), -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(mesh.vertices(1, 2), std::strtod("4.9e-324", nullptr));  // the least subnormal
+  EXPECT_EQ(mesh.vertices(2, 0), 0.1);
+  EXPECT_EQ(mesh.vertices(2, 1), 1e-5);
+  EXPECT_TRUE(std::signbit(mesh.vertices(2, 2)));
+  ASSERT_EQ(mesh.faces.size(), 1u);
+  EXPECT_EQ(mesh.faces[0], (std::vector<int>{0, 1, 2}));
 }
 
 }  // namespace

@@ -23,12 +23,21 @@ int input_face(const Triangulation& triangulation, int triangle) {
 json islands_json(const Result& result, const Triangulation& triangulation) {
   const size_t n_islands = result.islands.size();
   const bool mapped = result.island_of_face.size() == triangulation.face_of_triangle.size();
-  std::vector<std::set<int>> faces(n_islands), flipped(n_islands);
+  std::vector<int> faces(n_islands, 0);
+  std::vector<std::set<int>> flipped(n_islands);
   if (mapped) {
-    for (size_t t = 0; t < result.island_of_face.size(); ++t) {
-      const int island = result.island_of_face[t];
-      if (island >= 0 && static_cast<size_t>(island) < n_islands) {
-        faces[island].insert(triangulation.face_of_triangle[t]);
+    // A face's triangles are one run (face_of_triangle is non-decreasing):
+    // the face counts once in each island its run reaches (a std::set of
+    // the faces took about 0.1 s at 1M, perf).
+    const std::vector<int>& owner = triangulation.face_of_triangle;
+    const std::vector<int>& island_of = result.island_of_face;
+    for (size_t start = 0, end = 0; start < owner.size(); start = end) {
+      while (end < owner.size() && owner[end] == owner[start]) ++end;
+      for (size_t t = start; t < end; ++t) {
+        const int island = island_of[t];
+        if (island < 0 || static_cast<size_t>(island) >= n_islands) continue;
+        if (std::find(island_of.begin() + start, island_of.begin() + t, island) == island_of.begin() + t)
+          ++faces[island];
       }
     }
     for (int t : result.flipped_faces) {
@@ -43,7 +52,7 @@ json islands_json(const Result& result, const Triangulation& triangulation) {
   for (size_t i = 0; i < n_islands; ++i) {
     const IslandReport& island = result.islands[i];
     out.push_back({
-        {"faces", mapped ? static_cast<int>(faces[i].size()) : island.faces},
+        {"faces", mapped ? faces[i] : island.faces},
         {"boundary_loops", island.boundary_loops},
         {"iterations", island.iterations},
         {"flipped", mapped ? static_cast<int>(flipped[i].size()) : island.flipped},
