@@ -37,6 +37,20 @@ constexpr double kExactTolerance = 1e-13;  // the rows at round-off
 // interleaved: armadillo 0.295 -> 0.264 s, diplodocus 0.230 -> 0.206 s,
 // man 0.251 -> 0.248 s, the same iterations (from 10k instead: the same).
 constexpr Eigen::Index kSplitFrom = 14000;
+// The coupled system's split is analysed beside step 1, before anyone
+// knows whether re-weighting follows, and since the early repair
+// (kEarlyFewFlips, injectivity.h) many constrained islands of 15k-20k
+// unknowns take no re-weighting iteration or one: there the split's
+// analysis (METIS's separator: 14 ms on lion's 15k unknowns, step 1 11
+// ms) outlasted what its one or two factorisations saved. CLI, medians
+// of 9 interleaved, from 20k instead of 14k: lion 0.085 -> 0.075 s,
+// lion-head 0.105 -> 0.096 s, cylinder_locally_refined 0.130 -> 0.127 s
+// (ab.py over the 13 meshes of 10k faces or more, plain and constrained,
+// renumbered twice, with kSplitFrom at 20k too: 0.99 of the time, lion
+// 0.77-0.88 of it; plain man, 17k unknowns and 5 iterations, 0.93-1.04,
+// so the one-block system keeps 14k). At 27k (bear, no iteration) the
+// coupled split still wins: 1.07 of the time without it.
+constexpr Eigen::Index kCoupledSplitFrom = 20000;
 
 }  // namespace
 
@@ -202,7 +216,8 @@ StitchStats Stitcher::stats() const {
 
 bool Stitcher::split_wanted() const {
   const IslandContext* island = current_island();
-  return M_.cols() >= kSplitFrom && island != nullptr && island->threads > 1;
+  return M_.cols() >= (blocks_ == 2 ? kCoupledSplitFrom : kSplitFrom) && island != nullptr &&
+         island->threads > 1;
 }
 
 void Stitcher::start_split_analysis() {
