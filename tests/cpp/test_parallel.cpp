@@ -1,6 +1,7 @@
-// The OpenMP setting the solve's threads run under (parallel.h): libgomp
-// keeps max-active-levels per thread, so a setting made on the calling
-// thread alone leaves the solve's other threads opening regions of 4.
+// The runtime libraries' threads (parallel.h). libgomp keeps
+// max-active-levels per thread, so a setting made on the calling thread
+// alone leaves the solve's other threads opening regions of 4; and the CLI
+// stops OpenBLAS's idle pool, which must come back where it is wanted.
 #include <dirent.h>
 #include <dlfcn.h>
 #include <gtest/gtest.h>

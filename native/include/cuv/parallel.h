@@ -71,12 +71,12 @@ class BlasThreads {
 // spins (sched_yield) for about 0.1 s before it sleeps: through most of
 // a small unwrap, on the core that step 2's worker and the repair's second
 // thread need (fandisk, perf: the spinning thread took as many samples as
-// the main one, and step 1's and step 2's factorisations side by side
-// each took twice their time alone). A BlasThreads of more than one
-// thread starts the pool again. Measured through the CLI, the solve,
-// medians of 7 interleaved, against OPENBLAS_NUM_THREADS unset: the same
-// as with it at 1. Inside Blender the pool has long been asleep by the
-// time the add-on runs (the operator's time the same with
+// the main one; step 1's and step 2's factorisations side by side took
+// 9.0 and 7.0 ms instead of 5.1 and 4.6). A BlasThreads of more than one
+// thread starts the pool again. Through the CLI, medians of 5-7
+// interleaved: the solve 0.70-0.94 of its time (man 0.172 -> 0.132 s),
+// as with OPENBLAS_NUM_THREADS=1. Inside Blender the pool has long been
+// asleep when the add-on runs (the operator's time the same with
 // OPENBLAS_NUM_THREADS=1), so the module leaves it alone. A no-op without
 // OpenBLAS's pthreads build.
 void stop_blas_thread_pool();
