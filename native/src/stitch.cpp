@@ -25,10 +25,12 @@ constexpr double kExactTolerance = 1e-13;  // the rows at round-off
 // constraint sets, from 20k unknowns: armadillo 1.23 -> 0.94 s, man 1.60
 // -> 1.34 s, mannequin-devil 0.39 -> 0.29 s, diplodocus 0.88 -> 0.66 s,
 // bunny00 0.75 -> 0.61 s, the same iterations and flips. Lowered to 14k
-// (medians of 7-9): lion 0.202 -> 0.169 s, cylinder_locally_refined 0.396
-// -> 0.322 s, lion-head 0.297 -> 0.285 s; at 12k fandisk (13k unknowns, no
+// (medians of 7-9) while those islands took several re-weighting
+// iterations: lion 0.202 -> 0.169 s, cylinder_locally_refined 0.396 ->
+// 0.322 s, lion-head 0.297 -> 0.285 s; at 12k fandisk (13k unknowns, no
 // re-weighting) lost 0.069 -> 0.086 s to the split's analysis (METIS's
-// separator, two AMD orders) and its dearer solves.
+// separator, two AMD orders) and its dearer solves. The coupled system's
+// threshold is back at 20k since (kCoupledSplitFrom, below).
 // The one-block system (no rows): its analysis cannot run beside step 1
 // (the worker factorises the system whole there; analysed before the first
 // solve it lost 3% on man) and is wasted where no re-weighting follows, so
