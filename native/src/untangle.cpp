@@ -110,6 +110,8 @@ class StepSystem {
   }
   bool empty() const { return dof_.empty(); }  // every unknown held: the step is 0
   const Eigen::SparseMatrix<double>& C() const { return C_; }
+  // the free unknowns' block's pattern (its values: the last matrix()'s)
+  const Eigen::SparseMatrix<double>& pattern() const { return M_; }
   // the free unknowns' block of the FaceSystem's matrix, filled as it is now
   const Eigen::SparseMatrix<double>& matrix(const Eigen::SparseMatrix<double>& full) {
     for (size_t k = 0; k < from_.size(); ++k) M_.valuePtr()[k] = full.valuePtr()[from_[k]];
@@ -211,7 +213,7 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
   FaceSystem system(faces, n, rows);
   StepSystem step(rows, system.matrix());
   const Eigen::SparseMatrix<double>& Cs = step.C();
-  if (!plan.solver || !plan.solver->serves(step.matrix(system.matrix())))
+  if (!plan.solver || !plan.solver->serves(step.pattern()))
     plan.solver = std::make_shared<LaggedCholesky>("untangling", kNewtonSolves);
   LaggedCholesky& solver = *plan.solver;
   double mindet = state.min_det(x);

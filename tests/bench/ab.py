@@ -28,7 +28,7 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import constraint_sets  # noqa: E402
 import native_stages  # noqa: E402
-from cgal_meshes import read_off  # noqa: E402
+from cgal_meshes import read_off, write_off  # noqa: E402
 from pinned import selected  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -52,13 +52,12 @@ def shuffled(mesh_path, case_path, seed, out_stem):
     new_face = [0] * len(F)
     for k, old in enumerate(face_order):
         new_face[old] = k
-    with open(out_stem + ".off", "w") as f:
-        f.write(f"OFF\n{len(V)} {len(F)} 0\n")
-        f.writelines(" ".join(repr(float(x)) for x in V[old]) + "\n" for old in old_of)
-        for old in face_order:
-            corners = [new_of[v] for v in F[old]]
-            turn = rng.randrange(len(corners))
-            f.write(f"{len(corners)} " + " ".join(map(str, corners[turn:] + corners[:turn])) + "\n")
+    faces = []
+    for old in face_order:
+        corners = [new_of[v] for v in F[old]]
+        turn = rng.randrange(len(corners))
+        faces.append(corners[turn:] + corners[:turn])
+    write_off(out_stem + ".off", V[old_of], faces)
     out = dict(case, seams=[[new_of[a], new_of[b]] for a, b in case.get("seams", [])])
     constraints = []
     for c in case.get("constraints", []):
