@@ -237,9 +237,11 @@ MatX2d scaled_tutte(const TriMesh& mesh, const LocalFrames& frames, const Topolo
 StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology,
                          const std::vector<double>& theta, const IslandConstraints& constraints,
                          const Options& options, MatX2d& uv, std::vector<int>& flipped,
-                         RepairScope scope) {
+                         RepairScope scope, const std::vector<FaceGeometry>* made) {
   StageReport report;
-  const std::vector<FaceGeometry> faces = face_geometry(mesh, frames);  // once for every stage
+  std::vector<FaceGeometry> own;
+  if (!made) own = face_geometry(mesh, frames);
+  const std::vector<FaceGeometry>& faces = made ? *made : own;  // once for every stage
   const int n = static_cast<int>(mesh.n_vertices());
   report.energy_before = total_energy(faces, uv);
   report.energy_after = report.energy_before;

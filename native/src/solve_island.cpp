@@ -7,6 +7,7 @@
 
 #include "cuv/cancel.h"
 #include "cuv/errors.h"
+#include "cuv/face_system.h"
 #include "cuv/frames.h"
 #include "cuv/injectivity.h"
 #include "cuv/refine.h"
@@ -98,6 +99,11 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   const RotationSystem system = build_rotation_system(mesh, frames, prepared.topology, &constraints);
   detail.lap("step1_build");
   throw_if_cancelled(options);
+  // What needs the mesh alone, while step 2's worker orders the vertex
+  // graph: the frames' spanning tree, and the faces' shapes for the refine stage.
+  std::optional<FrameTree> tree = frame_tree(mesh, frames);
+  const std::vector<FaceGeometry> face_shapes = face_geometry(mesh, frames);
+  detail.lap("step1_meanwhile");
   RotationSolveInfo how;
   // (without rows, in step 2's order: its worker orders the vertex graph first)
   const std::vector<double> w = solve_rotations(system, where, &how, step2.vertex_order());
@@ -107,9 +113,10 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   profile["step1_factorize"] += how.factorize;
   profile["step1_cholmod_solve"] += how.solve;
   profile["step1_spqr_seconds"] += how.spqr;
-  std::vector<double> theta = propagate_frames(mesh, frames, w);
+  std::vector<double> theta = propagate_frames(*tree, w);
   // Holds by construction when step 1 is right; a cheap guard against garbage.
-  const double mismatch = max_transport_mismatch(mesh, frames, w, theta);
+  const double mismatch = max_transport_mismatch(*tree, w, theta);
+  tree.reset();
   if (!(mismatch < 1e-6)) {
     throw SolverError("step 1 of " + where + ": frames do not close up (mismatch " +
                       std::to_string(mismatch) + " rad)");
@@ -161,7 +168,7 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
     timer.lap("step2");
     // (on failure the local scope leaves stitched's map and flips as they were)
     const StageReport local = refine_stage(mesh, frames, prepared.topology, theta, held, options,
-                                           stitched.uv, stitched.flipped, RepairScope::local);
+                                           stitched.uv, stitched.flipped, RepairScope::local, &face_shapes);
     timer.lap("refine");
     if (stitched.flipped.empty()) {
       repaired = local;
@@ -183,7 +190,7 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   throw_if_cancelled(options);
   if (!repaired) {
     repaired = refine_stage(mesh, frames, prepared.topology, theta, held, options, stitched.uv,
-                            stitched.flipped);
+                            stitched.flipped, RepairScope::local_then_whole_island, &face_shapes);
     repaired->refine_iterations += early_iterations;
   }
   out.stage = *repaired;

@@ -190,32 +190,63 @@ int Stitcher::slot(int row, int col) const { return entry_position(M_, row, col)
 // right-hand side (rotated frames, fixed vertices moved over).
 void Stitcher::add_face(int f, double delta, Terms terms) {
   const bool matrix = terms != Terms::rhs, rhs = terms != Terms::matrix;
-  const auto fh = mesh_.face_handle(f);
+  const std::array<int, 3>& corner = face_corner_[f];
   const auto& c = frames_.corner[f];
-  const Eigen::Matrix2d R = Eigen::Rotation2D<double>(rhs ? theta_[f] : 0.0).toRotationMatrix();
+  Eigen::Matrix2d R = Eigen::Matrix2d::Identity();
+  if (rhs) R = Eigen::Rotation2D<double>(theta_[f]).toRotationMatrix();
   double* values = blocks_ == 1 ? M_.valuePtr() : h_values_.data();
+  const int* slots = face_slot_.data() + static_cast<size_t>(9 * blocks_) * f;
   for (int k = 0; k < 3; ++k) {
-    const auto h = face_halfedge(mesh_, fh, k);
-    const int vi = mesh_.from_vertex_handle(h).idx(), vj = mesh_.to_vertex_handle(h).idx();
+    const int vi = corner[k], vj = corner[(k + 1) % 3];
     const int i = free_index_[vi], j = free_index_[vj];
     const double w = delta * frames_.cot[f][k];
-    const Eigen::Vector2d target = R * (c[(k + 1) % 3] - c[k]);
-    for (int axis = 0; axis < 2; ++axis) {
-      const int col = blocks_ == 1 ? axis : 0;
-      const int offset = blocks_ == 1 ? 0 : axis * n_free_;
-      if (rhs && i >= 0) {
-        rhs_(offset + i, col) -= w * target(axis);
-        if (j < 0) rhs_(offset + i, col) += w * fixed_uv_(vj, axis);
+    if (rhs) {
+      const Eigen::Vector2d target = R * (c[(k + 1) % 3] - c[k]);
+      for (int axis = 0; axis < 2; ++axis) {
+        const int col = blocks_ == 1 ? axis : 0;
+        const int offset = blocks_ == 1 ? 0 : axis * n_free_;
+        if (i >= 0) {
+          rhs_(offset + i, col) -= w * target(axis);
+          if (j < 0) rhs_(offset + i, col) += w * fixed_uv_(vj, axis);
+        }
+        if (j >= 0) {
+          rhs_(offset + j, col) += w * target(axis);
+          if (i < 0) rhs_(offset + j, col) += w * fixed_uv_(vi, axis);
+        }
       }
-      if (rhs && j >= 0) {
-        rhs_(offset + j, col) += w * target(axis);
-        if (i < 0) rhs_(offset + j, col) += w * fixed_uv_(vi, axis);
-      }
-      if (!matrix || (blocks_ == 1 && axis == 1)) continue;  // one matrix for both coordinates
-      if (i >= 0) values[slot(offset + i, offset + i)] += w;
-      if (j >= 0) values[slot(offset + j, offset + j)] += w;
-      if (i >= 0 && j >= 0) values[slot(offset + std::max(i, j), offset + std::min(i, j))] -= w;
     }
+    if (!matrix) continue;
+    for (int block = 0; block < blocks_; ++block) {  // one matrix for both coordinates, or a block each
+      const int* at = slots + 9 * block + 3 * k;
+      if (i >= 0) values[at[0]] += w;
+      if (j >= 0) values[at[1]] += w;
+      if (i >= 0 && j >= 0) values[at[2]] -= w;
+    }
+  }
+}
+
+// Each face's corners and, per block and halfedge k (corner k to k + 1),
+// the slots of its two diagonal entries and its off-diagonal one (-1 where
+// a vertex is fixed): add_face's lookups, made once.
+void Stitcher::find_face_slots() {
+  if (!face_corner_.empty()) return;
+  const size_t faces = mesh_.n_faces();
+  face_corner_.resize(faces);
+  face_slot_.assign(9 * static_cast<size_t>(blocks_) * faces, -1);
+  for (auto fh : mesh_.faces()) {
+    std::array<int, 3>& corner = face_corner_[fh.idx()];
+    auto h = mesh_.halfedge_handle(fh);
+    for (int k = 0; k < 3; ++k, h = mesh_.next_halfedge_handle(h)) corner[k] = mesh_.from_vertex_handle(h).idx();
+    int* slots = face_slot_.data() + static_cast<size_t>(9 * blocks_) * fh.idx();
+    for (int block = 0; block < blocks_; ++block)
+      for (int k = 0; k < 3; ++k) {
+        const int i = free_index_[corner[k]], j = free_index_[corner[(k + 1) % 3]];
+        const int offset = block * n_free_;
+        int* at = slots + 9 * block + 3 * k;
+        if (i >= 0) at[0] = slot(offset + i, offset + i);
+        if (j >= 0) at[1] = slot(offset + j, offset + j);
+        if (i >= 0 && j >= 0) at[2] = slot(offset + std::max(i, j), offset + std::min(i, j));
+      }
   }
 }
 
@@ -317,9 +348,7 @@ bool Stitcher::face_update_columns(int f, double delta,
   if (!(rest > 0)) return false;
   const double d = std::sqrt(rest);
   int corner[3];
-  const auto fh = mesh_.face_handle(f);
-  for (int k = 0; k < 3; ++k)
-    corner[k] = free_index_[mesh_.from_vertex_handle(face_halfedge(mesh_, fh, k)).idx()];
+  for (int k = 0; k < 3; ++k) corner[k] = free_index_[face_corner_[f][k]];
   const double r1[3] = {-(a + b), a, b}, r2[3] = {-d, 0, d};
   for (int block = 0; block < blocks_; ++block) {
     const int offset = block * n_free_;
@@ -395,6 +424,7 @@ void Stitcher::factorize_ahead(const std::vector<double>& face_weight) {
     throw SolverError("step 2: factorize_ahead only before the first solve");
   if (blocks_ == 2 && !schur_ready()) return analyse_ahead();  // (the coupled matrix depends on theta)
   const auto start = std::chrono::steady_clock::now();
+  find_face_slots();
   for (size_t f = 0; f < weight_.size(); ++f) {
     add_face(static_cast<int>(f), face_weight[f] - weight_[f], Terms::matrix);
     weight_[f] = face_weight[f];
@@ -473,6 +503,7 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
                              const std::vector<double>& scale_weight, Accuracy accuracy) {
   const auto start = std::chrono::steady_clock::now();
   const bool first = stats().cholesky.factorizations == 0;
+  find_face_slots();
   if (rhs_pending_) {  // factorize_ahead assembled the matrix only
     for (size_t f = 0; f < weight_.size(); ++f) add_face(static_cast<int>(f), weight_[f], Terms::rhs);
     rhs_pending_ = false;

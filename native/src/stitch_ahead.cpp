@@ -30,7 +30,6 @@ StitchAhead::StitchAhead(const TriMesh& mesh, const LocalFrames& frames,
     });
   }
   if (!ahead_) return;
-  stitcher_.emplace(mesh, frames, std::vector<double>{}, &constraints, true);
   blas_.emplace(1);
   order_future_ = order_promise_.get_future();
   worker_ = std::thread([this, &context] {
@@ -38,6 +37,8 @@ StitchAhead::StitchAhead(const TriMesh& mesh, const LocalFrames& frames,
     const IslandScope scope(context);
     bool ordered = false;
     try {
+      // (made here, not before the thread: step 1 is being built meanwhile)
+      stitcher_.emplace(mesh_, frames_, std::vector<double>{}, &constraints_, true);
       order_promise_.set_value(stitcher_->order_by_vertices());
       ordered = true;
       stitcher_->factorize_ahead(std::vector<double>(mesh_.n_faces(), 1.0));

@@ -56,12 +56,14 @@ struct StageReport {
 // projected onto the rows and untangled; without rows, from a Tutte map.
 // uv and flipped are replaced only on success. `scope` may limit the
 // attempts to the local repair alone: on its failure uv and flipped are
-// left as they came, and the report counts its iterations.
+// left as they came, and the report counts its iterations. `faces`: the
+// island's face_geometry if made already (else made here).
 enum class RepairScope { local_then_whole_island, local };
 StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology,
                          const std::vector<double>& theta, const IslandConstraints& constraints,
                          const Options& options, MatX2d& uv, std::vector<int>& flipped,
-                         RepairScope scope = RepairScope::local_then_whole_island);
+                         RepairScope scope = RepairScope::local_then_whole_island,
+                         const std::vector<FaceGeometry>* faces = nullptr);
 
 // Mean symmetric Dirichlet energy (area weighted); infinite if any face is flipped.
 double symmetric_dirichlet(const TriMesh& mesh, const LocalFrames& frames, const MatX2d& uv);

@@ -195,6 +195,9 @@ class Stitcher {
   void refactor_or_update(const std::vector<Eigen::Triplet<double>>& columns, int rank, bool can_update);
   // Position of entry (row, col), row >= col, in the values array.
   int slot(int row, int col) const;
+  // face_corner_ and face_slot_, once, before the first assembly (not in
+  // the constructor: step 1 waits for the pattern's order, StitchAhead).
+  void find_face_slots();
   // Multiplier iterations on the current factorisation until the rows
   // miss by less than `tolerance`; with check, throws InputError naming
   // the constraints that cannot all hold.
@@ -221,6 +224,8 @@ class Stitcher {
   std::vector<double> scale_sized_;  // per scale: EdgeRows::sized
 
   Eigen::SparseMatrix<double> M_;           // lower triangle, fixed pattern
+  std::vector<std::array<int, 3>> face_corner_;  // each face's vertices, from face_halfedge(f, k)
+  std::vector<int> face_slot_;              // per face, block, halfedge: 3 slots in M_ (find_face_slots)
   std::vector<double> h_values_;            // H's share of M_'s values (blocks_ == 2)
   std::vector<double> ctc_values_;          // C^T C's share of M_'s values (blocks_ == 2)
   Eigen::MatrixXd rhs_;                     // n_free x 2 (blocks 1) or n x 1 (blocks 2)

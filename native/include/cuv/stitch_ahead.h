@@ -19,7 +19,9 @@
 // 2.20 s (bunny00 0.347 -> 0.333 s, lion 0.058 -> 0.051 s); over them and
 // the 94 cases the same flips, iterations and isometric distortion (to
 // 0.1%); the UVs move by the new rounding (bunny00 by 2e-6 of the
-// island's size, man 2e-4).
+// island's size, man 2e-4). The worker builds the Stitcher (its pattern)
+// too, while step 1 builds its rows and then, waiting for the order, what
+// later stages need of the mesh alone (solve_island).
 // With rows (or pins) the matrix depends on step 1, its pattern does not:
 // the worker builds the Stitcher and analyses the coupled [u; v; alpha]
 // pattern instead, and set_rotations gives it step 1's rows. Where the
