@@ -19,6 +19,13 @@
 namespace cuv {
 namespace {
 
+// Up to this many faces step 1 computes the faces' shapes for the refine
+// stage while it waits for step 2's order. Above, there is no such wait
+// (a 1M grid: the order came 120 ms after step 1's rows, the tree and the
+// shapes took 160 ms) and the shapes, 72 bytes a face, would be held through
+// steps 1 and 2: the solve took 2.3-2.6 s, 2.5-3.1 s with them ahead.
+constexpr size_t kShapesAheadUpTo = 400000;
+
 void rotate_all(std::vector<double>& theta, double angle) {
   for (double& t : theta) t += angle;
 }
@@ -102,7 +109,9 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   // What needs the mesh alone, while step 2's worker orders the vertex
   // graph: the frames' spanning tree, and the faces' shapes for the refine stage.
   std::optional<FrameTree> tree = frame_tree(mesh, frames);
-  const std::vector<FaceGeometry> face_shapes = face_geometry(mesh, frames);
+  const bool shapes_ahead = mesh.n_faces() <= kShapesAheadUpTo;
+  const std::vector<FaceGeometry> face_shapes = shapes_ahead ? face_geometry(mesh, frames) : std::vector<FaceGeometry>();
+  const std::vector<FaceGeometry>* shapes = shapes_ahead ? &face_shapes : nullptr;
   detail.lap("step1_meanwhile");
   RotationSolveInfo how;
   // (without rows, in step 2's order: its worker orders the vertex graph first)
@@ -168,7 +177,7 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
     timer.lap("step2");
     // (on failure the local scope leaves stitched's map and flips as they were)
     const StageReport local = refine_stage(mesh, frames, prepared.topology, theta, held, options,
-                                           stitched.uv, stitched.flipped, RepairScope::local, &face_shapes);
+                                           stitched.uv, stitched.flipped, RepairScope::local, shapes);
     timer.lap("refine");
     if (stitched.flipped.empty()) {
       repaired = local;
@@ -190,7 +199,7 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   throw_if_cancelled(options);
   if (!repaired) {
     repaired = refine_stage(mesh, frames, prepared.topology, theta, held, options, stitched.uv,
-                            stitched.flipped, RepairScope::local_then_whole_island, &face_shapes);
+                            stitched.flipped, RepairScope::local_then_whole_island, shapes);
     repaired->refine_iterations += early_iterations;
   }
   out.stage = *repaired;
