@@ -109,9 +109,9 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   // What needs the mesh alone, while step 2's worker orders the vertex
   // graph: the frames' spanning tree, and the faces' shapes for the refine stage.
   std::optional<FrameTree> tree = frame_tree(mesh, frames);
-  const bool shapes_ahead = mesh.n_faces() <= kShapesAheadUpTo;
-  const std::vector<FaceGeometry> face_shapes = shapes_ahead ? face_geometry(mesh, frames) : std::vector<FaceGeometry>();
-  const std::vector<FaceGeometry>* shapes = shapes_ahead ? &face_shapes : nullptr;
+  std::vector<FaceGeometry> face_shapes;
+  if (mesh.n_faces() <= kShapesAheadUpTo) face_shapes = face_geometry(mesh, frames);
+  const std::vector<FaceGeometry>* shapes = face_shapes.empty() ? nullptr : &face_shapes;
   detail.lap("step1_meanwhile");
   RotationSolveInfo how;
   // (without rows, in step 2's order: its worker orders the vertex graph first)
