@@ -37,7 +37,8 @@ FrameTree frame_tree(const TriMesh& mesh, const LocalFrames& frames) {
   std::vector<char> in_tree(mesh.n_edges(), 0);
   for (const auto& c : tree.crossings) in_tree[c.edge] = 1;
   for (auto e : mesh.edges())
-    if (!mesh.is_boundary(e) && !in_tree[e.idx()]) tree.crossings.push_back(crossing(mesh.halfedge_handle(e, 0)));
+    if (!mesh.is_boundary(e) && !in_tree[e.idx()])
+      tree.crossings.push_back(crossing(mesh.halfedge_handle(e, 0)));
   return tree;
 }
 

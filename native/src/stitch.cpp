@@ -236,7 +236,8 @@ void Stitcher::find_face_slots() {
   for (auto fh : mesh_.faces()) {
     std::array<int, 3>& corner = face_corner_[fh.idx()];
     auto h = mesh_.halfedge_handle(fh);
-    for (int k = 0; k < 3; ++k, h = mesh_.next_halfedge_handle(h)) corner[k] = mesh_.from_vertex_handle(h).idx();
+    for (int k = 0; k < 3; ++k, h = mesh_.next_halfedge_handle(h))
+      corner[k] = mesh_.from_vertex_handle(h).idx();
     int* slots = face_slot_.data() + static_cast<size_t>(9 * blocks_) * fh.idx();
     for (int block = 0; block < blocks_; ++block)
       for (int k = 0; k < 3; ++k) {
