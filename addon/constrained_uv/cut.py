@@ -202,10 +202,13 @@ def split_chains(pairs: np.ndarray, kinds: np.ndarray | None = None) -> list[Cha
     for edge, (a, b) in enumerate(pairs):
         incident.setdefault(a, []).append(edge)
         incident.setdefault(b, []).append(edge)
-
-    def passes_through(vertex: int) -> bool:
-        edges = incident[vertex]
-        return len(edges) == 2 and kinds[edges[0]] == kinds[edges[1]]
+    # each vertex a chain passes through, with its two edges: found once, not
+    # at every step of a walk
+    through = {
+        vertex: edges
+        for vertex, edges in incident.items()
+        if len(edges) == 2 and kinds[edges[0]] == kinds[edges[1]]
+    }
 
     used = [False] * len(pairs)
     chains: list[Chain] = []
@@ -221,12 +224,13 @@ def split_chains(pairs: np.ndarray, kinds: np.ndarray | None = None) -> list[Cha
             if at == start:
                 return Chain(nodes, edges, True, kinds[edge])
             nodes.append(at)
-            if not passes_through(at):
+            two = through.get(at)
+            if two is None:
                 return Chain(nodes, edges, False, kinds[edge])
-            edge = next(e for e in incident[at] if not used[e])
+            edge = two[1] if two[0] == edge else two[0]
 
     for vertex in sorted(incident):
-        if passes_through(vertex):
+        if vertex in through:
             continue
         for edge in incident[vertex]:
             if not used[edge]:
@@ -237,21 +241,37 @@ def split_chains(pairs: np.ndarray, kinds: np.ndarray | None = None) -> list[Cha
     return chains
 
 
-def chain_sides(cut: Cut, vertex_pairs: np.ndarray) -> list[Chain]:
-    """The sides of a Blender-level chain in the cut mesh.
+def chain_sides_of(cut: Cut, chains: list[np.ndarray]) -> list[list[Chain]]:
+    """The sides of Blender-level chains in the cut mesh.
 
-    Each Blender edge of the chain has one copy per side (two along a seam);
+    Each Blender edge of a chain has one copy per side (two along a seam);
     the copies form paths and loops of their own, split where a seam meets
-    the chain from one side.
+    the chain from one side. The chains' copy edges are found in one go (a
+    ``copy_edges_of`` each cost mostly numpy's set-up for a few rows: with
+    the walk above, ``tags.build`` for lion-head's 32 chains 3.5 -> 1.7 ms,
+    for the 40 of bunny00 5.4 -> 3.2 ms).
 
-    :arg vertex_pairs: (k, 2) Blender vertex pairs of the chain's edges.
-    :return: chains over copies; ``edges`` are row indices into ``vertex_pairs``.
+    :arg chains: per chain, the (k, 2) Blender vertex pairs of its edges.
+    :return: per chain, its sides: chains over copies, whose ``edges`` are
+       row indices into that chain's vertex pairs.
     """
-    pairs, owners = cut.copy_edges_of(edge_keys(vertex_pairs, cut.n_vertices))
-    if not len(pairs):
+    chains = [np.asarray(p, dtype=np.int64).reshape(-1, 2) for p in chains]
+    if not chains:
         return []
-    sides = split_chains(pairs)
-    owners = owners.tolist()
-    for side in sides:
-        side.edges = [owners[e] for e in side.edges]
-    return sides
+    lengths = np.array([len(p) for p in chains])
+    keys = edge_keys(np.concatenate(chains), cut.n_vertices)
+    pairs, owners = cut.copy_edges_of(keys)  # by key, so by chain
+    first_key = np.cumsum(lengths) - lengths
+    bounds = np.searchsorted(owners, np.r_[first_key, len(keys)])
+    out = []
+    for c, start in enumerate(first_key.tolist()):
+        lo, hi = bounds[c], bounds[c + 1]
+        if lo == hi:
+            out.append([])
+            continue
+        sides = split_chains(pairs[lo:hi])
+        local = (owners[lo:hi] - start).tolist()  # rows of this chain's vertex_pairs
+        for side in sides:
+            side.edges = [local[e] for e in side.edges]
+        out.append(sides)
+    return out

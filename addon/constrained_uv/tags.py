@@ -219,9 +219,9 @@ def build(snapshot, cut: cutting.Cut, options: TagOptions) -> ConstraintSet:
 
 
 def _add_chains(out, snapshot, cut, options, in_triangles) -> None:
-    for chain in blender_chains(snapshot, options, in_triangles):
-        pairs = snapshot.edge_vertices[chain.edges]
-        sides = cutting.chain_sides(cut, pairs)
+    chains = blender_chains(snapshot, options, in_triangles)
+    all_sides = cutting.chain_sides_of(cut, [snapshot.edge_vertices[c.edges] for c in chains])
+    for chain, sides in zip(chains, all_sides):
         source = CLASS_SOURCE[chain.chain_class]
         for number, side in enumerate(sides):
             vertices = cut.copy_vertex[side.nodes].tolist()

@@ -157,6 +157,50 @@ def test_sharp_loops_cut_open_by_a_seam_become_lines():
         assert line_residual(uv[loops]) < TOLERANCE
 
 
+def test_chains_split_at_branches_and_at_class_changes():
+    from constrained_uv import cut
+
+    # a T (0-1-2-3 with 1-4), a square loop 5-6-7-8, and a path 9-10-11
+    # whose second edge is of another class
+    pairs = [(0, 1), (1, 2), (2, 3), (1, 4), (5, 6), (6, 7), (7, 8), (8, 5), (9, 10), (10, 11)]
+    kinds = [1, 1, 1, 1, 1, 1, 1, 1, 1, 2]
+    chains = cut.split_chains(np.array(pairs), np.array(kinds))
+    got = sorted((tuple(c.nodes), tuple(c.edges), c.closed, c.kind) for c in chains)
+    assert got == sorted(
+        [
+            ((0, 1), (0,), False, 1),
+            ((1, 2, 3), (1, 2), False, 1),
+            ((1, 4), (3,), False, 1),
+            ((5, 6, 7, 8), (4, 5, 6, 7), True, 1),
+            ((9, 10), (8,), False, 1),
+            ((10, 11), (9,), False, 2),
+        ]
+    )
+
+
+def test_chain_sides_of_many_chains_are_each_chains_own():
+    from constrained_uv import cut, mesh_data, native, tags
+
+    ob = open_fixture("cylinder_rings.blend")
+    snapshot = mesh_data.read_mesh(ob, only_selected=False)
+    cutting = cut.cut_along_seams(
+        snapshot.tri_vertices,
+        len(snapshot.positions),
+        snapshot.edge_vertices[snapshot.edge_seam],
+        native.load().cut_corners,
+    )
+    chains = [snapshot.edge_vertices[c.edges] for c in tags.blender_chains(snapshot, tags.TagOptions())]
+    assert len(chains) >= 3
+    together = cut.chain_sides_of(cutting, chains)
+    for vertex_pairs, sides in zip(chains, together):
+        # each chain alone: its copy edges, split into sides
+        pairs, owners = cutting.copy_edges_of(cut.edge_keys(vertex_pairs, cutting.n_vertices))
+        alone = cut.split_chains(pairs)
+        assert [s.nodes for s in sides] == [s.nodes for s in alone]
+        assert [s.edges for s in sides] == [[int(owners[e]) for e in s.edges] for s in alone]
+        assert [s.closed for s in sides] == [s.closed for s in alone]
+
+
 def pinned_loops(mesh):
     from constrained_uv import mesh_data
 
