@@ -136,10 +136,10 @@ def test_ngons_and_quads_circle_and_ngon_region():
     assert uv_overlap_fraction(triangle_uvs(arrays, uv)) == 0.0
 
 
-def test_sharp_loops_cut_open_by_a_seam_become_lines():
-    from constrained_uv import cut, mesh_data, native, tags
+def snapshot_and_cut(ob):
+    """The add-on's read of ``ob`` (every face) and its cut along the seams."""
+    from constrained_uv import cut, mesh_data, native
 
-    ob = open_fixture("cylinder_rings.blend")
     snapshot = mesh_data.read_mesh(ob, only_selected=False)
     cutting = cut.cut_along_seams(
         snapshot.tri_vertices,
@@ -147,6 +147,14 @@ def test_sharp_loops_cut_open_by_a_seam_become_lines():
         snapshot.edge_vertices[snapshot.edge_seam],
         native.load().cut_corners,
     )
+    return snapshot, cutting
+
+
+def test_sharp_loops_cut_open_by_a_seam_become_lines():
+    from constrained_uv import tags
+
+    ob = open_fixture("cylinder_rings.blend")
+    snapshot, cutting = snapshot_and_cut(ob)
     built = tags.build(snapshot, cutting, tags.TagOptions())
     assert [c["type"] for c in built.constraints] == ["line"] * 3
     assert all("cut open by a seam" in o.label for o in built.origins)
@@ -179,16 +187,9 @@ def test_chains_split_at_branches_and_at_class_changes():
 
 
 def test_chain_sides_of_many_chains_are_each_chains_own():
-    from constrained_uv import cut, mesh_data, native, tags
+    from constrained_uv import cut, tags
 
-    ob = open_fixture("cylinder_rings.blend")
-    snapshot = mesh_data.read_mesh(ob, only_selected=False)
-    cutting = cut.cut_along_seams(
-        snapshot.tri_vertices,
-        len(snapshot.positions),
-        snapshot.edge_vertices[snapshot.edge_seam],
-        native.load().cut_corners,
-    )
+    snapshot, cutting = snapshot_and_cut(open_fixture("cylinder_rings.blend"))
     chains = [snapshot.edge_vertices[c.edges] for c in tags.blender_chains(snapshot, tags.TagOptions())]
     assert len(chains) >= 3
     together = cut.chain_sides_of(cutting, chains)
