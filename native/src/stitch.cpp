@@ -227,26 +227,45 @@ void Stitcher::add_face(int f, double delta, Terms terms) {
 
 // Each face's corners and, per block and halfedge k (corner k to k + 1),
 // the slots of its two diagonal entries and its off-diagonal one (-1 where
-// a vertex is fixed): add_face's lookups, made once.
+// a vertex is fixed): add_face's lookups, made once. A column's diagonal
+// comes first (build_pattern); each edge's entry is found by one pass over
+// the columns, each vertex's rows marked in turn, not by a search per face.
 void Stitcher::find_face_slots() {
   if (!face_corner_.empty()) return;
+  const int* outer = M_.outerIndexPtr();
+  const int* inner = M_.innerIndexPtr();
+  const size_t edges = mesh_.n_edges();
+  std::vector<int> edge_slot(static_cast<size_t>(blocks_) * edges, -1);  // per block: (max, min)'s slot
+  std::vector<int> position(static_cast<size_t>(M_.rows()), -1);  // row -> its slot in the column at hand
+  for (int c = 0; c < blocks_ * n_free_; ++c) {
+    for (int p = outer[c]; p < outer[c + 1]; ++p) position[inner[p]] = p;
+    const int block = c / n_free_, offset = block * n_free_;
+    for (auto h : mesh_.voh_range(mesh_.vertex_handle(free_vertex_[c - offset]))) {
+      const int j = free_index_[mesh_.to_vertex_handle(h).idx()];
+      if (j >= 0 && offset + j > c)
+        edge_slot[block * edges + mesh_.edge_handle(h).idx()] = position[offset + j];
+    }
+  }
   const size_t faces = mesh_.n_faces();
   face_corner_.resize(faces);
   face_slot_.assign(9 * static_cast<size_t>(blocks_) * faces, -1);
   for (auto fh : mesh_.faces()) {
     std::array<int, 3>& corner = face_corner_[fh.idx()];
+    std::array<int, 3> edge{};
     auto h = mesh_.halfedge_handle(fh);
-    for (int k = 0; k < 3; ++k, h = mesh_.next_halfedge_handle(h))
+    for (int k = 0; k < 3; ++k, h = mesh_.next_halfedge_handle(h)) {
       corner[k] = mesh_.from_vertex_handle(h).idx();
+      edge[k] = mesh_.edge_handle(h).idx();
+    }
     int* slots = face_slot_.data() + static_cast<size_t>(9 * blocks_) * fh.idx();
     for (int block = 0; block < blocks_; ++block)
       for (int k = 0; k < 3; ++k) {
         const int i = free_index_[corner[k]], j = free_index_[corner[(k + 1) % 3]];
         const int offset = block * n_free_;
         int* at = slots + 9 * block + 3 * k;
-        if (i >= 0) at[0] = slot(offset + i, offset + i);
-        if (j >= 0) at[1] = slot(offset + j, offset + j);
-        if (i >= 0 && j >= 0) at[2] = slot(offset + std::max(i, j), offset + std::min(i, j));
+        if (i >= 0) at[0] = outer[offset + i];
+        if (j >= 0) at[1] = outer[offset + j];
+        if (i >= 0 && j >= 0) at[2] = edge_slot[block * edges + edge[k]];
       }
   }
 }
