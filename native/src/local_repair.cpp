@@ -265,7 +265,13 @@ Patch sub_patch(const Patch& patch, const std::vector<int>& faces, int rings) {
 constexpr int kTailFraction = 10;
 constexpr int kTailFloor = 4;
 constexpr int kTailRings = 4;
-constexpr int kTailPatience = 20;
+// (12, not 20: no tail that came right over the 16 benchmark meshes with
+// and without their constraint sets and the 94 cases waited more than 9
+// iterations for a new fewest count; constrained man's 1111-vertex tail
+// sat at 1 short face for 21 and failed, and the whole patch, which then
+// finishes it, resumes 8 iterations sooner: its repair 125 -> 108 ms, CLI
+// medians of 9 interleaved; the isometric distortion the same to 0.001)
+constexpr int kTailPatience = 12;
 // ... and at most this many iterations in all: the add-on's numbering of
 // constrained armadillo left 71 short faces whose sub-patch crept for 69
 // iterations and failed; stopped at 40, the whole patch resumed from there
