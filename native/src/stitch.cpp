@@ -277,7 +277,10 @@ StitchStats Stitcher::stats() const {
     s.cholesky.add(split_->stats());
     s.split_separator = split_->separator_size();
   }
-  if (schur_) s.cholesky.add(schur_->stats());
+  if (schur_) {
+    s.cholesky.add(schur_->stats());
+    s.split_separator = std::max(s.split_separator, schur_->split_separator());
+  }
   return s;
 }
 
@@ -288,13 +291,18 @@ bool Stitcher::split_wanted() const {
 }
 
 void Stitcher::start_split_analysis() {
-  split_tried_ = true;
-  if (!split_wanted()) return;
+  // The one-block system, or the Schur complement's A (its sides
+  // simplicial for W's sparse solves).
+  const bool of_a = blocks_ == 2;
+  (of_a ? a_split_tried_ : split_tried_) = true;
+  if (of_a ? !(schur_ && schur_->a_pattern().rows() >= kSplitFrom) : !split_wanted()) return;
   const IslandContext* island = current_island();
-  split_analysis_ = std::async(std::launch::async, [island, pattern = M_] {
+  if (!island || island->threads < 2) return;
+  split_analysis_ = std::async(std::launch::async, [island, of_a,
+                                                    pattern = of_a ? schur_->a_pattern() : M_] {
     const SerialOpenMp serial_openmp;  // per thread (parallel.h)
     const IslandScope scope(*island);
-    auto split = std::make_unique<SplitCholesky>("step 2");
+    auto split = std::make_unique<SplitCholesky>("step 2", of_a);
     try {
       if (split->analyse(pattern)) return split;
     } catch (const MemoryLimitError&) {  // the whole factorisation serves
@@ -307,8 +315,14 @@ void Stitcher::take_split_if_ready() {
   if (!split_analysis_.valid() ||
       split_analysis_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
     return;
-  split_ = split_analysis_.get();
-  if (split_) cholesky_.release();  // (the split's factors take its place in memory)
+  std::unique_ptr<SplitCholesky> split = split_analysis_.get();
+  if (!split) return;
+  if (blocks_ == 1) {
+    split_ = std::move(split);
+    cholesky_.release();  // (the split's factors take its place in memory)
+  } else if (schur_) {  // (gone if S turned out not positive definite: M whole)
+    schur_->split_a(std::move(split));
+  }
 }
 
 bool Stitcher::split_ready() {
@@ -570,6 +584,8 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
   } else if (first) {
     factorize_system();
   } else {
+    // Re-weighting has begun: the Schur complement's later factorisations of A may take the split.
+    if (changed && !a_split_tried_ && schur_) start_split_analysis();
     refactor_or_update(columns, rank, can_update);
   }
 

@@ -2,6 +2,8 @@
 // (cuv/linalg/scale_schur.h) against the same system solved densely.
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include <Eigen/Dense>
 
 #include "cuv/errors.h"
@@ -66,6 +68,32 @@ TEST(ScaleSchur, SolvesTheCoupledSystemAsAWholeFactorisationDoes) {
   const Eigen::VectorXd expected_y = dense_solve(N, r);
   EXPECT_LT((y - expected_y).cwiseAbs().maxCoeff(), 1e-10 * expected_y.cwiseAbs().maxCoeff());
   EXPECT_GT((y - x).cwiseAbs().maxCoeff(), 1e-3);  // (the values did change)
+}
+
+// With A in two halves side by side (its sides simplicial): the same
+// solutions, before and after new values.
+TEST(ScaleSchur, SolvesTheCoupledSystemWithAInTwoHalves) {
+  const int g = 40, s = 6, m = g * g;
+  const Eigen::SparseMatrix<double> M = coupled_system(g, s);
+  cuv::ScaleSchur whole(M, m, s), halves(M, m, s);
+  ASSERT_TRUE(halves.applies());
+  auto split = std::make_unique<cuv::SplitCholesky>("test", true);
+  ASSERT_TRUE(split->analyse(halves.a_pattern()));
+  halves.split_a(std::move(split));
+  EXPECT_GT(halves.split_separator(), 0);
+  EXPECT_EQ(whole.split_separator(), 0);
+  Eigen::VectorXd r(2 * m + s);
+  for (int i = 0; i < r.size(); ++i) r(i) = std::sin(0.7 * i) + 0.1 * i / r.size();
+  Eigen::SparseMatrix<double> N = M;
+  for (int round = 0; round < 2; ++round) {
+    ASSERT_TRUE(whole.factorize(N));
+    ASSERT_TRUE(halves.factorize(N));
+    const Eigen::VectorXd expected = whole.solve(r), x = halves.solve(r);
+    EXPECT_LT((x - expected).cwiseAbs().maxCoeff(), 1e-10 * expected.cwiseAbs().maxCoeff()) << round;
+    for (int k = 0; k < N.nonZeros(); ++k)
+      if (N.innerIndexPtr()[k] >= 2 * m) N.valuePtr()[k] *= 1.5;  // B and D
+  }
+  EXPECT_EQ(halves.stats().factorizations, 2);
 }
 
 TEST(ScaleSchur, RefusesASystemOfAnotherForm) {

@@ -82,6 +82,34 @@ TEST(SplitCholesky, SolvesAsOneFactorisation) {
   EXPECT_EQ(split.stats().factorizations, 2);
 }
 
+// As one lower triangular factor over its own row order: backward(forward(b))
+// is the solve, and forward_sparse (simplicial sides only) gives forward()'s
+// entries of a sparse b, none of the rows it leaves out nonzero.
+TEST(SplitCholesky, ForwardAndBackwardMakeUpTheSolve) {
+  const Eigen::SparseMatrix<double> A = grid_laplacian(60);
+  cuv::SplitCholesky split("test", true);
+  ASSERT_TRUE(split.analyse(A));
+  ASSERT_TRUE(split.try_factorize(A));
+  const Eigen::MatrixXd b = right_hand_sides(A.rows());
+  EXPECT_LT((split.backward(split.forward(b)) - split.solve(b)).cwiseAbs().maxCoeff(), 1e-12);
+  cuv::SplitCholesky::Sparse sparse, out;
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(A.rows(), 1);
+  for (int r : {5, 6, 7, 65, 1800, 3599}) {  // a short chain near one corner, and two stray rows
+    sparse.emplace_back(r, 1.0 + 0.1 * r);
+    dense(r, 0) = 1.0 + 0.1 * r;
+  }
+  ASSERT_TRUE(split.forward_sparse(sparse, out));
+  const Eigen::MatrixXd expected = split.forward(dense);
+  Eigen::VectorXd got = Eigen::VectorXd::Zero(A.rows());
+  for (const auto& [row, value] : out) got(row) = value;
+  EXPECT_LT((got - expected.col(0)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT(out.size(), static_cast<size_t>(A.rows()));  // (sparse: not every row)
+  cuv::SplitCholesky sides_as_cholmod_chooses("test");  // (not asked for simplicial sides)
+  ASSERT_TRUE(sides_as_cholmod_chooses.analyse(A));
+  ASSERT_TRUE(sides_as_cholmod_chooses.try_factorize(A));
+  EXPECT_FALSE(sides_as_cholmod_chooses.forward_sparse(sparse, out));
+}
+
 TEST(SplitCholesky, RefusesWhatDoesNotSplitOrIsIndefiniteOrASecondAnalysis) {
   Eigen::SparseMatrix<double> clique(40, 40);  // every row coupled to every other: no two sides
   for (int c = 0; c < 40; ++c)
@@ -198,6 +226,53 @@ void expect_one_block_split(const std::vector<cuv::Constraint>& pins) {
 }
 
 TEST(SplitCholesky, OneBlockStepTwoTakesTheSplitOnceAnalysed) { expect_one_block_split({}); }
+
+// With rows, through the scales' Schur complement on 17k free vertices:
+// likewise A's factorisation in two halves once re-weighting has begun
+// and its split is analysed aside; the UVs and scales those of one thread.
+TEST(SplitCholesky, SchurStepTwoTakesASplitOfAOnceAnalysed) {
+  cuv::MeshInput in = grid(130, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+  cuv::Constraint line;
+  line.type = cuv::ConstraintType::Line;
+  line.vertices = grid_row(130, 65, 10, 120);
+  cuv::Constraint circle;
+  circle.type = cuv::ConstraintType::Circle;
+  circle.closed = true;
+  circle.vertices = grid_hexagon(130, 30, 30, 8);
+  in.constraints = {line, circle};
+  std::vector<cuv::Island> islands = cuv::cut_along_seams(in);
+  const cuv::PreparedIsland prepared = cuv::prepare_island(islands.at(0));
+  const std::vector<cuv::IslandConstraints> lowered = cuv::lower_constraints(in, islands, {prepared});
+  const cuv::TriMesh& mesh = islands[0].mesh;
+  const std::vector<double> w = cuv::solve_rotations(
+      cuv::build_rotation_system(mesh, prepared.frames, prepared.topology, &lowered[0]), "test");
+  const std::vector<double> theta = cuv::propagate_frames(mesh, prepared.frames, w);
+  const cuv::Options options;
+  const cuv::IslandContext one_thread{&options, "test island", 0.0, 1};
+  const cuv::IslandContext two_threads{&options, "test island", 0.0, 2};
+  std::optional<cuv::IslandScope> scope(std::in_place, one_thread);
+  cuv::Stitcher one(mesh, prepared.frames, theta, &lowered[0], true);
+  scope.emplace(two_threads);
+  cuv::Stitcher halves(mesh, prepared.frames, theta, &lowered[0], true);
+  ASSERT_TRUE(halves.has_rows());
+  const std::vector<double> scale(halves.scale_unknowns(), 1.0);
+  int split_from = -1;
+  for (int solve = 0; solve < 30 && split_from < 0; ++solve) {
+    std::vector<double> weight(mesh.n_faces(), 1.0);
+    for (size_t f = 0; f < weight.size(); f += 3 + solve) weight[f] = 1.0 + solve;
+    scope.emplace(one_thread);
+    const cuv::StitchResult a = one.solve(weight, scale);
+    scope.emplace(two_threads);
+    const cuv::StitchResult b = halves.solve(weight, scale);
+    EXPECT_LT((a.uv - b.uv).cwiseAbs().maxCoeff(), 1e-8) << solve;
+    EXPECT_LT((a.alpha - b.alpha).cwiseAbs().maxCoeff(), 1e-8) << solve;
+    if (halves.stats().split_separator > 0) split_from = solve;
+    if (solve >= 1) std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the analysis's turn
+  }
+  EXPECT_GE(split_from, 2);  // not before the first re-weighting's factorisation
+  EXPECT_EQ(one.stats().split_separator, 0);
+  EXPECT_EQ(halves.stats().cholesky.factorizations, one.stats().cholesky.factorizations);
+}
 
 // Pins without rows leave one block (the pinned vertices are not unknowns):
 // its split is still tried from the first re-weighting iteration.

@@ -26,7 +26,9 @@
 // halves side by side from kSplitFrom unknowns (split_cholesky.h), and
 // then always refactorised. With rows, up to kSchurUpTo free vertices,
 // the scale unknowns are eliminated instead (scale_schur.h): u and v share
-// one factor, always refactorised too. The multipliers lambda carry over
+// one factor, always refactorised too, and in two halves side by side
+// from kSplitFrom free vertices once re-weighting has begun (analysed on
+// the spare thread meanwhile, as the one-block system's split). The multipliers lambda carry over
 // as the next solve's starting point.
 //
 // Accuracy::draft stops the multiplier iterations at kDraftTolerance
@@ -253,6 +255,7 @@ class Stitcher {
   SparseCholesky cholesky_;
   std::unique_ptr<SplitCholesky> split_;    // used instead of cholesky_ where it applies
   bool split_tried_ = false;
+  bool a_split_tried_ = false;             // the Schur complement's A split aside (start_split_analysis)
   std::unique_ptr<ScaleSchur> schur_;       // likewise, for the coupled system below the split
   bool schur_tried_ = false;               // (set from the start with CoupledSolve::whole)
   bool schur_current_ = false;              // schur_ holds the last factorisation

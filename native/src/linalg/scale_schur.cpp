@@ -53,7 +53,18 @@ bool ScaleSchur::factorize_a(const Eigen::SparseMatrix<double>& M) {
     const double v = values[v_from_[k]];
     if (std::abs(v - a[k]) > 1e-14 * std::max(std::abs(v), std::abs(a[k]))) return false;
   }
-  return a_cholesky_.try_factorize(A_);
+  return a_split_ ? a_split_->try_factorize(A_) : a_cholesky_.try_factorize(A_);
+}
+
+void ScaleSchur::split_a(std::unique_ptr<SplitCholesky> split) {
+  a_split_ = std::move(split);
+  a_cholesky_.release();  // (the halves' factors take its place in memory)
+}
+
+CholeskyStats ScaleSchur::stats() const {
+  CholeskyStats s = a_cholesky_.stats();
+  if (a_split_) s.add(a_split_->stats());
+  return s;
 }
 
 bool ScaleSchur::complete(const Eigen::SparseMatrix<double>& M) {
@@ -64,7 +75,8 @@ bool ScaleSchur::complete(const Eigen::SparseMatrix<double>& M) {
   for (size_t j = 0; j < b_from_.size(); ++j) {
     b.clear();
     for (const auto& [row, k] : b_from_[j]) b.emplace_back(row, values[k]);
-    if (!b.empty() && !a_cholesky_.forward_sparse(b, w_[j])) return false;
+    if (b.empty()) continue;
+    if (!(a_split_ ? a_split_->forward_sparse(b, w_[j]) : a_cholesky_.forward_sparse(b, w_[j]))) return false;
   }
   // S = D - sum over the coordinates of W^T W (a scale's u and v columns
   // meet only their own coordinate's)
@@ -94,7 +106,7 @@ Eigen::VectorXd ScaleSchur::solve(const Eigen::VectorXd& r) const {
   Eigen::MatrixXd uv(m_, 2);
   uv.col(0) = r.head(m_);
   uv.col(1) = r.segment(m_, m_);
-  Eigen::MatrixXd y = a_cholesky_.forward(uv);
+  Eigen::MatrixXd y = a_split_ ? a_split_->forward(uv) : a_cholesky_.forward(uv);
   Eigen::VectorXd t = r.tail(s_);
   for (int a = 0; a < s_; ++a)
     for (int axis = 0; axis < 2; ++axis)
@@ -103,7 +115,7 @@ Eigen::VectorXd ScaleSchur::solve(const Eigen::VectorXd& r) const {
   for (int a = 0; a < s_; ++a)
     for (int axis = 0; axis < 2; ++axis)
       for (const auto& [row, x] : w_[2 * a + axis]) y(row, axis) -= x * alpha(a);
-  const Eigen::MatrixXd xy = a_cholesky_.backward(y);
+  const Eigen::MatrixXd xy = a_split_ ? a_split_->backward(y) : a_cholesky_.backward(y);
   Eigen::VectorXd out(2 * m_ + s_);
   out << xy.col(0), xy.col(1), alpha;
   return out;

@@ -56,7 +56,8 @@ void on_both_sides(const std::function<void(int)>& job) { parallel_for({0, 1}, 2
 
 }  // namespace
 
-SplitCholesky::SplitCholesky(std::string what) : what_(std::move(what)) {}
+SplitCholesky::SplitCholesky(std::string what, bool simplicial_sides)
+    : what_(std::move(what)), simplicial_sides_(simplicial_sides) {}
 SplitCholesky::~SplitCholesky() = default;
 
 bool SplitCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
@@ -82,6 +83,9 @@ bool SplitCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
     local[x].assign(n, -1);
     for (size_t l = 0; l < side.rows.size(); ++l) local[x][side.rows[l]] = static_cast<int>(l);
   }
+  part_ = part;
+  local_.resize(n);
+  for (int r = 0; r < n; ++r) local_[r] = part[r] < 2 ? local[part[r]][r] : in_separator[r];
 
   // Each side's lower triangle by counting sort: (column, row) with A's
   // value index. (K puts S last: an entry of A's lower triangle between a
@@ -120,6 +124,7 @@ bool SplitCholesky::analyse(const Eigen::SparseMatrix<double>& A) {
     for (int s = 0; s < k; ++s) order.push_back(side.side_rows + s);
     side.cholesky = std::make_unique<SparseCholesky>(what_);
     side.cholesky->use_order(std::move(order), true);
+    if (simplicial_sides_) side.cholesky->use_simplicial();
     side.cholesky->analyse(side.K);
     stats_.estimated_bytes += side.cholesky->stats().estimated_bytes;
   }
@@ -169,36 +174,82 @@ void SplitCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
 }
 
 Eigen::MatrixXd SplitCholesky::solve(const Eigen::MatrixXd& rhs) const {
-  if (stats_.factorizations == 0) throw SolverError(what_ + ": solve without a factorisation");
   const auto start = std::chrono::steady_clock::now();
+  Eigen::MatrixXd out = backward(forward(rhs));
+  stats_.solve += seconds_since(start);
+  ++stats_.solves;
+  return out;
+}
+
+Eigen::MatrixXd SplitCholesky::forward(const Eigen::MatrixXd& rhs) const {
+  if (stats_.factorizations == 0) throw SolverError(what_ + ": solve without a factorisation");
   const int k = static_cast<int>(separator_.size());
   const Eigen::Index m = rhs.cols();
-  // Forward with [f_X; 0]: z = (L_XX^-1 f_X, t) where T t = -L_SX L_XX^-1 f_X,
-  // so H_SX H_XX^-1 f_X = -T t.
-  std::array<Eigen::MatrixXd, 2> z, moved;
+  // Each side forward with [f_X; 0]: (L_XX^-1 f_X, t) where T t = -L_SX L_XX^-1 f_X,
+  // so H_SX H_XX^-1 f_X = -T t, and S's rows of L^-1 f are L_S^-1 (f_S - sum of L_SX L_XX^-1 f_X).
+  Eigen::MatrixXd y(rhs.rows(), m);
+  std::array<Eigen::MatrixXd, 2> moved;
   on_both_sides([&](int x) {
     const Side& side = sides_[x];
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(side.rows.size()), m);
     for (int l = 0; l < side.side_rows; ++l) b.row(l) = rhs.row(side.rows[l]);
-    z[x] = side.cholesky->forward(b);
-    moved[x] = side.T.triangularView<Eigen::Lower>() * z[x].bottomRows(k);
+    const Eigen::MatrixXd z = side.cholesky->forward(b);
+    y.middleRows(offset(x), side.side_rows) = z.topRows(side.side_rows);
+    moved[x] = side.T.triangularView<Eigen::Lower>() * z.bottomRows(k);
   });
   Eigen::MatrixXd on_separator(k, m);
   for (int s = 0; s < k; ++s) on_separator.row(s) = rhs.row(separator_[s]);
-  const Eigen::MatrixXd xs = schur_.solve(on_separator + moved[0] + moved[1]);
-  // Back with S's part set to T^T x_S: the side's rows come out as
+  y.bottomRows(k) = schur_.matrixL().solve(on_separator + moved[0] + moved[1]);
+  return y;
+}
+
+Eigen::MatrixXd SplitCholesky::backward(const Eigen::MatrixXd& y) const {
+  if (stats_.factorizations == 0) throw SolverError(what_ + ": solve without a factorisation");
+  const int k = static_cast<int>(separator_.size());
+  const Eigen::MatrixXd xs = schur_.matrixU().solve(y.bottomRows(k));
+  // Each side back with S's part set to T^T x_S: its rows come out as
   // H_XX^-1 (f_X - H_XS x_S).
-  Eigen::MatrixXd out(rhs.rows(), m);
+  Eigen::MatrixXd out(y.rows(), y.cols());
   for (int s = 0; s < k; ++s) out.row(separator_[s]) = xs.row(s);
   on_both_sides([&](int x) {
     const Side& side = sides_[x];
-    z[x].bottomRows(k) = side.T.triangularView<Eigen::Lower>().transpose() * xs;
-    const Eigen::MatrixXd y = side.cholesky->backward(z[x]);
-    for (int l = 0; l < side.side_rows; ++l) out.row(side.rows[l]) = y.row(l);
+    Eigen::MatrixXd z(static_cast<Eigen::Index>(side.rows.size()), y.cols());
+    z.topRows(side.side_rows) = y.middleRows(offset(x), side.side_rows);
+    z.bottomRows(k) = side.T.triangularView<Eigen::Lower>().transpose() * xs;
+    const Eigen::MatrixXd b = side.cholesky->backward(z);
+    for (int l = 0; l < side.side_rows; ++l) out.row(side.rows[l]) = b.row(l);
   });
-  stats_.solve += seconds_since(start);
-  ++stats_.solves;
   return out;
+}
+
+bool SplitCholesky::forward_sparse(const Sparse& b, Sparse& out) const {
+  if (stats_.factorizations == 0) throw SolverError(what_ + ": solve without a factorisation");
+  if (!simplicial_sides_) return false;
+  const int k = static_cast<int>(separator_.size());
+  std::array<Sparse, 2> on_side;
+  Eigen::VectorXd on_separator = Eigen::VectorXd::Zero(k);
+  for (const auto& [row, value] : b) {
+    if (part_[row] < 2) on_side[part_[row]].emplace_back(local_[row], value);
+    else on_separator(local_[row]) += value;
+  }
+  out.clear();
+  Sparse w;
+  for (int x = 0; x < 2; ++x) {
+    if (on_side[x].empty()) continue;
+    const Side& side = sides_[x];
+    if (!side.cholesky->forward_sparse(on_side[x], w)) return false;
+    Eigen::VectorXd t = Eigen::VectorXd::Zero(k);
+    for (const auto& [row, value] : w) {
+      if (row < side.side_rows) out.emplace_back(offset(x) + row, value);
+      else t(row - side.side_rows) = value;
+    }
+    on_separator += side.T.triangularView<Eigen::Lower>() * t;
+  }
+  const Eigen::VectorXd ys = schur_.matrixL().solve(on_separator);
+  const int first = static_cast<int>(part_.size()) - k;
+  for (int s = 0; s < k; ++s)
+    if (ys(s) != 0) out.emplace_back(first + s, ys(s));
+  return true;
 }
 
 }  // namespace cuv

@@ -13,12 +13,14 @@
 // (whose factor holds 2-3.2 times A's: lion 18.1M flops against 8.8M),
 // the same solution to round-off.
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/SparseCore>
 
 #include "cuv/linalg/sparse_cholesky.h"
+#include "cuv/linalg/split_cholesky.h"
 
 namespace cuv {
 
@@ -43,7 +45,14 @@ class ScaleSchur {
   // M x = r for the last factorisation.
   Eigen::VectorXd solve(const Eigen::VectorXd& r) const;
 
-  CholeskyStats stats() const { return a_cholesky_.stats(); }
+  // A's pattern (its lower triangle), for split_a's analysis.
+  const Eigen::SparseMatrix<double>& a_pattern() const { return A_; }
+  // From the next factorize_a on, A in two halves side by side (split:
+  // analysed on a_pattern() with simplicial sides) instead of whole.
+  void split_a(std::unique_ptr<SplitCholesky> split);
+  int split_separator() const { return a_split_ ? a_split_->separator_size() : 0; }  // 0: whole
+
+  CholeskyStats stats() const;
 
  private:
   using Sparse = std::vector<std::pair<int, double>>;  // (row, value)
@@ -56,6 +65,7 @@ class ScaleSchur {
   std::vector<std::pair<int, int>> d_from_;  // D's lower entries: (a * s + b, M's value index)
   Eigen::SparseMatrix<double> A_;
   SparseCholesky a_cholesky_;
+  std::unique_ptr<SplitCholesky> a_split_;  // A's factorisation instead of a_cholesky_, once split_a
   std::vector<Sparse> w_;   // W's columns (2 a + axis), in L's rows
   Eigen::LLT<Eigen::MatrixXd> s_llt_;
 };

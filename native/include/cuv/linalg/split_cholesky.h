@@ -28,7 +28,11 @@ namespace cuv {
 
 class SplitCholesky {
  public:
-  explicit SplitCholesky(std::string what);
+  using Sparse = std::vector<std::pair<int, double>>;  // (row, value)
+
+  // simplicial_sides: each side's factorisation simplicial (forward_sparse
+  // needs them so).
+  explicit SplitCholesky(std::string what, bool simplicial_sides = false);
   ~SplitCholesky();
   SplitCholesky(const SplitCholesky&) = delete;
   SplitCholesky& operator=(const SplitCholesky&) = delete;
@@ -42,6 +46,18 @@ class SplitCholesky {
   // The same, throwing SolverError (naming `what`) instead of false.
   void factorize(const Eigen::SparseMatrix<double>& A);
   Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const;
+
+  // The factorisation as one lower triangular L = [L_0 0 0; 0 L_1 0;
+  // X_0 X_1 L_S] over its own row order (side 0's rows as its factor orders
+  // them, side 1's, then S's): forward(b) = L^-1 P b, backward(y) =
+  // P^T L^-T y, and solve(b) = backward(forward(b)). (ScaleSchur works in
+  // between.)
+  Eigen::MatrixXd forward(const Eigen::MatrixXd& b) const;
+  Eigen::MatrixXd backward(const Eigen::MatrixXd& y) const;
+  // forward() of a sparse b (A's rows), only the rows it reaches on each
+  // side (SparseCholesky::forward_sparse) and S's; false, and nothing done,
+  // unless the sides are simplicial.
+  bool forward_sparse(const Sparse& b, Sparse& out) const;
 
   // Seconds and counts of the whole (both sides and the dense system).
   const CholeskyStats& stats() const { return stats_; }
@@ -59,10 +75,13 @@ class SplitCholesky {
     Eigen::MatrixXd G;  // T T^T
   };
   bool factorize_side(Side& side, const Eigen::SparseMatrix<double>& A);
+  int offset(int side) const { return side == 0 ? 0 : sides_[0].side_rows; }  // in L's row order
 
   std::string what_;
+  bool simplicial_sides_ = false;
   bool analysed_ = false;
   std::vector<int> separator_;                          // A's rows in S, ascending
+  std::vector<int> part_, local_;  // per A row: its side (2: S), and its row in that side's K (S: in S)
   std::vector<std::array<int, 3>> separator_entries_;   // (row, column in S, A's value index), lower
   std::array<Side, 2> sides_;
   Eigen::LLT<Eigen::MatrixXd> schur_;                   // the dense system on S
