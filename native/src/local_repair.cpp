@@ -265,13 +265,7 @@ Patch sub_patch(const Patch& patch, const std::vector<int>& faces, int rings) {
 constexpr int kTailFraction = 10;
 constexpr int kTailFloor = 4;
 constexpr int kTailRings = 4;
-// (12, not 20: no tail that came right over the 16 benchmark meshes with
-// and without their constraint sets and the 94 cases waited more than 9
-// iterations for a new fewest count; constrained man's 1111-vertex tail
-// sat at 1 short face for 21 and failed, and the whole patch, which then
-// finishes it, resumes 8 iterations sooner: its repair 125 -> 108 ms, CLI
-// medians of 9 interleaved; the isometric distortion the same to 0.001)
-constexpr int kTailPatience = 12;
+constexpr int kTailPatience = 20;
 // ... and at most this many iterations in all: the add-on's numbering of
 // constrained armadillo left 71 short faces whose sub-patch crept for 69
 // iterations and failed; stopped at 40, the whole patch resumed from there
@@ -296,24 +290,6 @@ constexpr int kStuckPatience = 10;
 // without constraints.
 constexpr int kRightPatience = 20;
 
-// ... and after kCrowdedPatience while more than kTailFloor faces are short
-// at the fewest count: the patch creeps at its size, and comes right
-// sooner grown. Constrained cylinder_locally_refined: a 2-ring patch went
-// from 133 short faces to 36 in 40 iterations, then 34-37 for 41 more (19
-// ms of the repair's 43), and came right at 4 rings. The longest wait for
-// a new fewest count in an untangling that came right, over the 16
-// benchmark meshes with and without their constraint sets and the 94
-// cases: 9 iterations with many faces short (constrained man, 221 short,
-// then up to 415, then 71), 19 with one (constrained bear_bis).
-constexpr int kCrowdedPatience = 12;
-
-// The whole patch resumed after its tail's sub-patch failed gives up
-// after this many iterations in which no face comes right: over the same
-// cases every such resumption that came right had one right within 9
-// iterations, and those that failed ran 21-60 iterations (constrained
-// cylinder_locally_refined, lion, mushroom) without one.
-constexpr int kResumeStuckPatience = 10;
-
 // Untangles a patch (as untangle() does), its tail on a sub-patch. The
 // result's alpha is the scales' where the tail began: the refinement and
 // the caller take the scales from the UVs.
@@ -327,8 +303,6 @@ UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const Ma
   plan.stop_share = kTailFraction;
   if (on_stuck == StuckCluster::give_up) plan.stuck_patience = kStuckPatience;
   plan.right_patience = kRightPatience;
-  plan.crowded_patience = kCrowdedPatience;
-  plan.crowded_above = kTailFloor;
   UntangleResult u = untangle(patch.faces, nl, rows, start, iterations, &min_det, &plan);
   if (!plan.stopped) return u;
   UntangleResult whole = u;  // counts over every stage
@@ -385,7 +359,7 @@ UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const Ma
     plan.eps = tail.eps;
   }
   plan.stop_at = plan.stop_share = 0;
-  plan.stuck_patience = kResumeStuckPatience;
+  plan.stuck_patience = UntangleSchedule{}.stuck_patience;  // (faces came right before the stop)
   go_on(untangle(patch.faces, nl, rows, whole.uv, iterations - whole.iterations, &min_det, &plan));
   return whole;
 }

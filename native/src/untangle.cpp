@@ -225,9 +225,8 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
   const int stop_at = std::max(plan.stop_at, plan.stop_share > 0 ? out.flipped_start / plan.stop_share : 0);
   auto stalled = [&] {
     const bool none_right = best_flipped >= out.flipped_start;
-    const int right = best_flipped > plan.crowded_above ? std::min(plan.right_patience, plan.crowded_patience)
-                                                        : plan.right_patience;
-    return since_best >= plan.patience || since_best >= (none_right ? plan.stuck_patience : right);
+    return since_best >= plan.patience ||
+           since_best >= (none_right ? plan.stuck_patience : plan.right_patience);
   };
   for (int it = 0; it < max_iterations && !done(x) && !stalled(); ++it) {
     poll_cancel();  // between iterations: the solve may be cancelled

@@ -275,22 +275,24 @@ TEST(Refine, UntangleThatUnflipsNothingGivesUpAfterTheStuckPatience) {
   EXPECT_EQ(flipped(mesh, quick.uv), before);  // nothing moved
 }
 
-// Every vertex pinned where step 2 put it but the corners of one flipped
-// face: a few faces can come right, the rest cannot.
-struct OneFaceFree {
-  std::vector<char> free;  // per vertex
-  cuv::EdgeRows pins;
-};
-OneFaceFree one_face_free(const cuv::TriMesh& mesh, const cuv::InjectivityOutcome& first) {
-  OneFaceFree out;
-  out.free.assign(mesh.n_vertices(), 0);
-  for (auto v : mesh.fv_range(mesh.face_handle(first.flipped.at(0)))) out.free[v.idx()] = 1;
+// Where a few faces can come right and the rest cannot, the untangling
+// gives up right_patience iterations after its last new fewest count of
+// short faces (the local repair's patches: kRightPatience), else 40 after:
+// the same steps up to there.
+TEST(Refine, UntangleThatStopsImprovingGivesUpAfterTheRightPatience) {
+  Prepared p = step1(sphere_with_hole(12, 24, 0.3));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const cuv::InjectivityOutcome first = step2_once(p);
+  ASSERT_GT(flipped(mesh, first.uv), 2);
+  // every vertex pinned but the corners of one flipped face
+  std::vector<char> free(mesh.n_vertices(), 0);
+  for (auto v : mesh.fv_range(mesh.face_handle(first.flipped.at(0)))) free[v.idx()] = 1;
   const int n = static_cast<int>(mesh.n_vertices());
-  cuv::EdgeRows& pins = out.pins;
+  cuv::EdgeRows pins;
   std::vector<Eigen::Triplet<double>> entries;
   for (int axis = 0; axis < 2; ++axis)
     for (int v = 0; v < n; ++v) {
-      if (out.free[v]) continue;
+      if (free[v]) continue;
       entries.emplace_back(static_cast<int>(pins.owner.size()), axis * n + v, 1.0);
       pins.owner.push_back(-1);
     }
@@ -299,65 +301,19 @@ OneFaceFree one_face_free(const cuv::TriMesh& mesh, const cuv::InjectivityOutcom
   Eigen::VectorXd x(2 * n);  // [u; v], as untangle() orders its unknowns
   x << first.uv.col(0), first.uv.col(1);
   pins.d = pins.C * x;
-  return out;
-}
-
-// There the untangling gives up right_patience iterations after its last
-// new fewest count of short faces (the local repair's patches:
-// kRightPatience), else 40 after: the same steps up to there.
-TEST(Refine, UntangleThatStopsImprovingGivesUpAfterTheRightPatience) {
-  Prepared p = step1(sphere_with_hole(12, 24, 0.3));
-  const cuv::TriMesh& mesh = p.islands[0].mesh;
-  const cuv::InjectivityOutcome first = step2_once(p);
-  ASSERT_GT(flipped(mesh, first.uv), 2);
-  const OneFaceFree held = one_face_free(mesh, first);
-  const int n = static_cast<int>(mesh.n_vertices());
   const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, p.prepared[0].frames);
 
-  const cuv::UntangleResult patient = cuv::untangle(faces, n, held.pins, first.uv, 200);
+  const cuv::UntangleResult patient = cuv::untangle(faces, n, pins, first.uv, 200);
   ASSERT_FALSE(patient.success);
   ASSERT_LT(patient.flipped_best, patient.flipped_start);  // some came right
   cuv::UntangleSchedule plan;
   plan.right_patience = 5;
-  const cuv::UntangleResult quick = cuv::untangle(faces, n, held.pins, first.uv, 200, nullptr, &plan);
+  const cuv::UntangleResult quick = cuv::untangle(faces, n, pins, first.uv, 200, nullptr, &plan);
   EXPECT_FALSE(quick.success);
   EXPECT_EQ(quick.flipped_best, patient.flipped_best);
   EXPECT_EQ(patient.iterations - quick.iterations, 40 - 5);
   for (int v = 0; v < n; ++v)  // the pinned vertices stayed (to round-off)
-    if (!held.free[v]) EXPECT_LT((quick.uv.row(v) - first.uv.row(v)).norm(), 1e-12) << "vertex " << v;
-}
-
-// ... and crowded_patience after it while more than crowded_above faces
-// are short at that count (kCrowdedPatience: a patch that creeps with many
-// faces short grows sooner), right_patience once no more are.
-TEST(Refine, UntangleWithManyFacesShortGivesUpAfterTheCrowdedPatience) {
-  Prepared p = step1(sphere_with_hole(12, 24, 0.3));
-  const cuv::TriMesh& mesh = p.islands[0].mesh;
-  const cuv::InjectivityOutcome first = step2_once(p);
-  ASSERT_GT(flipped(mesh, first.uv), 2);
-  const OneFaceFree held = one_face_free(mesh, first);
-  const int n = static_cast<int>(mesh.n_vertices());
-  const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, p.prepared[0].frames);
-
-  const cuv::UntangleResult patient = cuv::untangle(faces, n, held.pins, first.uv, 200);
-  ASSERT_FALSE(patient.success);
-  ASSERT_GT(patient.flipped_best, 0);
-  ASSERT_LT(patient.flipped_best, patient.flipped_start);
-  cuv::UntangleSchedule crowded;
-  crowded.right_patience = 20;
-  crowded.crowded_patience = 5;
-  crowded.crowded_above = patient.flipped_best - 1;  // more are short at the best
-  const cuv::UntangleResult quick = cuv::untangle(faces, n, held.pins, first.uv, 200, nullptr, &crowded);
-  EXPECT_FALSE(quick.success);
-  EXPECT_EQ(quick.flipped_best, patient.flipped_best);
-  EXPECT_EQ(patient.iterations - quick.iterations, 40 - 5);
-  cuv::UntangleSchedule few;  // (a schedule is in/out: eps and the solver carry over)
-  few.right_patience = 20;
-  few.crowded_patience = 5;
-  few.crowded_above = patient.flipped_best;  // no more are: the right patience holds
-  const cuv::UntangleResult later = cuv::untangle(faces, n, held.pins, first.uv, 200, nullptr, &few);
-  EXPECT_EQ(later.flipped_best, patient.flipped_best);
-  EXPECT_EQ(patient.iterations - later.iterations, 40 - 20);
+    if (!free[v]) EXPECT_LT((quick.uv.row(v) - first.uv.row(v)).norm(), 1e-12) << "vertex " << v;
 }
 
 TEST(Refine, UnwrapWithConstraintsIsFlipFreeWhereReweightingStalls) {

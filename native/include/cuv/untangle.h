@@ -49,9 +49,6 @@ struct UntangleSchedule {
   int patience = 40;   // iterations without a new fewest count of short faces before giving up
   int stuck_patience = 1 << 30;  // the same while no face has come right since the start
   int right_patience = 1 << 30;  // the same once one has
-  // ... and, once one has, while more than crowded_above faces are short at the fewest count
-  int crowded_patience = 1 << 30;
-  int crowded_above = 0;
   int stop_at = 0;     // stop once a full Newton step leaves 1..stop_at faces short (0: never),
   int stop_share = 0;  // or up to 1/stop_share of those short at the start, if more
   bool stopped = false;          // out: it stopped there
