@@ -39,6 +39,11 @@ constexpr double kExactTolerance = 1e-13;  // the rows at round-off
 // the factorisations after it take the split. CLI, medians of 5
 // interleaved: armadillo 0.295 -> 0.264 s, diplodocus 0.230 -> 0.206 s,
 // man 0.251 -> 0.248 s, the same iterations (from 10k instead: the same).
+// With rows the Schur complement's A (scale_schur.h) takes the same rule:
+// its sides simplicial for W's sparse solves; constrained armadillo's
+// re-weighting iterations 22.5 -> 17.6 ms once split, and in the operator
+// (medians of 3 interleaved) armadillo 0.92, man 0.94, bunny00 0.84 of the
+// time, where the second core had sat idle through re-weighting.
 constexpr Eigen::Index kSplitFrom = 14000;
 // The coupled system's split is analysed beside step 1, before anyone
 // knows whether re-weighting follows, and since the early repair
@@ -295,9 +300,9 @@ void Stitcher::start_split_analysis() {
   // simplicial for W's sparse solves).
   const bool of_a = blocks_ == 2;
   (of_a ? a_split_tried_ : split_tried_) = true;
-  if (of_a ? !(schur_ && schur_->a_pattern().rows() >= kSplitFrom) : !split_wanted()) return;
   const IslandContext* island = current_island();
-  if (!island || island->threads < 2) return;
+  const Eigen::Index rows = of_a ? (schur_ ? schur_->a_pattern().rows() : 0) : M_.cols();
+  if (rows < kSplitFrom || !island || island->threads < 2) return;
   split_analysis_ = std::async(std::launch::async, [island, of_a,
                                                     pattern = of_a ? schur_->a_pattern() : M_] {
     const SerialOpenMp serial_openmp;  // per thread (parallel.h)
