@@ -126,28 +126,48 @@ TEST(SplitCholesky, RefusesWhatDoesNotSplitOrIsIndefiniteOrASecondAnalysis) {
   EXPECT_THROW(split.analyse(A), cuv::SolverError);  // its sides are taken
 }
 
+// A g x g bumpy grid, one island, with a line along grid row `row` (columns
+// from..to) and a hexagonal circle about (centre, centre) of that radius,
+// lowered, and step 1's frames.
+struct ConstrainedGrid {
+  std::vector<cuv::Island> islands;
+  cuv::PreparedIsland prepared;
+  std::vector<cuv::IslandConstraints> lowered;
+  std::vector<double> theta;
+  const cuv::TriMesh& mesh() const { return islands[0].mesh; }
+};
+ConstrainedGrid constrained_grid(int g, int row, int from, int to, int centre, int radius) {
+  cuv::MeshInput in = grid(g, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+  cuv::Constraint line;
+  line.type = cuv::ConstraintType::Line;
+  line.vertices = grid_row(g, row, from, to);
+  cuv::Constraint circle;
+  circle.type = cuv::ConstraintType::Circle;
+  circle.closed = true;
+  circle.vertices = grid_hexagon(g, centre, centre, radius);
+  in.constraints = {line, circle};
+  ConstrainedGrid out;
+  out.islands = cuv::cut_along_seams(in);
+  out.prepared = cuv::prepare_island(out.islands.at(0));
+  out.lowered = cuv::lower_constraints(in, out.islands, {out.prepared});
+  const std::vector<double> w = cuv::solve_rotations(
+      cuv::build_rotation_system(out.mesh(), out.prepared.frames, out.prepared.topology, &out.lowered[0]),
+      "test");
+  out.theta = cuv::propagate_frames(out.mesh(), out.prepared.frames, w);
+  return out;
+}
+
 // Step 2 with constraint rows on 20k unknowns, the coupled system
 // factorised whole: with a second thread in halves, and the UVs (and
 // scales) are the one factorisation's, through a refactorisation too; and
 // those of the scales' Schur complement (scale_schur.h), which serves
 // there by default.
 TEST(SplitCholesky, CoupledStepTwoGivesTheSameUvs) {
-  cuv::MeshInput in = grid(100, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
-  cuv::Constraint line;
-  line.type = cuv::ConstraintType::Line;
-  line.vertices = grid_row(100, 50, 10, 90);
-  cuv::Constraint circle;
-  circle.type = cuv::ConstraintType::Circle;
-  circle.closed = true;
-  circle.vertices = grid_hexagon(100, 20, 20, 6);
-  in.constraints = {line, circle};
-  std::vector<cuv::Island> islands = cuv::cut_along_seams(in);
-  const cuv::PreparedIsland prepared = cuv::prepare_island(islands.at(0));
-  const std::vector<cuv::IslandConstraints> lowered = cuv::lower_constraints(in, islands, {prepared});
-  const cuv::TriMesh& mesh = islands[0].mesh;
-  const std::vector<double> w = cuv::solve_rotations(
-      cuv::build_rotation_system(mesh, prepared.frames, prepared.topology, &lowered[0]), "test");
-  const std::vector<double> theta = cuv::propagate_frames(mesh, prepared.frames, w);
+  const ConstrainedGrid island = constrained_grid(100, 50, 10, 90, 20, 6);
+  const cuv::TriMesh& mesh = island.mesh();
+  const cuv::PreparedIsland& prepared = island.prepared;
+  const std::vector<cuv::IslandConstraints>& lowered = island.lowered;
+  const std::vector<double>& theta = island.theta;
 
   using Coupled = cuv::Stitcher::CoupledSolve;
   auto solve_with = [&](int threads, cuv::StitchStats& stats, Coupled coupled = Coupled::whole) {
@@ -231,22 +251,11 @@ TEST(SplitCholesky, OneBlockStepTwoTakesTheSplitOnceAnalysed) { expect_one_block
 // likewise A's factorisation in two halves once re-weighting has begun
 // and its split is analysed aside; the UVs and scales those of one thread.
 TEST(SplitCholesky, SchurStepTwoTakesASplitOfAOnceAnalysed) {
-  cuv::MeshInput in = grid(130, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
-  cuv::Constraint line;
-  line.type = cuv::ConstraintType::Line;
-  line.vertices = grid_row(130, 65, 10, 120);
-  cuv::Constraint circle;
-  circle.type = cuv::ConstraintType::Circle;
-  circle.closed = true;
-  circle.vertices = grid_hexagon(130, 30, 30, 8);
-  in.constraints = {line, circle};
-  std::vector<cuv::Island> islands = cuv::cut_along_seams(in);
-  const cuv::PreparedIsland prepared = cuv::prepare_island(islands.at(0));
-  const std::vector<cuv::IslandConstraints> lowered = cuv::lower_constraints(in, islands, {prepared});
-  const cuv::TriMesh& mesh = islands[0].mesh;
-  const std::vector<double> w = cuv::solve_rotations(
-      cuv::build_rotation_system(mesh, prepared.frames, prepared.topology, &lowered[0]), "test");
-  const std::vector<double> theta = cuv::propagate_frames(mesh, prepared.frames, w);
+  const ConstrainedGrid island = constrained_grid(130, 65, 10, 120, 30, 8);
+  const cuv::TriMesh& mesh = island.mesh();
+  const cuv::PreparedIsland& prepared = island.prepared;
+  const std::vector<cuv::IslandConstraints>& lowered = island.lowered;
+  const std::vector<double>& theta = island.theta;
   const cuv::Options options;
   const cuv::IslandContext one_thread{&options, "test island", 0.0, 1};
   const cuv::IslandContext two_threads{&options, "test island", 0.0, 2};

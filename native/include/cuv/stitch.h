@@ -28,8 +28,8 @@
 // the scale unknowns are eliminated instead (scale_schur.h): u and v share
 // one factor, always refactorised too, and in two halves side by side
 // from kSplitFrom free vertices once re-weighting has begun (analysed on
-// the spare thread meanwhile, as the one-block system's split). The multipliers lambda carry over
-// as the next solve's starting point.
+// the spare thread meanwhile, as the one-block system's split). The
+// multipliers lambda carry over as the next solve's starting point.
 //
 // Accuracy::draft stops the multiplier iterations at kDraftTolerance
 // instead of round-off: re-weighting only needs the signs of the UV areas

@@ -69,14 +69,15 @@ CholeskyStats ScaleSchur::stats() const {
 
 bool ScaleSchur::complete(const Eigen::SparseMatrix<double>& M) {
   const double* values = M.valuePtr();
-  // W = L^-1 P B, column by column (the factor is simplicial: use_simplicial)
+  // W = L^-1 P B, column by column (the factor, or split_a's sides, simplicial)
   w_.assign(b_from_.size(), Sparse());
   Sparse b;
   for (size_t j = 0; j < b_from_.size(); ++j) {
     b.clear();
     for (const auto& [row, k] : b_from_[j]) b.emplace_back(row, values[k]);
     if (b.empty()) continue;
-    if (!(a_split_ ? a_split_->forward_sparse(b, w_[j]) : a_cholesky_.forward_sparse(b, w_[j]))) return false;
+    const bool solved = a_split_ ? a_split_->forward_sparse(b, w_[j]) : a_cholesky_.forward_sparse(b, w_[j]);
+    if (!solved) return false;
   }
   // S = D - sum over the coordinates of W^T W (a scale's u and v columns
   // meet only their own coordinate's)
