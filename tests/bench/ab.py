@@ -2,7 +2,7 @@
 """Two CLI builds side by side on the benchmark's cases and on shuffled copies of them.
 
     /usr/bin/python3 tests/bench/ab.py OLD/bin/cuv NEW/bin/cuv [--rounds 2]
-        [--meshes lion,man,...] [--shuffles 3] [--plain] [--constrained]
+        [--meshes lion,man,...] [--shuffles 3] [--plain] [--constrained] [--addon]
 
 The local repair follows small differences in the map a long way, so one
 case timed once says little about a change to it: the same mesh with its
@@ -10,7 +10,10 @@ vertices and faces numbered otherwise (as the add-on numbers them) can take
 twice as long. Each case here is also run as --shuffles copies (build/bench/
 ab/): vertices, faces and each face's corners in a seeded random order,
 the seams and the constraints renumbered with them, the same geometry.
-Both builds run each case in turn, round after round, under
+With --addon each case also runs as the operator hands it to the solver
+(tests/bench/addon_cases.py: the mesh cut along its seams in the add-on's
+numbering, the constraints from its tag mapping), written once by a
+Blender run. Both builds run each case in turn, round after round, under
 OPENBLAS_NUM_THREADS=1. The table gives, per case and build, the median
 solve seconds (the report's timings without read and write), the repair's
 (refine stage's), flipped faces and isometric distortion, then the sums.
@@ -22,6 +25,7 @@ import json
 import os
 import random
 import statistics
+import subprocess
 import sys
 import tempfile
 
@@ -31,7 +35,8 @@ import native_stages  # noqa: E402
 from cgal_meshes import read_off, write_off  # noqa: E402
 from pinned import selected  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
 OUT = os.path.join(ROOT, "build", "bench", "ab")
 MESHES = ["lion", "cylinder_locally_refined", "lion-head", "mannequin-devil", "man", "diplodocus",
           "armadillo", "bunny00"]
@@ -76,6 +81,19 @@ def shuffled(mesh_path, case_path, seed, out_stem):
     return out_stem + ".off", out_stem + ".json"
 
 
+def addon_case(mesh_path, seams_case, constrained, out_stem):
+    """OUT_STEM.off/.json: what the operator hands the solver for this mesh
+    (tests/bench/addon_cases.py, one Blender run; kept once written)."""
+    if not (os.path.exists(out_stem + ".off") and os.path.exists(out_stem + ".json")):
+        cmd = ["blender", "-b", "--factory-startup", "--python-exit-code", "1", "-P",
+               os.path.join(HERE, "addon_cases.py"), "--",
+               "--mesh", mesh_path, "--case", seams_case, "--out", out_stem]
+        if constrained:
+            cmd += ["--constrained", constrained]
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return out_stem + ".off", out_stem + ".json"
+
+
 def cases(args):
     out = []
     for name in args.meshes.split(","):
@@ -84,9 +102,11 @@ def cases(args):
                 ([("+", constraint_sets.make(name, args.old))] if args.constrained else [])
         for mark, case in kinds:
             out.append((name + mark, mesh, case))
+            stem = os.path.join(OUT, f"{name}{mark.replace('+', '_c')}")
             for k in range(1, args.shuffles + 1):
-                stem = os.path.join(OUT, f"{name}{mark.replace('+', '_c')}_s{k}")
-                out.append((f"{name}{mark} s{k}",) + shuffled(mesh, case, k, stem))
+                out.append((f"{name}{mark} s{k}",) + shuffled(mesh, case, k, f"{stem}_s{k}"))
+            if args.addon:
+                out.append((f"{name}{mark} addon",) + addon_case(mesh, seams, case if mark else None, f"{stem}_addon"))
     return out
 
 
@@ -99,6 +119,8 @@ def main():
     parser.add_argument("--shuffles", type=int, default=3)
     parser.add_argument("--plain", action="store_true", help="the seams alone")
     parser.add_argument("--constrained", action="store_true", help="the constraint sets (the default)")
+    parser.add_argument("--addon", action="store_true",
+                        help="each case also as the operator hands it to the solver (Blender, once)")
     args = parser.parse_args()
     if not args.plain:
         args.constrained = True
