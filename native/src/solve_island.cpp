@@ -22,9 +22,9 @@ namespace {
 // Up to this many faces step 1 computes the faces' shapes for the refine
 // stage while it waits for step 2's order. Above, there is no such wait
 // (a 1M grid: the order came 120 ms after step 1's rows, the tree and the
-// shapes took 140-200 ms) and the shapes, 72 bytes a face, would be held through
-// steps 1 and 2: the solve took 2.2-2.8 s over four runs, 2.6-3.1 s with
-// them ahead.
+// shapes took 140-200 ms) and the shapes, 72 bytes a face, would be held
+// through steps 1 and 2: the solve took 2.2-2.8 s over four runs, 2.6-3.1
+// s with them ahead.
 constexpr size_t kShapesAheadUpTo = 400000;
 
 void rotate_all(std::vector<double>& theta, double angle) {

@@ -289,10 +289,9 @@ StitchStats Stitcher::stats() const {
   return s;
 }
 
-bool Stitcher::split_wanted() const {
+bool Stitcher::split_wanted(Eigen::Index rows, Eigen::Index from) {
   const IslandContext* island = current_island();
-  return M_.cols() >= (blocks_ == 2 ? kCoupledSplitFrom : kSplitFrom) && island != nullptr &&
-         island->threads > 1;
+  return rows >= from && island != nullptr && island->threads > 1;
 }
 
 void Stitcher::start_split_analysis() {
@@ -300,9 +299,8 @@ void Stitcher::start_split_analysis() {
   // simplicial for W's sparse solves).
   const bool of_a = blocks_ == 2;
   (of_a ? a_split_tried_ : split_tried_) = true;
+  if (!split_wanted(of_a ? (schur_ ? schur_->a_pattern().rows() : 0) : M_.cols(), kSplitFrom)) return;
   const IslandContext* island = current_island();
-  const Eigen::Index rows = of_a ? (schur_ ? schur_->a_pattern().rows() : 0) : M_.cols();
-  if (rows < kSplitFrom || !island || island->threads < 2) return;
   split_analysis_ = std::async(std::launch::async, [island, of_a,
                                                     pattern = of_a ? schur_->a_pattern() : M_] {
     const SerialOpenMp serial_openmp;  // per thread (parallel.h)
@@ -335,7 +333,7 @@ bool Stitcher::split_ready() {
   // marking it tried here would keep a pinned island's from ever starting)
   if (blocks_ == 2 && !split_tried_ && !schur_ready()) {
     split_tried_ = true;
-    if (split_wanted()) {
+    if (split_wanted(M_.cols(), kCoupledSplitFrom)) {
       split_ = std::make_unique<SplitCholesky>("step 2");
       if (!split_->analyse(M_)) split_.reset();  // no separator: one factorisation
     }

@@ -200,6 +200,33 @@ TEST(SplitCholesky, CoupledStepTwoGivesTheSameUvs) {
   EXPECT_LT((one.alpha - halves.alpha).cwiseAbs().maxCoeff(), 1e-8);
 }
 
+// `one` (made on one thread) and `halves` (on two) solved in turn, each
+// solve with its own re-weighting, until `halves` takes a split (at most 30
+// solves): the same UVs and scales to `tolerance` at every solve, the split
+// not before the first re-weighting's factorisation, and as many
+// factorisations either way.
+void expect_split_taken_in_turn(cuv::Stitcher& one, cuv::Stitcher& halves, const cuv::TriMesh& mesh,
+                                const std::vector<double>& scale, double tolerance,
+                                std::optional<cuv::IslandScope>& scope, const cuv::IslandContext& one_thread,
+                                const cuv::IslandContext& two_threads) {
+  int split_from = -1;
+  for (int solve = 0; solve < 30 && split_from < 0; ++solve) {
+    std::vector<double> weight(mesh.n_faces(), 1.0);
+    for (size_t f = 0; f < weight.size(); f += 3 + solve) weight[f] = 1.0 + solve;
+    scope.emplace(one_thread);
+    const cuv::StitchResult a = one.solve(weight, scale);
+    scope.emplace(two_threads);
+    const cuv::StitchResult b = halves.solve(weight, scale);
+    EXPECT_LT((a.uv - b.uv).cwiseAbs().maxCoeff(), tolerance) << solve;
+    if (a.alpha.size()) EXPECT_LT((a.alpha - b.alpha).cwiseAbs().maxCoeff(), tolerance) << solve;
+    if (halves.stats().split_separator > 0) split_from = solve;
+    if (solve >= 1) std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the analysis's turn
+  }
+  EXPECT_GE(split_from, 2);  // not before the first re-weighting's factorisation
+  EXPECT_EQ(one.stats().split_separator, 0);
+  EXPECT_EQ(halves.stats().cholesky.factorizations, one.stats().cholesky.factorizations);
+}
+
 // Step 2 without rows on 17k unknowns: with a second thread the one-block
 // system is analysed for the split from the first re-weighting iteration
 // on, the solves go on meanwhile, and the factorisations after it take the
@@ -215,11 +242,6 @@ void expect_one_block_split(const std::vector<cuv::Constraint>& pins) {
   const std::vector<double> w =
       cuv::solve_rotations(cuv::build_rotation_system(mesh, prepared.frames, prepared.topology), "test");
   const std::vector<double> theta = cuv::propagate_frames(mesh, prepared.frames, w);
-  auto weights = [&](int solve) {  // a different re-weighting at each solve
-    std::vector<double> weight(mesh.n_faces(), 1.0);
-    for (size_t f = 0; f < weight.size(); f += 3 + solve) weight[f] = 1.0 + solve;
-    return weight;
-  };
   const cuv::IslandConstraints* constraints = pins.empty() ? nullptr : &lowered[0];
   const cuv::Options options;
   const cuv::IslandContext one_thread{&options, "test island", 0.0, 1};
@@ -230,19 +252,7 @@ void expect_one_block_split(const std::vector<cuv::Constraint>& pins) {
   cuv::Stitcher halves(mesh, prepared.frames, theta, constraints, true);
   ASSERT_FALSE(halves.has_rows());
   if (constraints) halves.analyse_ahead();
-  int split_from = -1;
-  for (int solve = 0; solve < 30 && split_from < 0; ++solve) {
-    scope.emplace(one_thread);
-    const cuv::StitchResult a = one.solve(weights(solve), {});
-    scope.emplace(two_threads);
-    const cuv::StitchResult b = halves.solve(weights(solve), {});
-    EXPECT_LT((a.uv - b.uv).cwiseAbs().maxCoeff(), 1e-9) << solve;
-    if (halves.stats().split_separator > 0) split_from = solve;
-    if (solve >= 1) std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the analysis's turn
-  }
-  EXPECT_GE(split_from, 2);  // not before the first re-weighting's factorisation
-  EXPECT_EQ(one.stats().split_separator, 0);
-  EXPECT_EQ(halves.stats().cholesky.factorizations, one.stats().cholesky.factorizations);
+  expect_split_taken_in_turn(one, halves, mesh, {}, 1e-9, scope, one_thread, two_threads);
 }
 
 TEST(SplitCholesky, OneBlockStepTwoTakesTheSplitOnceAnalysed) { expect_one_block_split({}); }
@@ -265,22 +275,7 @@ TEST(SplitCholesky, SchurStepTwoTakesASplitOfAOnceAnalysed) {
   cuv::Stitcher halves(mesh, prepared.frames, theta, &lowered[0], true);
   ASSERT_TRUE(halves.has_rows());
   const std::vector<double> scale(halves.scale_unknowns(), 1.0);
-  int split_from = -1;
-  for (int solve = 0; solve < 30 && split_from < 0; ++solve) {
-    std::vector<double> weight(mesh.n_faces(), 1.0);
-    for (size_t f = 0; f < weight.size(); f += 3 + solve) weight[f] = 1.0 + solve;
-    scope.emplace(one_thread);
-    const cuv::StitchResult a = one.solve(weight, scale);
-    scope.emplace(two_threads);
-    const cuv::StitchResult b = halves.solve(weight, scale);
-    EXPECT_LT((a.uv - b.uv).cwiseAbs().maxCoeff(), 1e-8) << solve;
-    EXPECT_LT((a.alpha - b.alpha).cwiseAbs().maxCoeff(), 1e-8) << solve;
-    if (halves.stats().split_separator > 0) split_from = solve;
-    if (solve >= 1) std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the analysis's turn
-  }
-  EXPECT_GE(split_from, 2);  // not before the first re-weighting's factorisation
-  EXPECT_EQ(one.stats().split_separator, 0);
-  EXPECT_EQ(halves.stats().cholesky.factorizations, one.stats().cholesky.factorizations);
+  expect_split_taken_in_turn(one, halves, mesh, scale, 1e-8, scope, one_thread, two_threads);
 }
 
 // Pins without rows leave one block (the pinned vertices are not unknowns):

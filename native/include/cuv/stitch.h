@@ -237,12 +237,13 @@ class Stitcher {
   double rho_ = 0;                          // augmented-Lagrangian weight, fixed at the first solve
   bool draft_ = false;                      // the last solve stopped at kDraftTolerance
   bool rhs_pending_ = false;                // factorize_ahead left the rhs to the first solve
-  // From kSplitFrom unknowns, where the island has a second thread, the
-  // system is factorised in two halves side by side (split_cholesky.h).
-  // The coupled one is analysed for it at once; the one-block one on the
-  // spare thread from the first re-weighting iteration, which goes on
+  // From kSplitFrom unknowns (the coupled system: kCoupledSplitFrom),
+  // where the island has a second thread, the system is factorised in two
+  // halves side by side (split_cholesky.h). The coupled one is analysed
+  // for it at once; the one-block one, and the Schur complement's A, on
+  // the spare thread from the first re-weighting iteration, which goes on
   // without waiting: the factorisations after the analysis take it.
-  bool split_wanted() const;
+  static bool split_wanted(Eigen::Index rows, Eigen::Index from);
   bool split_ready();  // the coupled system's split analysed (on the first call) and usable
   void start_split_analysis();
   void take_split_if_ready();
