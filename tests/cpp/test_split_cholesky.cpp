@@ -262,20 +262,16 @@ TEST(SplitCholesky, OneBlockStepTwoTakesTheSplitOnceAnalysed) { expect_one_block
 // and its split is analysed aside; the UVs and scales those of one thread.
 TEST(SplitCholesky, SchurStepTwoTakesASplitOfAOnceAnalysed) {
   const ConstrainedGrid island = constrained_grid(130, 65, 10, 120, 30, 8);
-  const cuv::TriMesh& mesh = island.mesh();
-  const cuv::PreparedIsland& prepared = island.prepared;
-  const std::vector<cuv::IslandConstraints>& lowered = island.lowered;
-  const std::vector<double>& theta = island.theta;
   const cuv::Options options;
   const cuv::IslandContext one_thread{&options, "test island", 0.0, 1};
   const cuv::IslandContext two_threads{&options, "test island", 0.0, 2};
   std::optional<cuv::IslandScope> scope(std::in_place, one_thread);
-  cuv::Stitcher one(mesh, prepared.frames, theta, &lowered[0], true);
+  cuv::Stitcher one(island.mesh(), island.prepared.frames, island.theta, &island.lowered[0], true);
   scope.emplace(two_threads);
-  cuv::Stitcher halves(mesh, prepared.frames, theta, &lowered[0], true);
+  cuv::Stitcher halves(island.mesh(), island.prepared.frames, island.theta, &island.lowered[0], true);
   ASSERT_TRUE(halves.has_rows());
   const std::vector<double> scale(halves.scale_unknowns(), 1.0);
-  expect_split_taken_in_turn(one, halves, mesh, scale, 1e-8, scope, one_thread, two_threads);
+  expect_split_taken_in_turn(one, halves, island.mesh(), scale, 1e-8, scope, one_thread, two_threads);
 }
 
 // Pins without rows leave one block (the pinned vertices are not unknowns):
