@@ -2,14 +2,17 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include <Eigen/LU>
 #include <Eigen/QR>
 
 #include "cuv/cancel.h"
+#include "cuv/linalg/lagged_cholesky.h"
 #include "cuv/linalg/sparse_cholesky.h"
 #include "cuv/local_repair.h"
 #include "cuv/metrics.h"
+#include "cuv/step_system.h"
 #include "cuv/tutte.h"
 #include "cuv/untangle.h"
 
@@ -102,6 +105,79 @@ MatX2d fit_to_rows(const EdgeRows& rows, const MatX2d& uv) {
   return out;
 }
 
+// The SLIM proxy's Newton steps, H dx = b - H x0 for the proxy sum 1/2
+// x^T H x - b^T x (H: the system's matrix). From a map that satisfies the
+// rows (every repair patch; the island after the repair) the steps keep
+// C dx = 0 as the untangling's do: over the unknowns a row does not hold
+// alone (step_system.h), the other rows by an augmented Lagrangian, then
+// exactly by the projection. A patch's few steps take the untangling's
+// solver, and with it its rougher solves of large systems (kStepSolves);
+// a refinement run to convergence factorises every matrix: rougher steps
+// stopped it early (minimize_distortion, symmetric Dirichlet energy: man
+// 11.4 -> 19.7, armadillo with its constraints 8.75 -> 9.16). From any
+// other map, each step solves the whole system towards C x = d.
+class ProxySteps {
+ public:
+  // solver: the untangling's of the same faces and rows, if any (its
+  // analysis serves here too)
+  ProxySteps(FaceSystem& system, const EdgeRows& rows, const RowProjector& projector,
+             std::shared_ptr<LaggedCholesky> solver)
+      : system_(system), rows_(rows), projector_(projector), solver_(std::move(solver)) {}
+
+  bool within_rows(const Eigen::VectorXd& b, const Eigen::VectorXd& x0, Eigen::VectorXd& step) {
+    if (!reduced_) {
+      reduced_ = std::make_unique<StepSystem>(rows_, system_.matrix());
+      if (solver_ && solver_->serves(reduced_->pattern()))
+        solver_->refresh();  // (its last factor is another energy's)
+      else
+        solver_ = std::make_shared<LaggedCholesky>("refinement", LaggedCholesky::Settings{});  // exact
+    }
+    StepSystem& reduced = *reduced_;
+    const Eigen::SparseMatrix<double>& Cs = reduced.C();
+    const Eigen::VectorXd rhs = reduced.restrict(b - system_.matrix().selfadjointView<Eigen::Lower>() * x0);
+    const double rho = 1e4 * system_.max_diagonal();
+    if (Cs.rows()) system_.add_CtC(rho);
+    Eigen::VectorXd dx = Eigen::VectorXd::Zero(rhs.size()), lambda = Eigen::VectorXd::Zero(Cs.rows());
+    if (!reduced.empty() && !solver_->set_matrix(reduced.matrix(system_.matrix()))) return false;
+    for (int k = 0; k < 20 && !reduced.empty(); ++k) {
+      if (!solver_->solve(Cs.rows() ? Eigen::VectorXd(rhs - Cs.transpose() * lambda) : rhs, dx)) return false;
+      if (Cs.rows() == 0) break;
+      const Eigen::VectorXd r = Cs * dx;
+      // (loose, as the untangling's: the projection below makes it exact)
+      if (r.cwiseAbs().maxCoeff() < 1e-6 * std::max(1e-300, dx.cwiseAbs().maxCoeff())) break;
+      lambda += rho * r;
+    }
+    step = reduced.expand(dx);
+    if (projector_.ok()) step = projector_.project(step, rows_.d - rows_.C * x0);
+    return true;
+  }
+
+  bool towards_rows(const Eigen::VectorXd& b, const Eigen::VectorXd& x0, Eigen::VectorXd& step) {
+    const double rho = 1e4 * system_.max_diagonal();
+    system_.add_CtC(rho);
+    if (!whole_) whole_ = std::make_unique<SparseCholesky>("refinement");
+    whole_->factorize(system_.matrix());
+    // augmented Lagrangian: the proxy minimiser with C x = d to round-off
+    Eigen::VectorXd lambda = Eigen::VectorXd::Zero(rows_.C.rows()), x = x0;
+    for (int k = 0; k < 50; ++k) {
+      x = whole_->solve(b + rows_.C.transpose() * (rho * rows_.d - lambda));
+      const Eigen::VectorXd r = rows_.C * x - rows_.d;
+      if (r.cwiseAbs().maxCoeff() < 1e-14) break;
+      lambda += rho * r;
+    }
+    step = x - x0;
+    return true;
+  }
+
+ private:
+  FaceSystem& system_;
+  const EdgeRows& rows_;
+  const RowProjector& projector_;
+  std::shared_ptr<LaggedCholesky> solver_;
+  std::unique_ptr<StepSystem> reduced_;
+  std::unique_ptr<SparseCholesky> whole_;
+};
+
 }  // namespace
 
 double symmetric_dirichlet(const TriMesh& mesh, const LocalFrames& frames, const MatX2d& uv) {
@@ -115,7 +191,8 @@ RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, co
 }
 
 RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, const EdgeRows& rows,
-                              const MatX2d& start, int max_iterations, double tolerance) {
+                              const MatX2d& start, int max_iterations, double tolerance,
+                              std::shared_ptr<LaggedCholesky> solver) {
   const int size = 2 * n + rows.scales;
   RefineResult out;
   RowProjector projector(rows);
@@ -134,7 +211,7 @@ RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, con
   if (!std::isfinite(out.energy_start)) return out;  // the start must be flip-free
 
   FaceSystem system(faces, n, rows);
-  SparseCholesky cholesky("refinement");
+  ProxySteps steps(system, rows, projector, std::move(solver));
   auto stack = [&](const MatX2d& uv, const Eigen::VectorXd& a) {
     Eigen::VectorXd x(size);
     x << uv.col(0), uv.col(1), a;
@@ -171,20 +248,9 @@ RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, con
     system.add_diagonal(proximal);
     b.head(2 * n) += proximal * x0.head(2 * n);
     b.tail(rows.scales).array() += proximal;
-    const double rho = 1e4 * system.max_diagonal();
-    if (rows.C.rows()) system.add_CtC(rho);
-    cholesky.factorize(system.matrix());
-    // augmented Lagrangian: the proxy minimiser with C x = d to round-off
-    Eigen::VectorXd lambda = Eigen::VectorXd::Zero(rows.C.rows()), x = x0;
-    for (int k = 0; k < 50; ++k) {
-      x = cholesky.solve(b + rows.C.transpose() * (rho * rows.d - lambda));
-      const Eigen::VectorXd r = rows.C * x - rows.d;
-      if (r.size() == 0 || r.cwiseAbs().maxCoeff() < 1e-14) break;
-      lambda += rho * r;
-    }
     const bool feasible = rows.C.rows() == 0 || projector.violation(x0) < 1e-12;
-    Eigen::VectorXd step = x - x0;
-    if (feasible && projector.ok()) step = projector.project(step, rows.d - rows.C * x0);  // exact
+    Eigen::VectorXd step;
+    if (!(feasible ? steps.within_rows(b, x0, step) : steps.towards_rows(b, x0, step))) break;
     MatX2d dir(n, 2);
     dir.col(0) = step.segment(0, n);
     dir.col(1) = step.segment(n, n);

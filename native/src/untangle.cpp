@@ -8,8 +8,8 @@
 
 #include "cuv/cancel.h"
 #include "cuv/linalg/lagged_cholesky.h"
-#include "cuv/linalg/pattern.h"
 #include "cuv/metrics.h"
+#include "cuv/step_system.h"
 #include "cuv/untangle_energy.h"
 
 namespace cuv {
@@ -58,92 +58,6 @@ std::vector<double> face_weights(const std::vector<FaceGeometry>& faces) {
   for (double& x : w) x /= sum;
   return w;
 }
-
-// The Newton step's system without the unknowns that a row holds alone
-// (a patch's fixed vertices, pinned where they are: local_repair.cpp). The
-// step leaves them at 0, so they need not be factorised with the rest: the
-// repair's patches, 3-23% of their unknowns; CLI over the 8 benchmark
-// meshes of 15k faces or more, plain and constrained, each also renumbered
-// twice (tests/bench/ab.py, medians of 2): repair 2.45 -> 2.18 s, the same
-// iterations, the same maps to the distortion's third digit.
-class StepSystem {
- public:
-  // pattern: the FaceSystem's matrix, compressed
-  StepSystem(const EdgeRows& rows, const Eigen::SparseMatrix<double>& pattern) {
-    using RowMajor = Eigen::SparseMatrix<double, Eigen::RowMajor>;
-    const Eigen::Index size = pattern.rows();
-    const RowMajor by_row = rows.C;
-    std::vector<char> held(size, 0), pin(by_row.rows(), 0);
-    for (Eigen::Index r = 0; r < by_row.rows(); ++r)
-      if (by_row.outerIndexPtr()[r + 1] - by_row.outerIndexPtr()[r] == 1) {
-        held[RowMajor::InnerIterator(by_row, r).col()] = 1;
-        pin[r] = 1;
-      }
-    index_.assign(size, -1);
-    for (Eigen::Index i = 0; i < size; ++i)
-      if (!held[i]) index_[i] = static_cast<int>(dof_.size()), dof_.push_back(static_cast<int>(i));
-    // the other rows over the free unknowns (a step keeps C dx = 0 on them)
-    std::vector<Eigen::Triplet<double>> t;
-    int kept = 0;
-    for (Eigen::Index r = 0; r < by_row.rows(); ++r) {
-      if (pin[r]) continue;
-      bool any = false;
-      for (RowMajor::InnerIterator it(by_row, r); it; ++it)
-        if (index_[it.col()] >= 0) t.emplace_back(kept, index_[it.col()], it.value()), any = true;
-      kept += any;
-    }
-    C_.resize(kept, static_cast<Eigen::Index>(dof_.size()));
-    C_.setFromTriplets(t.begin(), t.end());
-    // the reduced lower triangle, entry by entry from the full one's (both sorted)
-    const int m = static_cast<int>(dof_.size());
-    std::vector<int> outer(m + 1, 0), inner;
-    for (int c = 0; c < m; ++c) {
-      for (Eigen::SparseMatrix<double>::InnerIterator it(pattern, dof_[c]); it; ++it)
-        if (index_[it.row()] >= 0) {
-          inner.push_back(index_[it.row()]);
-          from_.push_back(static_cast<int>(&it.value() - pattern.valuePtr()));
-        }
-      outer[c + 1] = static_cast<int>(inner.size());
-    }
-    M_ = zero_matrix(m, outer, inner);
-  }
-  bool empty() const { return dof_.empty(); }  // every unknown held: the step is 0
-  const Eigen::SparseMatrix<double>& C() const { return C_; }
-  // the free unknowns' block's pattern (its values: the last matrix()'s)
-  const Eigen::SparseMatrix<double>& pattern() const { return M_; }
-  // the free unknowns' block of the FaceSystem's matrix, filled as it is now
-  const Eigen::SparseMatrix<double>& matrix(const Eigen::SparseMatrix<double>& full) {
-    for (size_t k = 0; k < from_.size(); ++k) M_.valuePtr()[k] = full.valuePtr()[from_[k]];
-    return M_;
-  }
-  Eigen::VectorXd restrict(const Eigen::VectorXd& v) const {
-    Eigen::VectorXd out(dof_.size());
-    for (size_t k = 0; k < dof_.size(); ++k) out(k) = v(dof_[k]);
-    return out;
-  }
-  Eigen::VectorXd expand(const Eigen::VectorXd& v) const {
-    Eigen::VectorXd out = Eigen::VectorXd::Zero(index_.size());
-    for (size_t k = 0; k < dof_.size(); ++k) out(dof_[k]) = v(k);
-    return out;
-  }
-
- private:
-  std::vector<int> index_, dof_, from_;
-  Eigen::SparseMatrix<double> C_, M_;
-};
-
-// A Newton step's system of 2000 unknowns or more solved with the
-// factorisation of one or two steps back as CG's preconditioner
-// (lagged_cholesky.h), to half its residual, else factorised: rougher
-// steps, fewer factorisations. On smaller patches the rougher steps cost
-// more than the factorisations they save. CLI, tests/bench/ab.py over the 8
-// benchmark meshes of 15k faces or more, plain and constrained, each also
-// renumbered twice, medians of 2: repair 2.00 -> 1.73 s, the solves 7.25
-// -> 7.01 s (man 0.160 -> 0.136 s, bunny00 0.155 -> 0.142 s; armadillo
-// 0.168 -> 0.176 s), the same flips (none), isometric distortion within
-// 0.005. At a lag of 4 without the refresh, armadillo took 9-12% longer
-// instead.
-constexpr LaggedCholesky::Settings kNewtonSolves{2, 0.5, 20, 8, 2000};
 
 MatX2d to_uv(const Eigen::VectorXd& x, int n) {
   MatX2d uv(n, 2);
@@ -213,7 +127,7 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
   StepSystem step(rows, system.matrix());
   const Eigen::SparseMatrix<double>& Cs = step.C();
   if (!plan.solver || !plan.solver->serves(step.pattern()))
-    plan.solver = std::make_shared<LaggedCholesky>("untangling", kNewtonSolves);
+    plan.solver = std::make_shared<LaggedCholesky>("untangling", kStepSolves);
   LaggedCholesky& solver = *plan.solver;
   double mindet = state.min_det(x);
   double eps = plan.eps > 0 ? plan.eps : std::sqrt(1e-20 + 0.04 * std::pow(std::min(mindet, 0.0), 2));

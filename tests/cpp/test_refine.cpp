@@ -1,4 +1,7 @@
 // The flip-free refinement where the paper's re-weighting stalls.
+#include <algorithm>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "cuv/edge_rows.h"
@@ -197,6 +200,114 @@ TEST(Refine, UntangleKeepsRowsExactWhereReweightingStalls) {
   for (size_t v = 0; v < island.source_vertex.size(); ++v) uv.row(island.source_vertex[v]) = r.uv.row(v);
   EXPECT_LT(circle_residual(uv, circle.vertices), 1e-9);
   EXPECT_LT(line_residual(uv, line1.vertices), 1e-9);
+}
+
+// The island's rows and a pin at uv on every vertex `pinned` marks, as a
+// repair patch has them for its fixed vertices (local_repair.cpp).
+cuv::EdgeRows with_pins(const cuv::EdgeRows& rows, const cuv::MatX2d& uv, const std::vector<char>& pinned) {
+  const int n = static_cast<int>(uv.rows());
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int k = 0; k < rows.C.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(rows.C, k); it; ++it)
+      entries.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), it.value());
+  cuv::EdgeRows out = rows;
+  std::vector<double> d(rows.d.data(), rows.d.data() + rows.d.size());
+  for (int v = 0; v < n; ++v)
+    for (int axis = 0; axis < 2 && pinned[v]; ++axis) {
+      entries.emplace_back(static_cast<int>(d.size()), axis * n + v, 1.0);
+      d.push_back(uv(v, axis));
+      out.owner.push_back(-1);
+    }
+  out.C.resize(static_cast<Eigen::Index>(d.size()), rows.C.cols());
+  out.C.setFromTriplets(entries.begin(), entries.end());
+  out.d = Eigen::Map<Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size()));
+  return out;
+}
+
+// The refinement of a patch: its pinned vertices stay out of the steps'
+// system (step_system.h) and where they are, its constraint rows hold.
+TEST(Refine, RefinementLeavesPinsWhereTheyAreAndKeepsTheRows) {
+  const StalledSphere s;
+  const Prepared& p = s.p;
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const auto& frames = p.prepared[0].frames;
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, frames, p.theta, p.lowered[0], true);
+  const cuv::UntangleResult u = cuv::untangle(mesh, frames, rows, s.reweighted.uv, 200);
+  ASSERT_TRUE(u.success);
+  const int n = static_cast<int>(mesh.n_vertices());
+  std::vector<char> pinned(n, 0);
+  for (int v = 0; v < n; v += 3) pinned[v] = 1;
+  const cuv::EdgeRows pinned_rows = with_pins(rows, u.uv, pinned);
+
+  const cuv::RefineResult r = cuv::refine_flip_free(mesh, frames, pinned_rows, u.uv, 20);
+  EXPECT_TRUE(r.success);
+  EXPECT_EQ(flipped(mesh, r.uv), 0);
+  EXPECT_LT(r.energy_end, r.energy_start);
+  double moved = 0;
+  for (int v = 0; v < n; ++v)
+    if (pinned[v]) EXPECT_LT((r.uv.row(v) - u.uv.row(v)).norm(), 1e-12) << "vertex " << v;
+    else moved = std::max(moved, (r.uv.row(v) - u.uv.row(v)).norm());
+  EXPECT_GT(moved, 1e-6);  // the rest did move
+  Eigen::MatrixXd uv(s.in.vertices.rows(), 2);
+  const auto& island = p.islands[0];
+  for (size_t v = 0; v < island.source_vertex.size(); ++v) uv.row(island.source_vertex[v]) = r.uv.row(v);
+  EXPECT_LT(circle_residual(uv, s.circle.vertices), 1e-9);
+  EXPECT_LT(line_residual(uv, s.line1.vertices), 1e-9);
+  EXPECT_LT(line_residual(uv, s.line2.vertices), 1e-9);
+}
+
+// The refinement of an untangled patch takes the untangling's solver
+// (local_repair.cpp): its analysis serves, but its last factor (the
+// untangling energy's) does not precondition the first SLIM step, which is
+// the step of a solver of the refinement's own. A system this large (over
+// 2000 unknowns) would otherwise take that factor by CG.
+TEST(Refine, RefinementWithTheUntanglingsSolverStartsFromAFactorOfItsOwn) {
+  Prepared p = step1(sphere_with_hole(32, 64, 0.06));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const cuv::InjectivityOutcome first = step2_once(p);
+  ASSERT_GT(flipped(mesh, first.uv), 0);
+  const int n = static_cast<int>(mesh.n_vertices());
+  ASSERT_GT(2 * n, 2000);
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, p.prepared[0].frames, p.theta, p.lowered[0], true);
+  const std::vector<cuv::FaceGeometry> faces = cuv::face_geometry(mesh, p.prepared[0].frames);
+  cuv::UntangleSchedule plan;
+  const cuv::UntangleResult u = cuv::untangle(faces, n, rows, first.uv, 200, nullptr, &plan);
+  ASSERT_TRUE(u.success);
+  ASSERT_TRUE(plan.solver);
+  const int factorized = plan.solver->factorizations();
+
+  const cuv::RefineResult own = cuv::refine_flip_free(faces, n, rows, u.uv, 1);
+  const cuv::RefineResult shared = cuv::refine_flip_free(faces, n, rows, u.uv, 1, 1e-6, plan.solver);
+  ASSERT_TRUE(own.success);
+  ASSERT_TRUE(shared.success);
+  EXPECT_EQ(plan.solver->factorizations(), factorized + 1);  // the refinement's first matrix, with it
+  const double diagonal = (own.uv.colwise().maxCoeff() - own.uv.colwise().minCoeff()).norm();
+  EXPECT_LT((shared.uv - own.uv).cwiseAbs().maxCoeff(), 1e-12 * diagonal);
+
+  // and its later, rougher steps still lower the energy without a flip
+  const cuv::RefineResult more = cuv::refine_flip_free(faces, n, rows, u.uv, 3, 1e-6, plan.solver);
+  ASSERT_TRUE(more.success);
+  EXPECT_EQ(flipped(mesh, more.uv), 0);
+  EXPECT_LT(more.energy_end, shared.energy_end);
+}
+
+// A refinement run to convergence (minimize_distortion) on an island of
+// over 2000 unknowns factorises every matrix, and so stops by its
+// tolerance: with the repair's rougher solves (CG to half the residual)
+// it crept on here for all 100 iterations, and on real meshes stopped far
+// short of the minimum (refine.cpp, ProxySteps).
+TEST(Refine, RefinementToConvergenceStopsByItsTolerance) {
+  Prepared p = step1(sphere_with_hole(24, 48, 0.06));
+  const cuv::TriMesh& mesh = p.islands[0].mesh;
+  const auto& frames = p.prepared[0].frames;
+  ASSERT_GT(2 * static_cast<int>(mesh.n_vertices()), 2000);
+  const cuv::EdgeRows rows = cuv::build_edge_rows(mesh, frames, p.theta, p.lowered[0], true);
+  const cuv::MatX2d start = cuv::tutte_embedding(mesh, p.prepared[0].topology);
+  const cuv::RefineResult r = cuv::refine_flip_free(mesh, frames, rows, start, 100);
+  EXPECT_TRUE(r.success);
+  EXPECT_EQ(flipped(mesh, r.uv), 0);
+  EXPECT_LT(r.energy_end, r.energy_start);
+  EXPECT_LT(r.iterations, 100);
 }
 
 // An untangling stopped at its tail (UntangleSchedule) and resumed from

@@ -6,11 +6,13 @@
 // the constraints hold exactly), and a line search that never lets a
 // triangle reach zero area. The infinite barrier at zero area keeps it so.
 
+#include <memory>
 #include <string>
 
 #include "cuv/edge_rows.h"
 #include "cuv/face_system.h"
 #include "cuv/homology.h"
+#include "cuv/linalg/lagged_cholesky.h"
 #include "cuv/options.h"
 #include "cuv/types.h"
 
@@ -30,9 +32,12 @@ struct RefineResult {
 // energy by less than `tolerance` (relative) once feasible.
 RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
                               const MatX2d& start, int max_iterations, double tolerance = 1e-6);
-// The same on a list of faces over n vertices (a patch of an island: local_repair.h).
+// The same on a list of faces over n vertices (a patch of an island:
+// local_repair.h); `solver`: the untangling's on the same faces and rows
+// (UntangleSchedule::solver), whose analysis the steps then share.
 RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, const EdgeRows& rows,
-                              const MatX2d& start, int max_iterations, double tolerance = 1e-6);
+                              const MatX2d& start, int max_iterations, double tolerance = 1e-6,
+                              std::shared_ptr<LaggedCholesky> solver = nullptr);
 
 // What produced an island's UVs, for the report.
 struct StageReport {

@@ -49,6 +49,10 @@ class LaggedCholesky {
   // that it may go on with this one.
   bool serves(const Eigen::SparseMatrix<double>& lower) const;
 
+  // The next matrix is factorised, whatever the lag: a run of another
+  // energy's matrices on the same pattern, which keeps the analysis.
+  void refresh() { lag_ = settings_.max_lag; }
+
   int factorizations() const { return factorizations_; }
   int cg_iterations() const { return cg_iterations_; }
 
