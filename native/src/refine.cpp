@@ -132,22 +132,10 @@ class ProxySteps {
       else
         solver_ = std::make_shared<LaggedCholesky>("refinement", LaggedCholesky::Settings{});  // exact
     }
-    StepSystem& reduced = *reduced_;
-    const Eigen::SparseMatrix<double>& Cs = reduced.C();
-    const Eigen::VectorXd rhs = reduced.restrict(b - system_.matrix().selfadjointView<Eigen::Lower>() * x0);
+    const Eigen::VectorXd rhs = b - system_.matrix().selfadjointView<Eigen::Lower>() * x0;
     const double rho = 1e4 * system_.max_diagonal();
-    if (Cs.rows()) system_.add_CtC(rho);
-    Eigen::VectorXd dx = Eigen::VectorXd::Zero(rhs.size()), lambda = Eigen::VectorXd::Zero(Cs.rows());
-    if (!reduced.empty() && !solver_->set_matrix(reduced.matrix(system_.matrix()))) return false;
-    for (int k = 0; k < 20 && !reduced.empty(); ++k) {
-      if (!solver_->solve(Cs.rows() ? Eigen::VectorXd(rhs - Cs.transpose() * lambda) : rhs, dx)) return false;
-      if (Cs.rows() == 0) break;
-      const Eigen::VectorXd r = Cs * dx;
-      // (loose, as the untangling's: the projection below makes it exact)
-      if (r.cwiseAbs().maxCoeff() < 1e-6 * std::max(1e-300, dx.cwiseAbs().maxCoeff())) break;
-      lambda += rho * r;
-    }
-    step = reduced.expand(dx);
+    if (reduced_->C().rows()) system_.add_CtC(rho);
+    if (!reduced_->solve(*solver_, system_.matrix(), rhs, rho, step)) return false;
     if (projector_.ok()) step = projector_.project(step, rows_.d - rows_.C * x0);
     return true;
   }

@@ -1,5 +1,7 @@
 #include "cuv/step_system.h"
 
+#include <algorithm>
+
 #include "cuv/linalg/pattern.h"
 
 namespace cuv {
@@ -58,6 +60,27 @@ Eigen::VectorXd StepSystem::expand(const Eigen::VectorXd& v) const {
   Eigen::VectorXd out = Eigen::VectorXd::Zero(index_.size());
   for (size_t k = 0; k < dof_.size(); ++k) out(dof_[k]) = v(k);
   return out;
+}
+
+bool StepSystem::solve(LaggedCholesky& solver, const Eigen::SparseMatrix<double>& full, const Eigen::VectorXd& rhs,
+                       double rho, Eigen::VectorXd& dx) {
+  const Eigen::VectorXd b = restrict(rhs);
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(C_.rows()), x = Eigen::VectorXd::Zero(b.size());
+  if (!empty() && !solver.set_matrix(matrix(full))) return false;
+  for (int k = 0; k < 20 && !empty(); ++k) {
+    if (!solver.solve(b - (C_.rows() ? Eigen::VectorXd(C_.transpose() * lambda) : Eigen::VectorXd::Zero(b.size())),
+                      x))
+      return false;
+    if (C_.rows() == 0) break;
+    const Eigen::VectorXd r = C_ * x;
+    // (loose: the exact projection afterwards takes dx onto C dx = 0; at
+    // 1e-13 constrained armadillo's largest untangling patch took 119
+    // solves, here 53)
+    if (r.cwiseAbs().maxCoeff() < 1e-6 * std::max(1e-300, x.cwiseAbs().maxCoeff())) break;
+    lambda += rho * r;
+  }
+  dx = expand(x);
+  return true;
 }
 
 }  // namespace cuv

@@ -125,7 +125,6 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
 
   FaceSystem system(faces, n, rows);
   StepSystem step(rows, system.matrix());
-  const Eigen::SparseMatrix<double>& Cs = step.C();
   if (!plan.solver || !plan.solver->serves(step.pattern()))
     plan.solver = std::make_shared<LaggedCholesky>("untangling", kStepSolves);
   LaggedCholesky& solver = *plan.solver;
@@ -175,23 +174,9 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
     if (rows.C.rows()) system.add_CtC(rho);
     // Newton step restricted to C dx = 0 (augmented Lagrangian over the
     // free unknowns, then exact projection)
-    const Eigen::VectorXd gs = step.restrict(g);
-    Eigen::VectorXd lambda = Eigen::VectorXd::Zero(Cs.rows()), dx = Eigen::VectorXd::Zero(gs.size());
-    if (!step.empty() && !solver.set_matrix(step.matrix(system.matrix()))) break;
-    bool solved = true;
-    for (int k = 0; k < 20 && !step.empty(); ++k) {
-      solved = solver.solve(-gs - (Cs.rows() ? Eigen::VectorXd(Cs.transpose() * lambda)
-                                             : Eigen::VectorXd::Zero(gs.size())),
-                            dx);
-      if (!solved || Cs.rows() == 0) break;
-      const Eigen::VectorXd r = Cs * dx;
-      // (loose: the exact projection below takes dx onto C dx = 0; at 1e-13
-      // constrained armadillo's largest patch took 119 solves, here 53)
-      if (r.cwiseAbs().maxCoeff() < 1e-6 * std::max(1e-300, dx.cwiseAbs().maxCoeff())) break;
-      lambda += rho * r;
-    }
-    if (!solved) break;
-    dx = projector.project(step.expand(dx), zero_target);
+    Eigen::VectorXd dx;
+    if (!step.solve(solver, system.matrix(), -g, rho, dx)) break;
+    dx = projector.project(dx, zero_target);
     // line search: Armijo on the smooth energy, alphas kept positive
     double t = 1;
     for (int a = 0; a < s; ++a)

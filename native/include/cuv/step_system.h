@@ -49,6 +49,13 @@ class StepSystem {
   const Eigen::SparseMatrix<double>& matrix(const Eigen::SparseMatrix<double>& full);
   Eigen::VectorXd restrict(const Eigen::VectorXd& v) const;  // the free unknowns' entries
   Eigen::VectorXd expand(const Eigen::VectorXd& v) const;    // and back, the held ones 0
+  // The step A dx = rhs over the free unknowns with C() dx = 0, by an
+  // augmented Lagrangian of penalty rho (A: `full`, the FaceSystem's matrix
+  // with rho C^T C added, its free block solved by `solver`), loosely: the
+  // caller's exact projection finishes it. dx: every unknown, the held ones
+  // 0. False when the solver found the matrix not positive definite.
+  bool solve(LaggedCholesky& solver, const Eigen::SparseMatrix<double>& full, const Eigen::VectorXd& rhs,
+             double rho, Eigen::VectorXd& dx);
 
  private:
   std::vector<int> index_, dof_, from_;
