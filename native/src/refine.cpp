@@ -124,6 +124,7 @@ class ProxySteps {
              std::shared_ptr<LaggedCholesky> solver)
       : system_(system), rows_(rows), projector_(projector), solver_(std::move(solver)) {}
 
+  // false when the matrix is not positive definite
   bool within_rows(const Eigen::VectorXd& b, const Eigen::VectorXd& x0, Eigen::VectorXd& step) {
     if (!reduced_) {
       reduced_ = std::make_unique<StepSystem>(rows_, system_.matrix());
@@ -140,7 +141,7 @@ class ProxySteps {
     return true;
   }
 
-  bool towards_rows(const Eigen::VectorXd& b, const Eigen::VectorXd& x0, Eigen::VectorXd& step) {
+  void towards_rows(const Eigen::VectorXd& b, const Eigen::VectorXd& x0, Eigen::VectorXd& step) {
     const double rho = 1e4 * system_.max_diagonal();
     system_.add_CtC(rho);
     if (!whole_) whole_ = std::make_unique<SparseCholesky>("refinement");
@@ -154,7 +155,6 @@ class ProxySteps {
       lambda += rho * r;
     }
     step = x - x0;
-    return true;
   }
 
  private:
@@ -238,7 +238,10 @@ RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, con
     b.tail(rows.scales).array() += proximal;
     const bool feasible = rows.C.rows() == 0 || projector.violation(x0) < 1e-12;
     Eigen::VectorXd step;
-    if (!(feasible ? steps.within_rows(b, x0, step) : steps.towards_rows(b, x0, step))) break;
+    if (!feasible)
+      steps.towards_rows(b, x0, step);
+    else if (!steps.within_rows(b, x0, step))
+      break;  // (not positive definite: the map stays as it is)
     MatX2d dir(n, 2);
     dir.col(0) = step.segment(0, n);
     dir.col(1) = step.segment(n, n);
