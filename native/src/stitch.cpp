@@ -294,18 +294,13 @@ bool Stitcher::split_wanted(Eigen::Index rows, Eigen::Index from) {
   return rows >= from && island != nullptr && island->threads > 1;
 }
 
-void Stitcher::start_split_analysis() {
-  // The one-block system, or the Schur complement's A (its sides
-  // simplicial for W's sparse solves).
-  const bool of_a = blocks_ == 2;
-  (of_a ? a_split_tried_ : split_tried_) = true;
-  if (!split_wanted(of_a ? (schur_ ? schur_->a_pattern().rows() : 0) : M_.cols(), kSplitFrom)) return;
+void Stitcher::start_split_analysis(const Eigen::SparseMatrix<double>& pattern, bool simplicial_sides) {
+  if (!split_wanted(pattern.rows(), kSplitFrom)) return;
   const IslandContext* island = current_island();
-  split_analysis_ = std::async(std::launch::async, [island, of_a,
-                                                    pattern = of_a ? schur_->a_pattern() : M_] {
+  split_analysis_ = std::async(std::launch::async, [island, simplicial_sides, pattern] {
     const SerialOpenMp serial_openmp;  // per thread (parallel.h)
     const IslandScope scope(*island);
-    auto split = std::make_unique<SplitCholesky>("step 2", of_a);
+    auto split = std::make_unique<SplitCholesky>("step 2", simplicial_sides);
     try {
       if (split->analyse(pattern)) return split;
     } catch (const MemoryLimitError&) {  // the whole factorisation serves
@@ -564,7 +559,10 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
   if (blocks_ == 1) {  // u and v decouple: one matrix, two right-hand sides
     stats_.assemble += seconds_since(start);
     // Re-weighting has begun: its later factorisations may take the split.
-    if (!first && changed && !split_tried_) start_split_analysis();
+    if (!first && changed && !split_tried_) {
+      split_tried_ = true;
+      start_split_analysis(M_, false);
+    }
     if (first) cholesky_.factorize(M_);
     else if (changed) refactor_or_update(columns, rank, can_update);
     const Eigen::MatrixXd x = solve_system(rhs_);
@@ -587,8 +585,12 @@ StitchResult Stitcher::solve(const std::vector<double>& face_weight,
   } else if (first) {
     factorize_system();
   } else {
-    // Re-weighting has begun: the Schur complement's later factorisations of A may take the split.
-    if (changed && !a_split_tried_ && schur_) start_split_analysis();
+    // Re-weighting has begun: the Schur complement's later factorisations
+    // of A may take the split (its sides simplicial for W's sparse solves).
+    if (changed && !a_split_tried_ && schur_) {
+      a_split_tried_ = true;
+      start_split_analysis(schur_->a_pattern(), true);
+    }
     refactor_or_update(columns, rank, can_update);
   }
 

@@ -10,11 +10,14 @@ of those ratios against issue 5's targets.
   python3 tests/bench/pooled.py build/bench/results_A/results.json build/bench/results_B/results.json ...
 """
 import json
+import os
 import statistics
 import sys
 
-TARGETS = {"cuv": 0.25, "cuv_constrained": 0.5}
-MIN_FACES = 10_000
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from budget import CONSTRAINED_TARGET, MIN_FACES, PLAIN_TARGET  # noqa: E402  (issue 5's targets, once)
+
+TARGETS = {"cuv": PLAIN_TARGET, "cuv_constrained": CONSTRAINED_TARGET}
 
 
 def round_ratios(row, method):
@@ -28,7 +31,8 @@ def main(paths):
     runs = [json.load(open(p)) for p in paths]
     print("runs: " + ", ".join(f"{r['machine']['date']} on {r['machine']['tree']['commit']}" for r in runs))
     print()
-    print("| mesh | faces | rounds | ours / C (target 0.25x) | range | constrained / C (target 0.5x) | range |")
+    print(f"| mesh | faces | rounds | ours / C (target {PLAIN_TARGET}x) | range "
+          f"| constrained / C (target {CONSTRAINED_TARGET}x) | range |")
     print("|---|---|---|---|---|---|---|")
     names = [row["name"] for row in runs[0]["rows"]]
     for name in names:

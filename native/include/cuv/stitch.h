@@ -245,7 +245,8 @@ class Stitcher {
   // without waiting: the factorisations after the analysis take it.
   static bool split_wanted(Eigen::Index rows, Eigen::Index from);
   bool split_ready();  // the coupled system's split analysed (on the first call) and usable
-  void start_split_analysis();
+  // analyses a split of `pattern` on the spare thread, where split_wanted
+  void start_split_analysis(const Eigen::SparseMatrix<double>& pattern, bool simplicial_sides);
   void take_split_if_ready();
   // Below that, the coupled system is solved through its scales' Schur
   // complement (scale_schur.h) where it has that block form, else whole.
