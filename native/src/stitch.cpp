@@ -45,6 +45,21 @@ constexpr double kExactTolerance = 1e-13;  // the rows at round-off
 // (medians of 3 interleaved) armadillo 0.92, man 0.94, bunny00 0.84 of the
 // time, where the second core had sat idle through re-weighting.
 constexpr Eigen::Index kSplitFrom = 14000;
+// Whose factorisation takes that split: a fixed re-weighting iteration's,
+// the third (from kSplitSecondFrom unknowns the second), which waits for
+// the analysis if it is not done. Taken by the first factorisation after
+// the analysis happened to finish, the same input came out as different
+// maps at different loads: the halves round differently from the whole
+// factor, and re-weighting and the repair carry that last-bit difference
+// into another map (constrained armadillo: isometric distortion 0.7501 or
+// 0.7536 across runs of one binary; diplodocus, bunny00 and man with
+// their constraint sets too, about one run in six). Measured beside the
+// whole factorisations it runs with (CLI), the analysis took 1.4-2.0 of
+// them on armadillo, 1.8-2.5 on diplodocus, 2.0-3.2 on man (17.6k
+// unknowns) and 1.1 on bunny00 with its rows (38k), where re-weighting
+// stops after two iterations.
+constexpr int kSplitTakenAt = 3;
+constexpr Eigen::Index kSplitSecondFrom = 30000;
 // The coupled system's split is analysed beside step 1, before anyone
 // knows whether re-weighting follows, and since the early repair
 // (kEarlyFewFlips, injectivity.h) many constrained islands of 15k-20k
@@ -296,6 +311,8 @@ bool Stitcher::split_wanted(Eigen::Index rows, Eigen::Index from) {
 
 void Stitcher::start_split_analysis(const Eigen::SparseMatrix<double>& pattern, bool simplicial_sides) {
   if (!split_wanted(pattern.rows(), kSplitFrom)) return;
+  // (counted from the iteration that starts it, which refactorises whole)
+  split_due_in_ = pattern.rows() >= kSplitSecondFrom ? 1 : kSplitTakenAt - 1;
   const IslandContext* island = current_island();
   split_analysis_ = std::async(std::launch::async, [island, simplicial_sides, pattern] {
     const SerialOpenMp serial_openmp;  // per thread (parallel.h)
@@ -309,11 +326,9 @@ void Stitcher::start_split_analysis(const Eigen::SparseMatrix<double>& pattern, 
   });
 }
 
-void Stitcher::take_split_if_ready() {
-  if (!split_analysis_.valid() ||
-      split_analysis_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
-    return;
-  std::unique_ptr<SplitCholesky> split = split_analysis_.get();
+void Stitcher::take_split_when_due() {
+  if (!split_analysis_.valid() || split_due_in_-- > 0) return;
+  std::unique_ptr<SplitCholesky> split = split_analysis_.get();  // (waits for the analysis)
   if (!split) return;
   if (blocks_ == 1) {
     split_ = std::move(split);
@@ -395,7 +410,7 @@ bool Stitcher::face_update_columns(int f, double delta,
 
 void Stitcher::refactor_or_update(const std::vector<Eigen::Triplet<double>>& columns, int rank,
                                   bool can_update) {
-  take_split_if_ready();
+  take_split_when_due();
   if (split_ || schur_) {  // (no low-rank update of a split factorisation or through the Schur complement)
     factorize_system();
     return;

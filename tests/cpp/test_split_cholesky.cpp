@@ -203,12 +203,14 @@ TEST(SplitCholesky, CoupledStepTwoGivesTheSameUvs) {
 // `one` (made on one thread) and `halves` (on two) solved in turn, each
 // solve with its own re-weighting, until `halves` takes a split (at most 30
 // solves): the same UVs and scales to `tolerance` at every solve, the split
-// not before the first re-weighting's factorisation, and as many
-// factorisations either way.
+// taken by the factorisation of re-weighting iteration `due` (solve `due`
+// after the first), whenever its analysis finished: with `pause`, each
+// iteration leaves the analysis time to finish before the next, and
+// without, the due one waits for it. As many factorisations either way.
 void expect_split_taken_in_turn(cuv::Stitcher& one, cuv::Stitcher& halves, const cuv::TriMesh& mesh,
                                 const std::vector<double>& scale, double tolerance,
                                 std::optional<cuv::IslandScope>& scope, const cuv::IslandContext& one_thread,
-                                const cuv::IslandContext& two_threads) {
+                                const cuv::IslandContext& two_threads, int due, bool pause) {
   int split_from = -1;
   for (int solve = 0; solve < 30 && split_from < 0; ++solve) {
     std::vector<double> weight(mesh.n_faces(), 1.0);
@@ -220,20 +222,22 @@ void expect_split_taken_in_turn(cuv::Stitcher& one, cuv::Stitcher& halves, const
     EXPECT_LT((a.uv - b.uv).cwiseAbs().maxCoeff(), tolerance) << solve;
     if (a.alpha.size()) EXPECT_LT((a.alpha - b.alpha).cwiseAbs().maxCoeff(), tolerance) << solve;
     if (halves.stats().split_separator > 0) split_from = solve;
-    if (solve >= 1) std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the analysis's turn
+    if (pause && solve >= 1) std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the analysis's turn
   }
-  EXPECT_GE(split_from, 2);  // not before the first re-weighting's factorisation
+  EXPECT_EQ(split_from, due);
   EXPECT_EQ(one.stats().split_separator, 0);
   EXPECT_EQ(halves.stats().cholesky.factorizations, one.stats().cholesky.factorizations);
 }
 
-// Step 2 without rows on 17k unknowns: with a second thread the one-block
-// system is analysed for the split from the first re-weighting iteration
-// on, the solves go on meanwhile, and the factorisations after it take the
-// split; the UVs are the one factorisation's at every solve. With pins the
-// Stitcher is analysed ahead first, as StitchAhead does with rows or pins.
-void expect_one_block_split(const std::vector<cuv::Constraint>& pins) {
-  cuv::MeshInput in = grid(130, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+// Step 2 without rows on a grid of (cells + 1)^2 unknowns: with a second
+// thread the one-block system is analysed for the split from the first
+// re-weighting iteration on, the solves go on meanwhile, and the
+// factorisations from iteration `due` on take the split; the UVs are the
+// one factorisation's at every solve. With pins the Stitcher is analysed
+// ahead first, as StitchAhead does with rows or pins.
+void expect_one_block_split(const std::vector<cuv::Constraint>& pins, bool pause, int cells = 130,
+                            int due = 3) {
+  cuv::MeshInput in = grid(cells, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
   in.constraints = pins;
   std::vector<cuv::Island> islands = cuv::cut_along_seams(in);
   const cuv::PreparedIsland prepared = cuv::prepare_island(islands.at(0));
@@ -252,15 +256,27 @@ void expect_one_block_split(const std::vector<cuv::Constraint>& pins) {
   cuv::Stitcher halves(mesh, prepared.frames, theta, constraints, true);
   ASSERT_FALSE(halves.has_rows());
   if (constraints) halves.analyse_ahead();
-  expect_split_taken_in_turn(one, halves, mesh, {}, 1e-9, scope, one_thread, two_threads);
+  expect_split_taken_in_turn(one, halves, mesh, {}, 1e-9, scope, one_thread, two_threads, due, pause);
 }
 
-TEST(SplitCholesky, OneBlockStepTwoTakesTheSplitOnceAnalysed) { expect_one_block_split({}); }
+// 17k unknowns: the third re-weighting iteration, whether the analysis
+// finished long before it (which took it at the second) or not yet.
+TEST(SplitCholesky, OneBlockStepTwoTakesTheSplitAtTheThirdIteration) {
+  expect_one_block_split({}, true);
+  expect_one_block_split({}, false);
+}
+
+// From 30k unknowns (31k here), at the second.
+TEST(SplitCholesky, LargerOneBlockStepTwoTakesTheSplitAtTheSecondIteration) {
+  expect_one_block_split({}, true, 175, 2);
+  expect_one_block_split({}, false, 175, 2);
+}
 
 // With rows, through the scales' Schur complement on 17k free vertices:
-// likewise A's factorisation in two halves once re-weighting has begun
-// and its split is analysed aside; the UVs and scales those of one thread.
-TEST(SplitCholesky, SchurStepTwoTakesASplitOfAOnceAnalysed) {
+// likewise A's factorisation in two halves from the third re-weighting
+// iteration, its split analysed aside; the UVs and scales those of one
+// thread.
+TEST(SplitCholesky, SchurStepTwoTakesASplitOfAAtTheThirdIteration) {
   const ConstrainedGrid island = constrained_grid(130, 65, 10, 120, 30, 8);
   const cuv::Options options;
   const cuv::IslandContext one_thread{&options, "test island", 0.0, 1};
@@ -271,11 +287,11 @@ TEST(SplitCholesky, SchurStepTwoTakesASplitOfAOnceAnalysed) {
   cuv::Stitcher halves(island.mesh(), island.prepared.frames, island.theta, &island.lowered[0], true);
   ASSERT_TRUE(halves.has_rows());
   const std::vector<double> scale(halves.scale_unknowns(), 1.0);
-  expect_split_taken_in_turn(one, halves, island.mesh(), scale, 1e-8, scope, one_thread, two_threads);
+  expect_split_taken_in_turn(one, halves, island.mesh(), scale, 1e-8, scope, one_thread, two_threads, 3, true);
 }
 
 // Pins without rows leave one block (the pinned vertices are not unknowns):
-// its split is still tried from the first re-weighting iteration.
+// its split is still analysed from the first re-weighting iteration.
 TEST(SplitCholesky, PinnedOneBlockStepTwoTakesTheSplitToo) {
   std::vector<cuv::Constraint> pins(2);
   for (int k = 0; k < 2; ++k) {
@@ -283,7 +299,7 @@ TEST(SplitCholesky, PinnedOneBlockStepTwoTakesTheSplitToo) {
     pins[k].vertex = k == 0 ? 0 : 131 * 131 - 1;  // opposite corners, where they lie in the plane
     pins[k].uv = Eigen::Vector2d(k, k);
   }
-  expect_one_block_split(pins);
+  expect_one_block_split(pins, true);
 }
 
 }  // namespace

@@ -27,8 +27,8 @@
 // then always refactorised. With rows, up to kSchurUpTo free vertices,
 // the scale unknowns are eliminated instead (scale_schur.h): u and v share
 // one factor, always refactorised too, and in two halves side by side
-// from kSplitFrom free vertices once re-weighting has begun (analysed on
-// the spare thread meanwhile, as the one-block system's split). The
+// from kSplitFrom free vertices a few re-weighting iterations in (analysed
+// on the spare thread meanwhile, as the one-block system's split). The
 // multipliers lambda carry over as the next solve's starting point.
 //
 // Accuracy::draft stops the multiplier iterations at kDraftTolerance
@@ -242,12 +242,16 @@ class Stitcher {
   // halves side by side (split_cholesky.h). The coupled one is analysed
   // for it at once; the one-block one, and the Schur complement's A, on
   // the spare thread from the first re-weighting iteration, which goes on
-  // without waiting: the factorisations after the analysis take it.
+  // without waiting: the factorisations from a fixed later iteration take
+  // it (kSplitTakenAt, stitch.cpp), so that the map does not depend on
+  // when the analysis finished.
   static bool split_wanted(Eigen::Index rows, Eigen::Index from);
   bool split_ready();  // the coupled system's split analysed (on the first call) and usable
   // analyses a split of `pattern` on the spare thread, where split_wanted
   void start_split_analysis(const Eigen::SparseMatrix<double>& pattern, bool simplicial_sides);
-  void take_split_if_ready();
+  // the split into use at its re-weighting iteration (kSplitTakenAt), once
+  // per factorisation from the one that starts its analysis
+  void take_split_when_due();
   // Below that, the coupled system is solved through its scales' Schur
   // complement (scale_schur.h) where it has that block form, else whole.
   bool schur_ready();  // made (on the first call) and usable
@@ -262,7 +266,8 @@ class Stitcher {
   bool schur_tried_ = false;               // (set from the start with CoupledSolve::whole)
   bool schur_current_ = false;              // schur_ holds the last factorisation
   bool a_ahead_ = false;                    // factorize_ahead factorised schur_'s A alone
-  std::future<std::unique_ptr<SplitCholesky>> split_analysis_;  // the one-block system's
+  std::future<std::unique_ptr<SplitCholesky>> split_analysis_;  // the one-block system's, or A's
+  int split_due_in_ = 0;                    // factorisations before the one that takes it
   StitchStats stats_;
 };
 
