@@ -16,6 +16,20 @@ from typing import Callable
 import numpy as np
 
 
+def _complex(uv: np.ndarray) -> np.ndarray:
+    """(m, 3) complex view u + iv of (m, 3, 2) corner UVs (float64; no copy
+    when they already are, C-ordered). numpy reduces, broadcasts and
+    strides over the short last axis slowly: on lion's 30k faces a
+    rotation took 1.9 ms that way and 0.06 ms as a complex product, the
+    bounding box 2.4 ms and 0.12 ms."""
+    return np.ascontiguousarray(uv, dtype=np.float64).view(np.complex128)[..., 0]
+
+
+def _real(z: np.ndarray) -> np.ndarray:
+    """(m, 3, 2) float64 corner UVs from their (m, 3) complex form."""
+    return np.ascontiguousarray(z).view(np.float64).reshape(*z.shape, 2)
+
+
 def signed_areas(uv: np.ndarray) -> np.ndarray:
     """Signed area of each UV triangle; positive when counter-clockwise.
 
@@ -40,18 +54,19 @@ def island_bounds(uv: np.ndarray, island_of_face: np.ndarray, n_islands: int):
     upper = np.zeros((n_islands, 2))
     if len(island_of_face) == 0:
         return lower, upper
-    # corner by corner: numpy reduces the short middle axis slowly
-    per_face_min = np.minimum(np.minimum(uv[:, 0], uv[:, 1]), uv[:, 2])
-    per_face_max = np.maximum(np.maximum(uv[:, 0], uv[:, 1]), uv[:, 2])
+    z = _complex(uv)
+    parts = (z.real, z.imag)  # (m, 3) each
     if n_islands == 1:
-        return per_face_min.min(axis=0)[None], per_face_max.max(axis=0)[None]
+        return np.array([[p.min() for p in parts]]), np.array([[p.max() for p in parts]])
     order = np.argsort(island_of_face, kind="stable")
     islands = island_of_face[order]
     starts = np.flatnonzero(np.r_[True, islands[1:] != islands[:-1]])
-    per_face_min, per_face_max = per_face_min[order], per_face_max[order]
     present = islands[starts]
-    lower[present] = np.minimum.reduceat(per_face_min, starts, axis=0)
-    upper[present] = np.maximum.reduceat(per_face_max, starts, axis=0)
+    for axis, p in enumerate(parts):  # corner by corner, then island by island
+        low = np.minimum(np.minimum(p[:, 0], p[:, 1]), p[:, 2])[order]
+        high = np.maximum(np.maximum(p[:, 0], p[:, 1]), p[:, 2])[order]
+        lower[present, axis] = np.minimum.reduceat(low, starts)
+        upper[present, axis] = np.maximum.reduceat(high, starts)
     return lower, upper
 
 
@@ -108,10 +123,9 @@ def rotate_islands(uv: np.ndarray, island_of_face: np.ndarray, angles: np.ndarra
 
     :arg uv: (m, 3, 2); :arg island_of_face: (m,); :arg angles: per island.
     """
-    c = np.cos(angles)[island_of_face][:, None]
-    s = np.sin(angles)[island_of_face][:, None]
-    x, y = uv[..., 0], uv[..., 1]
-    return np.stack([c * x - s * y, s * x + c * y], axis=-1)
+    turn = np.exp(1j * np.asarray(angles, dtype=np.float64))
+    z = _complex(uv)
+    return _real(z * turn[0] if len(turn) == 1 else z * turn[island_of_face][:, None])
 
 
 def shelf_layout(
@@ -182,11 +196,15 @@ def shelf_layout(
 
     result = []
     first = 0
+    shifts = (place - lower) @ np.array([1, 1j])  # per island, as u + iv
     for uv, island_of_face, count, kept in zip(uvs, islands_of_faces, island_counts, keep):
-        shift = (place - lower)[first : first + count]
-        placed = (uv + shift[island_of_face][:, None, :]) * scale + margin
-        stays = kept[island_of_face]
-        placed[stays] = uv[stays]
+        shift = shifts[first : first + count]
+        z = _complex(uv)
+        z = z + (shift[0] if count == 1 else shift[island_of_face][:, None])
+        placed = _real(z * scale + margin * (1 + 1j))
+        if kept.any():
+            stays = kept[island_of_face]
+            placed[stays] = uv[stays]
         result.append(placed)
         first += count
     return result

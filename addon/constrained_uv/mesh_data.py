@@ -393,7 +393,7 @@ def write_corner_uvs(
 def write_flipped(mesh: bpy.types.Mesh, polygons: np.ndarray, flipped: np.ndarray) -> None:
     """Store the flip state of the unwrapped polygons in the ``cuv_flipped`` attribute.
 
-    :arg polygons: the polygons that were unwrapped (others keep their value).
+    :arg polygons: the polygons that were unwrapped, each once (others keep their value).
     :arg flipped: the polygons among them with a flipped triangle.
     """
     attribute = _attribute(mesh, FLIPPED_ATTRIBUTE, "FACE", "BOOLEAN")
@@ -401,8 +401,13 @@ def write_flipped(mesh: bpy.types.Mesh, polygons: np.ndarray, flipped: np.ndarra
         if FLIPPED_ATTRIBUTE in mesh.attributes:
             mesh.attributes.remove(mesh.attributes[FLIPPED_ATTRIBUTE])
         attribute = mesh.attributes.new(FLIPPED_ATTRIBUTE, "BOOLEAN", "FACE")
-    values = _get(attribute.data, "value", len(mesh.polygons), bool)
-    values[np.asarray(polygons, dtype=np.int64)] = False
+    polygons = np.asarray(polygons, dtype=np.int64)
+    # Every polygon unwrapped (the usual case): nothing of the old values to keep.
+    if len(polygons) == len(mesh.polygons):
+        values = np.zeros(len(mesh.polygons), dtype=bool)
+    else:
+        values = _get(attribute.data, "value", len(mesh.polygons), bool)
+        values[polygons] = False
     values[np.asarray(flipped, dtype=np.int64)] = True
     attribute.data.foreach_set("value", values)
 
