@@ -57,7 +57,9 @@ constexpr Eigen::Index kSplitFrom = 14000;
 // whole factorisations it runs with (CLI), the analysis took 1.4-2.0 of
 // them on armadillo, 1.8-2.5 on diplodocus, 2.0-3.2 on man (17.6k
 // unknowns) and 1.1 on bunny00 with its rows (38k), where re-weighting
-// stops after two iterations.
+// stops after two iterations: by the third it is mostly done, where the
+// second would wait for most of an iteration below 30k unknowns. CLI,
+// medians of 9 interleaved over 8 cases: 0.987 of the time.
 constexpr int kSplitTakenAt = 3;
 constexpr Eigen::Index kSplitSecondFrom = 30000;
 // The coupled system's split is analysed beside step 1, before anyone
