@@ -10,11 +10,8 @@
 #include "cuv/cancel.h"
 #include "cuv/linalg/lagged_cholesky.h"
 #include "cuv/linalg/sparse_cholesky.h"
-#include "cuv/local_repair.h"
-#include "cuv/metrics.h"
+#include "cuv/row_projector.h"
 #include "cuv/step_system.h"
-#include "cuv/tutte.h"
-#include "cuv/untangle.h"
 
 namespace cuv {
 namespace {
@@ -25,15 +22,6 @@ double face_energy(const Eigen::Matrix2d& J) {
   const double det = J.determinant();
   if (!(det > 0)) return kInf;
   return J.squaredNorm() * (1 + 1 / (det * det));  // |J|^2 + |J^-1|^2 in 2D
-}
-
-double total_energy(const std::vector<FaceGeometry>& faces, const MatX2d& uv) {
-  double e = 0, a = 0;
-  for (const FaceGeometry& d : faces) {
-    e += d.area * face_energy(face_jacobian(d, uv));
-    a += d.area;
-  }
-  return e / a;
 }
 
 // Closed-form signed SVD of a 2x2 matrix: J = Rot(phi) diag(s1, s2) Rot(theta),
@@ -78,31 +66,6 @@ double max_flip_free_step(const std::vector<FaceGeometry>& faces, const MatX2d& 
     best = std::min(best, t);
   }
   return best;
-}
-
-// The similarity of the start (rotation, scale, translation; scales at 1)
-// that brings it closest to the constraint rows: a flip-free map stays
-// flip-free, and the refinement has less far to go.
-MatX2d fit_to_rows(const EdgeRows& rows, const MatX2d& uv) {
-  const int n = static_cast<int>(uv.rows()), size = 2 * n + rows.scales;
-  if (rows.C.rows() == 0) return uv;
-  Eigen::MatrixXd basis = Eigen::MatrixXd::Zero(size, 4);
-  basis.col(0) << uv.col(0), uv.col(1), Eigen::VectorXd::Zero(rows.scales);
-  basis.col(1) << -uv.col(1), uv.col(0), Eigen::VectorXd::Zero(rows.scales);
-  basis.col(2).head(n).setOnes();
-  basis.col(3).segment(n, n).setOnes();
-  Eigen::VectorXd ones = Eigen::VectorXd::Zero(size);
-  ones.tail(rows.scales).setOnes();
-  const Eigen::MatrixXd A = rows.C * basis;
-  const Eigen::VectorXd rhs = rows.d - rows.C * ones;
-  const Eigen::Vector4d p = A.colPivHouseholderQr().solve(rhs);
-  if (!p.allFinite() || std::hypot(p(0), p(1)) == 0) return uv;
-  MatX2d out(n, 2);
-  out.col(0) = p(0) * uv.col(0) - p(1) * uv.col(1);
-  out.col(1) = p(1) * uv.col(0) + p(0) * uv.col(1);
-  out.col(0).array() += p(2);
-  out.col(1).array() += p(3);
-  return out;
 }
 
 // The SLIM proxy's Newton steps, H dx = b - H x0 for the proxy sum 1/2
@@ -168,8 +131,35 @@ class ProxySteps {
 
 }  // namespace
 
-double symmetric_dirichlet(const TriMesh& mesh, const LocalFrames& frames, const MatX2d& uv) {
-  return total_energy(face_geometry(mesh, frames), uv);
+double symmetric_dirichlet(const std::vector<FaceGeometry>& faces, const MatX2d& uv) {
+  double e = 0, a = 0;
+  for (const FaceGeometry& d : faces) {
+    e += d.area * face_energy(face_jacobian(d, uv));
+    a += d.area;
+  }
+  return e / a;
+}
+
+MatX2d fit_to_rows(const EdgeRows& rows, const MatX2d& uv) {
+  const int n = static_cast<int>(uv.rows()), size = 2 * n + rows.scales;
+  if (rows.C.rows() == 0) return uv;
+  Eigen::MatrixXd basis = Eigen::MatrixXd::Zero(size, 4);
+  basis.col(0) << uv.col(0), uv.col(1), Eigen::VectorXd::Zero(rows.scales);
+  basis.col(1) << -uv.col(1), uv.col(0), Eigen::VectorXd::Zero(rows.scales);
+  basis.col(2).head(n).setOnes();
+  basis.col(3).segment(n, n).setOnes();
+  Eigen::VectorXd ones = Eigen::VectorXd::Zero(size);
+  ones.tail(rows.scales).setOnes();
+  const Eigen::MatrixXd A = rows.C * basis;
+  const Eigen::VectorXd rhs = rows.d - rows.C * ones;
+  const Eigen::Vector4d p = A.colPivHouseholderQr().solve(rhs);
+  if (!p.allFinite() || std::hypot(p(0), p(1)) == 0) return uv;
+  MatX2d out(n, 2);
+  out.col(0) = p(0) * uv.col(0) - p(1) * uv.col(1);
+  out.col(1) = p(1) * uv.col(0) + p(0) * uv.col(1);
+  out.col(0).array() += p(2);
+  out.col(1).array() += p(3);
+  return out;
 }
 
 RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
@@ -195,7 +185,7 @@ RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, con
     x0.tail(rows.scales).setOnes();
   }
   Eigen::VectorXd alpha = x0.tail(rows.scales);
-  out.energy_start = total_energy(faces, out.uv);
+  out.energy_start = symmetric_dirichlet(faces, out.uv);
   if (!std::isfinite(out.energy_start)) return out;  // the start must be flip-free
 
   FaceSystem system(faces, n, rows);
@@ -255,7 +245,7 @@ RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, con
     double trial_energy = kInf;
     for (int k = 0; k < 30; ++k, t *= 0.5) {
       trial = out.uv + t * dir;
-      trial_energy = total_energy(faces, trial);
+      trial_energy = symmetric_dirichlet(faces, trial);
       if (std::isfinite(trial_energy) && (!feasible || trial_energy <= energy)) break;
     }
     if (!std::isfinite(trial_energy) || (feasible && trial_energy > energy)) break;
@@ -271,111 +261,6 @@ RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, con
   out.success = std::isfinite(energy) && out.violation < 1e-10 && inverted_faces(faces, out.uv) == 0 &&
                 (alpha.array() > 0).all();
   return out;
-}
-
-}  // namespace cuv
-
-namespace cuv {
-
-namespace {
-
-MatX2d scaled_tutte(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology) {
-  MatX2d start = tutte_embedding(mesh, topology);
-  double area2 = 0, area3 = 0;  // at the mesh's own scale, where the energy is lowest
-  for (auto f : mesh.faces()) {
-    area2 += signed_uv_area(mesh, start, f);
-    area3 += frames.area[f.idx()];
-  }
-  return start * std::sqrt(area3 / area2);
-}
-
-}  // namespace
-
-StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology,
-                         const std::vector<double>& theta, const IslandConstraints& constraints,
-                         const Options& options, MatX2d& uv, std::vector<int>& flipped,
-                         RepairScope scope, const std::vector<FaceGeometry>* made) {
-  StageReport report;
-  std::vector<FaceGeometry> own;
-  if (!made) own = face_geometry(mesh, frames);
-  const std::vector<FaceGeometry>& faces = made ? *made : own;  // once for every stage
-  const int n = static_cast<int>(mesh.n_vertices());
-  report.energy_before = total_energy(faces, uv);
-  report.energy_after = report.energy_before;
-  const bool wanted = flipped.empty() ? options.minimize_distortion : options.refine;
-  if (!wanted || options.refine_iterations <= 0) return report;
-  const EdgeRows rows = build_edge_rows(mesh, frames, theta, constraints, true);
-  // Flipped faces left: first where they are (local_repair.h).
-  LocalRepair local;
-  if (!flipped.empty()) {
-    const MatX2d uv_before = scope == RepairScope::local ? uv : MatX2d();
-    const std::vector<int> flipped_before = scope == RepairScope::local ? flipped : std::vector<int>();
-    // (the local scope's caller resumes re-weighting where a cluster is stuck)
-    local = repair_flips_locally(mesh, faces, rows, options, uv, flipped,
-                                 scope == RepairScope::local ? StuckCluster::give_up : StuckCluster::grow);
-    if (!local.success && scope == RepairScope::local) {  // as it came: the caller goes on another way
-      uv = uv_before;
-      flipped = flipped_before;
-      report.refine_iterations = local.iterations;
-      return report;
-    }
-    if (local.success) {
-      report.stage = "local untangle";
-      report.refine_iterations = local.iterations;
-      report.energy_after = total_energy(faces, uv);
-    }
-  }
-  if (flipped.empty()) {
-    if (local.success && !options.minimize_distortion) return report;
-    const RefineResult r = refine_flip_free(faces, n, rows, uv, options.refine_iterations,
-                                            options.refine_tolerance);
-    report.refine_iterations += r.iterations;
-    if (r.success && r.energy_end < report.energy_after) {
-      uv = r.uv;
-      report.stage = local.success ? "local untangle+refinement" : "refinement";
-      report.energy_after = r.energy_end;
-    }
-    return report;
-  }
-  // Still flipped: untangle the whole island with the rows hard, from the
-  // re-weighted map (it satisfies them) and else from a Tutte map projected
-  // onto them; then refine. Without rows the Tutte start alone is flip-free:
-  // refine from it.
-  const bool constrained = rows.C.rows() > 0;
-  int untangle_iterations = local.iterations;
-  auto take = [&](const MatX2d& map, int iterations, const char* stage, double energy) {
-    uv = map;
-    flipped.clear();
-    report.stage = stage;
-    report.refine_iterations = untangle_iterations + iterations;
-    report.energy_after = energy;
-  };
-  auto untangle_and_refine = [&](const MatX2d& start) {
-    if (options.untangle_iterations <= 0) return false;
-    const UntangleResult u = untangle(faces, n, rows, start, options.untangle_iterations);
-    untangle_iterations += u.iterations;
-    if (!u.success) return false;
-    const RefineResult r = refine_flip_free(faces, n, rows, u.uv, options.refine_iterations,
-                                            options.refine_tolerance);
-    if (r.success && r.energy_end <= r.energy_start)
-      take(r.uv, r.iterations, "untangle+refinement", r.energy_end);
-    else
-      take(u.uv, 0, "untangle", total_energy(faces, u.uv));
-    return true;
-  };
-  if (constrained) {
-    // (the refinement from the infeasible Tutte map takes steps towards the
-    // rows too short to reach them: untangle from its projection instead)
-    if (untangle_and_refine(uv) || untangle_and_refine(fit_to_rows(rows, scaled_tutte(mesh, frames, topology)))) return report;
-    report.refine_iterations = untangle_iterations;
-    return report;
-  }
-  const MatX2d tutte = scaled_tutte(mesh, frames, topology);
-  const RefineResult r = refine_flip_free(faces, n, rows, tutte, options.refine_iterations,
-                                          options.refine_tolerance);
-  report.refine_iterations = r.iterations;
-  if (r.success) take(r.uv, r.iterations, "refinement", r.energy_end);
-  return report;
 }
 
 }  // namespace cuv

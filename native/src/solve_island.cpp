@@ -10,7 +10,7 @@
 #include "cuv/face_system.h"
 #include "cuv/frames.h"
 #include "cuv/injectivity.h"
-#include "cuv/refine.h"
+#include "cuv/refine_stage.h"
 #include "cuv/rotations.h"
 #include "cuv/stitch.h"
 #include "cuv/stitch_ahead.h"

@@ -8,6 +8,7 @@
 #include "cuv/local_repair.h"
 #include "cuv/parallel.h"
 #include "cuv/refine.h"
+#include "cuv/refine_stage.h"
 #include "cuv/solve_island.h"
 #include "geometry_checks.h"
 #include "island_steps.h"

@@ -11,7 +11,7 @@
 #include "cuv/lower_constraints.h"
 #include "cuv/metrics.h"
 #include "cuv/options.h"
-#include "cuv/refine.h"
+#include "cuv/refine_stage.h"
 
 namespace cuv {
 

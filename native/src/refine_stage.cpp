@@ -1,0 +1,114 @@
+#include "cuv/refine_stage.h"
+
+#include <cmath>
+
+#include "cuv/edge_rows.h"
+#include "cuv/local_repair.h"
+#include "cuv/metrics.h"
+#include "cuv/refine.h"
+#include "cuv/tutte.h"
+#include "cuv/untangle.h"
+
+namespace cuv {
+namespace {
+
+MatX2d scaled_tutte(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology) {
+  MatX2d start = tutte_embedding(mesh, topology);
+  double area2 = 0, area3 = 0;  // at the mesh's own scale, where the energy is lowest
+  for (auto f : mesh.faces()) {
+    area2 += signed_uv_area(mesh, start, f);
+    area3 += frames.area[f.idx()];
+  }
+  return start * std::sqrt(area3 / area2);
+}
+
+}  // namespace
+
+StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology,
+                         const std::vector<double>& theta, const IslandConstraints& constraints,
+                         const Options& options, MatX2d& uv, std::vector<int>& flipped,
+                         RepairScope scope, const std::vector<FaceGeometry>* made) {
+  StageReport report;
+  std::vector<FaceGeometry> own;
+  if (!made) own = face_geometry(mesh, frames);
+  const std::vector<FaceGeometry>& faces = made ? *made : own;  // once for every stage
+  const int n = static_cast<int>(mesh.n_vertices());
+  report.energy_before = symmetric_dirichlet(faces, uv);
+  report.energy_after = report.energy_before;
+  const bool wanted = flipped.empty() ? options.minimize_distortion : options.refine;
+  if (!wanted || options.refine_iterations <= 0) return report;
+  const EdgeRows rows = build_edge_rows(mesh, frames, theta, constraints, true);
+  // Flipped faces left: first where they are (local_repair.h).
+  LocalRepair local;
+  if (!flipped.empty()) {
+    const MatX2d uv_before = scope == RepairScope::local ? uv : MatX2d();
+    const std::vector<int> flipped_before = scope == RepairScope::local ? flipped : std::vector<int>();
+    // (the local scope's caller resumes re-weighting where a cluster is stuck)
+    local = repair_flips_locally(mesh, faces, rows, options, uv, flipped,
+                                 scope == RepairScope::local ? StuckCluster::give_up : StuckCluster::grow);
+    if (!local.success && scope == RepairScope::local) {  // as it came: the caller goes on another way
+      uv = uv_before;
+      flipped = flipped_before;
+      report.refine_iterations = local.iterations;
+      return report;
+    }
+    if (local.success) {
+      report.stage = "local untangle";
+      report.refine_iterations = local.iterations;
+      report.energy_after = symmetric_dirichlet(faces, uv);
+    }
+  }
+  if (flipped.empty()) {
+    if (local.success && !options.minimize_distortion) return report;
+    const RefineResult r = refine_flip_free(faces, n, rows, uv, options.refine_iterations,
+                                            options.refine_tolerance);
+    report.refine_iterations += r.iterations;
+    if (r.success && r.energy_end < report.energy_after) {
+      uv = r.uv;
+      report.stage = local.success ? "local untangle+refinement" : "refinement";
+      report.energy_after = r.energy_end;
+    }
+    return report;
+  }
+  // Still flipped: untangle the whole island with the rows hard, from the
+  // re-weighted map (it satisfies them) and else from a Tutte map projected
+  // onto them; then refine. Without rows the Tutte start alone is flip-free:
+  // refine from it.
+  const bool constrained = rows.C.rows() > 0;
+  int untangle_iterations = local.iterations;
+  auto take = [&](const MatX2d& map, int iterations, const char* stage, double energy) {
+    uv = map;
+    flipped.clear();
+    report.stage = stage;
+    report.refine_iterations = untangle_iterations + iterations;
+    report.energy_after = energy;
+  };
+  auto untangle_and_refine = [&](const MatX2d& start) {
+    if (options.untangle_iterations <= 0) return false;
+    const UntangleResult u = untangle(faces, n, rows, start, options.untangle_iterations);
+    untangle_iterations += u.iterations;
+    if (!u.success) return false;
+    const RefineResult r = refine_flip_free(faces, n, rows, u.uv, options.refine_iterations,
+                                            options.refine_tolerance);
+    if (r.success && r.energy_end <= r.energy_start)
+      take(r.uv, r.iterations, "untangle+refinement", r.energy_end);
+    else
+      take(u.uv, 0, "untangle", symmetric_dirichlet(faces, u.uv));
+    return true;
+  };
+  if (constrained) {
+    // (the refinement from the infeasible Tutte map takes steps towards the
+    // rows too short to reach them: untangle from its projection instead)
+    if (untangle_and_refine(uv) || untangle_and_refine(fit_to_rows(rows, scaled_tutte(mesh, frames, topology)))) return report;
+    report.refine_iterations = untangle_iterations;
+    return report;
+  }
+  const MatX2d tutte = scaled_tutte(mesh, frames, topology);
+  const RefineResult r = refine_flip_free(faces, n, rows, tutte, options.refine_iterations,
+                                          options.refine_tolerance);
+  report.refine_iterations = r.iterations;
+  if (r.success) take(r.uv, r.iterations, "refinement", r.energy_end);
+  return report;
+}
+
+}  // namespace cuv
