@@ -97,9 +97,7 @@ class ProxySteps {
         solver_ = std::make_shared<LaggedCholesky>("refinement", LaggedCholesky::Settings{});  // exact
     }
     const Eigen::VectorXd rhs = b - system_.matrix().selfadjointView<Eigen::Lower>() * x0;
-    const double rho = 1e4 * system_.max_diagonal();
-    if (reduced_->C().rows()) system_.add_CtC(rho);
-    if (!reduced_->solve(*solver_, system_.matrix(), rhs, rho, step)) return false;
+    if (!reduced_->solve(*solver_, system_, rhs, 1e4 * system_.max_diagonal(), step)) return false;
     if (projector_.ok()) step = projector_.project(step, rows_.d - rows_.C * x0);
     return true;
   }

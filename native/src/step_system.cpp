@@ -62,11 +62,12 @@ Eigen::VectorXd StepSystem::expand(const Eigen::VectorXd& v) const {
   return out;
 }
 
-bool StepSystem::solve(LaggedCholesky& solver, const Eigen::SparseMatrix<double>& full, const Eigen::VectorXd& rhs,
-                       double rho, Eigen::VectorXd& dx) {
+bool StepSystem::solve(LaggedCholesky& solver, FaceSystem& system, const Eigen::VectorXd& rhs, double rho,
+                       Eigen::VectorXd& dx) {
+  if (C_.rows()) system.add_CtC(rho);  // (a row that holds an unknown alone adds to no free entry)
   const Eigen::VectorXd b = restrict(rhs);
   Eigen::VectorXd lambda = Eigen::VectorXd::Zero(C_.rows()), x = Eigen::VectorXd::Zero(b.size());
-  if (!empty() && !solver.set_matrix(matrix(full))) return false;
+  if (!empty() && !solver.set_matrix(matrix(system.matrix()))) return false;
   for (int k = 0; k < 20 && !empty(); ++k) {
     if (!solver.solve(b - (C_.rows() ? Eigen::VectorXd(C_.transpose() * lambda) : Eigen::VectorXd::Zero(b.size())),
                       x))

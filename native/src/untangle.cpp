@@ -171,11 +171,10 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
     const double scale = system.max_diagonal();
     system.add_diagonal(1e-8 * scale);
     const double rho = 1e4 * scale;
-    if (rows.C.rows()) system.add_CtC(rho);
     // Newton step restricted to C dx = 0 (augmented Lagrangian over the
     // free unknowns, then exact projection)
     Eigen::VectorXd dx;
-    if (!step.solve(solver, system.matrix(), -g, rho, dx)) break;
+    if (!step.solve(solver, system, -g, rho, dx)) break;
     dx = projector.project(dx, zero_target);
     // line search: Armijo on the smooth energy, alphas kept positive
     double t = 1;

@@ -14,6 +14,7 @@
 #include <Eigen/SparseCore>
 
 #include "cuv/edge_rows.h"
+#include "cuv/face_system.h"
 #include "cuv/linalg/lagged_cholesky.h"
 
 namespace cuv {
@@ -39,27 +40,26 @@ class StepSystem {
  public:
   // pattern: the FaceSystem's matrix over the rows' unknowns, compressed
   StepSystem(const EdgeRows& rows, const Eigen::SparseMatrix<double>& pattern);
-  bool empty() const { return dof_.empty(); }  // every unknown held: the step is 0
-  // the rows that do not hold an unknown alone, over the free unknowns (a
-  // step keeps C dx = 0 on them)
-  const Eigen::SparseMatrix<double>& C() const { return C_; }
-  // the free unknowns' block's pattern (its values: the last matrix()'s)
+  // the free unknowns' block's pattern (its values: the last solve's)
   const Eigen::SparseMatrix<double>& pattern() const { return M_; }
+  // The step A dx = rhs over the free unknowns with C dx = 0 on the rows
+  // that do not hold an unknown alone, by an augmented Lagrangian of
+  // penalty rho (A: the system's matrix, to which rho C^T C is added where
+  // such rows are; its free block solved by `solver`), loosely: the
+  // caller's exact projection finishes it. dx: every unknown, the held
+  // ones 0. False when the solver found the matrix not positive definite.
+  bool solve(LaggedCholesky& solver, FaceSystem& system, const Eigen::VectorXd& rhs, double rho,
+             Eigen::VectorXd& dx);
+
+ private:
+  bool empty() const { return dof_.empty(); }  // every unknown held: the step is 0
   // the free unknowns' block of the FaceSystem's matrix, filled as it is now
   const Eigen::SparseMatrix<double>& matrix(const Eigen::SparseMatrix<double>& full);
   Eigen::VectorXd restrict(const Eigen::VectorXd& v) const;  // the free unknowns' entries
   Eigen::VectorXd expand(const Eigen::VectorXd& v) const;    // and back, the held ones 0
-  // The step A dx = rhs over the free unknowns with C() dx = 0, by an
-  // augmented Lagrangian of penalty rho (A: `full`, the FaceSystem's matrix
-  // with rho C^T C added, its free block solved by `solver`), loosely: the
-  // caller's exact projection finishes it. dx: every unknown, the held ones
-  // 0. False when the solver found the matrix not positive definite.
-  bool solve(LaggedCholesky& solver, const Eigen::SparseMatrix<double>& full, const Eigen::VectorXd& rhs,
-             double rho, Eigen::VectorXd& dx);
 
- private:
   std::vector<int> index_, dof_, from_;
-  Eigen::SparseMatrix<double> C_, M_;
+  Eigen::SparseMatrix<double> C_, M_;  // the other rows over the free unknowns; the free block
 };
 
 }  // namespace cuv
