@@ -293,11 +293,11 @@ constexpr int kRightPatience = 20;
 
 // Untangles a patch (as untangle() does), its tail on a sub-patch. The
 // result's alpha is the scales' where the tail began: the refinement and
-// the caller take the scales from the UVs. `solver`: the whole patch's
-// (UntangleSchedule::solver), for the refinement.
+// the caller take the scales from the UVs. `setup`: the whole patch's
+// (UntangleSchedule::setup), for the refinement.
 UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const MatX2d& start,
                               const std::vector<double>& min_det, int iterations, StuckCluster on_stuck,
-                              bool& tail_done, std::shared_ptr<LaggedCholesky>& solver) {
+                              bool& tail_done, std::shared_ptr<StepSetup>& setup) {
   tail_done = false;
   const int nl = static_cast<int>(patch.vertex.size());
   UntangleSchedule plan;
@@ -306,7 +306,7 @@ UntangleResult untangle_patch(const Patch& patch, const EdgeRows& rows, const Ma
   if (on_stuck == StuckCluster::give_up) plan.stuck_patience = kStuckPatience;
   plan.right_patience = kRightPatience;
   UntangleResult u = untangle(patch.faces, nl, rows, start, iterations, &min_det, &plan);
-  solver = plan.solver;  // (the later stages on the whole patch go on with it)
+  setup = plan.setup;  // (the later stages on the whole patch go on with it)
   if (!plan.stopped) return u;
   UntangleResult whole = u;  // counts over every stage
   auto go_on = [&whole](const UntangleResult& later) {  // a later stage's map, counted on top
@@ -403,16 +403,16 @@ Attempt repair_patch(const RepairInputs& in, const Patch& patch, MatX2d& uv, int
   MatX2d start(nl, 2);
   for (int l = 0; l < nl; ++l) start.row(l) = uv.row(patch.vertex[l]);
   const std::vector<double> min_det = least_determinants(mesh, patch, diagonal);
-  std::shared_ptr<LaggedCholesky> solver;
+  std::shared_ptr<StepSetup> setup;
   const UntangleResult u =
-      untangle_patch(patch, local_rows, start, min_det, iterations, in.on_stuck, out.tail, solver);
+      untangle_patch(patch, local_rows, start, min_det, iterations, in.on_stuck, out.tail, setup);
   out.iterations += u.iterations;
   out.stuck = !u.success && u.flipped_best >= u.flipped_start;
   out.capped = !u.success && u.iterations >= iterations;
   if (!u.success) return out;
   const RefineResult r =
       refine_flip_free(patch.faces, nl, local_rows, u.uv, std::min(kPatchRefineIterations, options.refine_iterations),
-                       options.refine_tolerance, solver);
+                       options.refine_tolerance, setup);
   out.iterations += r.iterations;
   // the refined patch if it is better and keeps the margin, else the untangled one
   const bool refined = r.success && r.energy_end <= r.energy_start;

@@ -11,7 +11,7 @@
 #include "cuv/linalg/lagged_cholesky.h"
 #include "cuv/linalg/sparse_cholesky.h"
 #include "cuv/row_projector.h"
-#include "cuv/step_system.h"
+#include "cuv/step_setup.h"
 
 namespace cuv {
 namespace {
@@ -81,23 +81,23 @@ double max_flip_free_step(const std::vector<FaceGeometry>& faces, const MatX2d& 
 // other map, each step solves the whole system towards C x = d.
 class ProxySteps {
  public:
-  // solver: the untangling's of the same faces and rows, if any (its
-  // analysis serves here too)
-  ProxySteps(FaceSystem& system, const EdgeRows& rows, const RowProjector& projector,
-             std::shared_ptr<LaggedCholesky> solver)
-      : system_(system), rows_(rows), projector_(projector), solver_(std::move(solver)) {}
+  // setup: the faces' and rows' (step_setup.h), its solver the
+  // untangling's if one ran on them (its analysis serves here too)
+  ProxySteps(StepSetup& setup, const EdgeRows& rows)
+      : system_(setup.system), step_(setup.step), rows_(rows), projector_(setup.projector),
+        solver_(setup.solver) {}
 
   // false when the matrix is not positive definite
   bool within_rows(const Eigen::VectorXd& b, const Eigen::VectorXd& x0, Eigen::VectorXd& step) {
-    if (!reduced_) {
-      reduced_ = std::make_unique<StepSystem>(rows_, system_.matrix());
-      if (solver_ && solver_->serves(reduced_->pattern()))
+    if (!started_) {
+      started_ = true;
+      if (solver_ && solver_->serves(step_.pattern()))
         solver_->refresh();  // (its last factor is another energy's)
       else
         solver_ = std::make_shared<LaggedCholesky>("refinement", LaggedCholesky::Settings{});  // exact
     }
     const Eigen::VectorXd rhs = b - system_.matrix().selfadjointView<Eigen::Lower>() * x0;
-    if (!reduced_->solve(*solver_, system_, rhs, 1e4 * system_.max_diagonal(), step)) return false;
+    if (!step_.solve(*solver_, system_, rhs, 1e4 * system_.max_diagonal(), step)) return false;
     if (projector_.ok()) step = projector_.project(step, rows_.d - rows_.C * x0);
     return true;
   }
@@ -120,10 +120,11 @@ class ProxySteps {
 
  private:
   FaceSystem& system_;
+  StepSystem& step_;
   const EdgeRows& rows_;
   const RowProjector& projector_;
   std::shared_ptr<LaggedCholesky> solver_;
-  std::unique_ptr<StepSystem> reduced_;
+  bool started_ = false;  // within_rows has chosen its solver
   std::unique_ptr<SparseCholesky> whole_;
 };
 
@@ -168,10 +169,11 @@ RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, co
 
 RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, const EdgeRows& rows,
                               const MatX2d& start, int max_iterations, double tolerance,
-                              std::shared_ptr<LaggedCholesky> solver) {
+                              std::shared_ptr<StepSetup> setup) {
   const int size = 2 * n + rows.scales;
   RefineResult out;
-  RowProjector projector(rows);
+  if (!setup) setup = std::make_shared<StepSetup>(faces, n, rows);
+  const RowProjector& projector = setup->projector;
   // a start that satisfies the rows keeps its scales; any other is first
   // brought as close to them as a similarity can (scales at 1)
   Eigen::VectorXd x0 = projector.with_alpha(start);
@@ -186,8 +188,8 @@ RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, con
   out.energy_start = symmetric_dirichlet(faces, out.uv);
   if (!std::isfinite(out.energy_start)) return out;  // the start must be flip-free
 
-  FaceSystem system(faces, n, rows);
-  ProxySteps steps(system, rows, projector, std::move(solver));
+  FaceSystem& system = setup->system;
+  ProxySteps steps(*setup, rows);
   auto stack = [&](const MatX2d& uv, const Eigen::VectorXd& a) {
     Eigen::VectorXd x(size);
     x << uv.col(0), uv.col(1), a;

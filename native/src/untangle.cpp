@@ -95,7 +95,9 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
   plan.short_faces.clear();
   const int s = rows.scales;
   UntangleResult out;
-  RowProjector projector(rows);
+  if (!plan.setup) plan.setup = std::make_shared<StepSetup>(faces, n, rows);
+  StepSetup& setup = *plan.setup;
+  const RowProjector& projector = setup.projector;
   Eigen::VectorXd x = projector.feasible(start);
   if (s && !(x.tail(s).array() > 0).all()) {
     // some constrained edge would point backwards: keep every scale near 1
@@ -123,11 +125,11 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
     return out;
   }
 
-  FaceSystem system(faces, n, rows);
-  StepSystem step(rows, system.matrix());
-  if (!plan.solver || !plan.solver->serves(step.pattern()))
-    plan.solver = std::make_shared<LaggedCholesky>("untangling", kStepSolves);
-  LaggedCholesky& solver = *plan.solver;
+  FaceSystem& system = setup.system;
+  StepSystem& step = setup.step;
+  if (!setup.solver || !setup.solver->serves(step.pattern()))
+    setup.solver = std::make_shared<LaggedCholesky>("untangling", kStepSolves);
+  LaggedCholesky& solver = *setup.solver;
   double mindet = state.min_det(x);
   double eps = plan.eps > 0 ? plan.eps : std::sqrt(1e-20 + 0.04 * std::pow(std::min(mindet, 0.0), 2));
   const Eigen::VectorXd zero_target = Eigen::VectorXd::Zero(rows.C.rows());

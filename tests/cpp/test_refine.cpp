@@ -273,19 +273,19 @@ TEST(Refine, RefinementWithTheUntanglingsSolverStartsFromAFactorOfItsOwn) {
   cuv::UntangleSchedule plan;
   const cuv::UntangleResult u = cuv::untangle(faces, n, rows, first.uv, 200, nullptr, &plan);
   ASSERT_TRUE(u.success);
-  ASSERT_TRUE(plan.solver);
-  const int factorized = plan.solver->factorizations();
+  ASSERT_TRUE(plan.setup && plan.setup->solver);
+  const int factorized = plan.setup->solver->factorizations();
 
   const cuv::RefineResult own = cuv::refine_flip_free(faces, n, rows, u.uv, 1);
-  const cuv::RefineResult shared = cuv::refine_flip_free(faces, n, rows, u.uv, 1, 1e-6, plan.solver);
+  const cuv::RefineResult shared = cuv::refine_flip_free(faces, n, rows, u.uv, 1, 1e-6, plan.setup);
   ASSERT_TRUE(own.success);
   ASSERT_TRUE(shared.success);
-  EXPECT_EQ(plan.solver->factorizations(), factorized + 1);  // the refinement's first matrix, with it
+  EXPECT_EQ(plan.setup->solver->factorizations(), factorized + 1);  // the refinement's first matrix, with it
   const double diagonal = (own.uv.colwise().maxCoeff() - own.uv.colwise().minCoeff()).norm();
   EXPECT_LT((shared.uv - own.uv).cwiseAbs().maxCoeff(), 1e-12 * diagonal);
 
   // and its later, rougher steps still lower the energy without a flip
-  const cuv::RefineResult more = cuv::refine_flip_free(faces, n, rows, u.uv, 3, 1e-6, plan.solver);
+  const cuv::RefineResult more = cuv::refine_flip_free(faces, n, rows, u.uv, 3, 1e-6, plan.setup);
   ASSERT_TRUE(more.success);
   EXPECT_EQ(flipped(mesh, more.uv), 0);
   EXPECT_LT(more.energy_end, shared.energy_end);

@@ -11,7 +11,7 @@
 
 #include "cuv/edge_rows.h"
 #include "cuv/face_system.h"
-#include "cuv/linalg/lagged_cholesky.h"
+#include "cuv/step_setup.h"
 #include "cuv/types.h"
 
 namespace cuv {
@@ -31,11 +31,12 @@ struct RefineResult {
 RefineResult refine_flip_free(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
                               const MatX2d& start, int max_iterations, double tolerance = 1e-6);
 // The same on a list of faces over n vertices (a patch of an island:
-// local_repair.h); `solver`: the untangling's on the same faces and rows
-// (UntangleSchedule::solver), whose analysis the steps then share.
+// local_repair.h); `setup`: the untangling's on the same faces and rows
+// (UntangleSchedule::setup), whose systems and solver's analysis the
+// steps then share.
 RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, const EdgeRows& rows,
                               const MatX2d& start, int max_iterations, double tolerance = 1e-6,
-                              std::shared_ptr<LaggedCholesky> solver = nullptr);
+                              std::shared_ptr<StepSetup> setup = nullptr);
 
 // Mean symmetric Dirichlet energy of the faces (area weighted; 4 =
 // isometric), infinite if any is flipped.

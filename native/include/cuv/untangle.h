@@ -28,6 +28,7 @@
 #include "cuv/linalg/lagged_cholesky.h"
 #include "cuv/local_frames.h"
 #include "cuv/row_projector.h"
+#include "cuv/step_setup.h"
 #include "cuv/types.h"
 
 namespace cuv {
@@ -53,10 +54,11 @@ struct UntangleSchedule {
   int stop_share = 0;  // or up to 1/stop_share of those short at the start, if more
   bool stopped = false;          // out: it stopped there
   std::vector<int> short_faces;  // out, when stopped: the faces short of min_det
-  // in/out: the Newton steps' solver with its factor (lagged_cholesky.h),
-  // so that a run resumed on the same faces and rows takes the steps the
-  // run would have taken without the stop (another system gets its own)
-  std::shared_ptr<LaggedCholesky> solver;
+  // in/out: what the run built before its first step, the Newton steps'
+  // solver and its factor (lagged_cholesky.h) among it (step_setup.h): a
+  // run resumed on the same faces and rows (and only on them) takes the
+  // steps the run would have taken without the stop, and builds nothing
+  std::shared_ptr<StepSetup> setup;
 };
 
 UntangleResult untangle(const TriMesh& mesh, const LocalFrames& frames, const EdgeRows& rows,
