@@ -91,7 +91,7 @@ class ProxySteps {
   bool within_rows(const Eigen::VectorXd& b, const Eigen::VectorXd& x0, Eigen::VectorXd& step) {
     if (!started_) {
       started_ = true;
-      if (solver_ && solver_->serves(step_.pattern()))
+      if (solver_)  // (made for this setup's step)
         solver_->refresh();  // (its last factor is another energy's)
       else
         solver_ = std::make_shared<LaggedCholesky>("refinement", LaggedCholesky::Settings{});  // exact
@@ -172,7 +172,7 @@ RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, con
                               std::shared_ptr<StepSetup> setup) {
   const int size = 2 * n + rows.scales;
   RefineResult out;
-  if (!setup) setup = std::make_shared<StepSetup>(faces, n, rows);
+  if (!setup || !setup->serves(faces, rows)) setup = std::make_shared<StepSetup>(faces, n, rows);
   const RowProjector& projector = setup->projector;
   // a start that satisfies the rows keeps its scales; any other is first
   // brought as close to them as a similarity can (scales at 1)

@@ -9,6 +9,7 @@
 #include "cuv/cancel.h"
 #include "cuv/linalg/lagged_cholesky.h"
 #include "cuv/metrics.h"
+#include "cuv/step_setup.h"
 #include "cuv/step_system.h"
 #include "cuv/untangle_energy.h"
 
@@ -95,7 +96,7 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
   plan.short_faces.clear();
   const int s = rows.scales;
   UntangleResult out;
-  if (!plan.setup) plan.setup = std::make_shared<StepSetup>(faces, n, rows);
+  if (!plan.setup || !plan.setup->serves(faces, rows)) plan.setup = std::make_shared<StepSetup>(faces, n, rows);
   StepSetup& setup = *plan.setup;
   const RowProjector& projector = setup.projector;
   Eigen::VectorXd x = projector.feasible(start);
@@ -127,8 +128,7 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
 
   FaceSystem& system = setup.system;
   StepSystem& step = setup.step;
-  if (!setup.solver || !setup.solver->serves(step.pattern()))
-    setup.solver = std::make_shared<LaggedCholesky>("untangling", kStepSolves);
+  if (!setup.solver) setup.solver = std::make_shared<LaggedCholesky>("untangling", kStepSolves);
   LaggedCholesky& solver = *setup.solver;
   double mindet = state.min_det(x);
   double eps = plan.eps > 0 ? plan.eps : std::sqrt(1e-20 + 0.04 * std::pow(std::min(mindet, 0.0), 2));

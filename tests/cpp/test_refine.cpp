@@ -9,6 +9,7 @@
 #include "cuv/injectivity.h"
 #include "cuv/metrics.h"
 #include "cuv/refine.h"
+#include "cuv/step_setup.h"
 #include "cuv/rotations.h"
 #include "cuv/solve_island.h"
 #include "cuv/tutte.h"

@@ -11,10 +11,11 @@
 
 #include "cuv/edge_rows.h"
 #include "cuv/face_system.h"
-#include "cuv/step_setup.h"
 #include "cuv/types.h"
 
 namespace cuv {
+
+struct StepSetup;  // step_setup.h
 
 struct RefineResult {
   MatX2d uv;                  // per island vertex

@@ -22,14 +22,24 @@
 namespace cuv {
 
 struct StepSetup {
-  // `rows` must outlive it (the projector refers to them).
+  // `faces` and `rows` must outlive it (the projector refers to the rows).
   StepSetup(const std::vector<FaceGeometry>& faces, int n, const EdgeRows& rows)
-      : projector(rows), system(faces, n, rows), step(rows, system.matrix()) {}
+      : projector(rows), system(faces, n, rows), step(rows, system.matrix()), faces_(&faces), rows_(&rows) {}
+
+  // Made for these very faces and rows (the same objects): a run on others
+  // makes its own.
+  bool serves(const std::vector<FaceGeometry>& faces, const EdgeRows& rows) const {
+    return &faces == faces_ && &rows == rows_;
+  }
 
   RowProjector projector;
   FaceSystem system;  // refilled by every step
   StepSystem step;
-  std::shared_ptr<LaggedCholesky> solver;  // null until a run makes one
+  std::shared_ptr<LaggedCholesky> solver;  // null until a run makes one (for `step`)
+
+ private:
+  const std::vector<FaceGeometry>* faces_;
+  const EdgeRows* rows_;
 };
 
 }  // namespace cuv

@@ -28,10 +28,11 @@
 #include "cuv/linalg/lagged_cholesky.h"
 #include "cuv/local_frames.h"
 #include "cuv/row_projector.h"
-#include "cuv/step_setup.h"
 #include "cuv/types.h"
 
 namespace cuv {
+
+struct StepSetup;  // step_setup.h
 
 struct UntangleResult {
   MatX2d uv;
@@ -56,8 +57,9 @@ struct UntangleSchedule {
   std::vector<int> short_faces;  // out, when stopped: the faces short of min_det
   // in/out: what the run built before its first step, the Newton steps'
   // solver and its factor (lagged_cholesky.h) among it (step_setup.h): a
-  // run resumed on the same faces and rows (and only on them) takes the
-  // steps the run would have taken without the stop, and builds nothing
+  // run resumed on the same faces and rows takes the steps the run would
+  // have taken without the stop, and builds nothing (on others, it makes
+  // a setup of its own)
   std::shared_ptr<StepSetup> setup;
 };
 
