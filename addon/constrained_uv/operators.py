@@ -109,7 +109,8 @@ class UV_OT_constrained_unwrap(bpy.types.Operator):
     )
     max_iterations: IntProperty(
         name="Max Iterations",
-        description="Most re-weighting iterations against flipped triangles (0: solve once); "
+        description="Most re-weighting iterations against flipped triangles (0: solve once; "
+        "constrained edges it turns back are still righted); "
         "the faces still flipped are then untangled where they are",
         default=40,
         min=0,

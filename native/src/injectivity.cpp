@@ -87,8 +87,9 @@ const InjectivityOutcome& Reweighting::run(double few_fraction) {
   // With the refinement on, stop once the flips are few or stalled (the
   // local repair takes them); without it, re-weighting is all there is.
   const size_t few = static_cast<size_t>(few_fraction * static_cast<double>(mesh_.n_faces()));
+  const bool repair_follows = options_.refine && options_.refine_iterations > 0;
   auto leave_to_repair = [&] {
-    if (!options_.refine || options_.refine_iterations <= 0 || !bad_.empty()) return false;
+    if (!repair_follows || !bad_.empty()) return false;
     const size_t now = out_.flipped.size();
     const size_t window = stitcher_.has_rows() ? kStallIterations : kStallIterationsWithoutRows;
     const bool stalled = counts_.size() > window &&
@@ -105,19 +106,25 @@ const InjectivityOutcome& Reweighting::run(double few_fraction) {
   // s over the 16 real meshes); the one re-weighting stops at is polished
   // to round-off (checking that the rows can all hold), and re-weighting
   // resumes if that changed its verdict.
+  auto solve_again = [&] {
+    throw_if_cancelled(options_);
+    for (int a : bad_) scale_weight_[a] *= 10;
+    take([&] { return stitcher_.solve(face_weight_, scale_weight_, Stitcher::Accuracy::draft); }, false);
+    counts_.push_back(out_.flipped.size());
+  };
+  int scale_solves = 0;  // past the limit, at most kScaleSolvesPastLimit in all
   while (true) {
     while (go_on()) {
-      throw_if_cancelled(options_);
       for (int f : faces_to_raise(mesh_, out_.flipped, options_.reweighting, mark_)) {
         const double raised = additive ? face_weight_[f] + options_.flip_weight_increment
                                        : face_weight_[f] * kReweightingFactor;
         face_weight_[f] = std::min(raised, kMaxFaceWeight);
       }
-      for (int a : bad_) scale_weight_[a] *= 10;
-      take([&] { return stitcher_.solve(face_weight_, scale_weight_, Stitcher::Accuracy::draft); }, false);
+      solve_again();
       ++out_.iterations;
-      counts_.push_back(out_.flipped.size());
     }
+    // (bad scales left here mean the limit: go_on stops for nothing else with them)
+    for (; scale_solves < kScaleSolvesPastLimit && repair_follows && !bad_.empty(); ++scale_solves) solve_again();
     if (!stitcher_.needs_polish()) break;
     take([&] { return stitcher_.polish(); }, true);
     counts_.back() = out_.flipped.size();

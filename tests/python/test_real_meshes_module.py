@@ -5,7 +5,10 @@ man.off with one line over the foot's sole: of the faces the line leaves
 flipped, a cluster of 1133 is one the local repair's untangling cannot move
 at 2 rings (no face unflipped in 40 Newton steps) and repairs at 4. A solver
 that gives up on such a cluster leaves those 1133 faces flipped (the
-whole-island untangling fails too).
+whole-island untangling fails too). With the benchmark's 20 lines and 20
+circles and re-weighting held to 8 iterations, step 2 stops with
+constrained edges turned back; a solver that hands that map on leaves
+2777 faces flipped.
 """
 
 import json
@@ -59,6 +62,16 @@ def line_residual(points):
     return np.abs(centred @ normal).max() / length
 
 
+def circle_residual(points):
+    """Largest distance from the best-fit circle (algebraic fit), over its radius."""
+    A = np.column_stack([2 * points, np.ones(len(points))])
+    b = (points ** 2).sum(axis=1)
+    cx, cy, c = np.linalg.lstsq(A, b, rcond=None)[0]
+    centre = np.array([cx, cy])
+    radius = np.sqrt(c + centre @ centre)
+    return np.abs(np.linalg.norm(points - centre, axis=1) - radius).max() / radius
+
+
 def test_man_with_a_line_over_the_foot_is_flip_free():
     verts, tris = read_off_from_tarball("data/meshes/man.off")
     with open(os.path.join(FIXTURES, "man_foot_line.json")) as f:
@@ -90,3 +103,26 @@ def test_man_cut_open_without_constraints_is_flip_free():
     areas = signed_areas(uv)
     assert (areas > 0).sum() == len(tris), "%d faces flipped or degenerate" % (areas <= 0).sum()
     assert result["islands"][0]["stage"] == "local untangle"  # not the whole-island stage
+
+
+def test_man_with_the_benchmark_constraints_stopped_at_8_iterations_is_flip_free():
+    """Re-weighting reaches its limit of 8 with 11 scale multipliers <= 0.
+    The local repair starts only from positive scales; before solves past
+    the limit righted them (on those multipliers' weights alone,
+    injectivity.h), the whole-island stage took over and left 2777 faces
+    flipped."""
+    verts, tris = read_off_from_tarball("data/meshes/man.off")
+    with open(os.path.join(FIXTURES, "man_foot_line.json")) as f:
+        seams = np.array(json.load(f)["seams"], dtype=np.int32)
+    with open(os.path.join(FIXTURES, "man_benchmark_constraints.json")) as f:
+        constraints = json.load(f)["constraints"]
+    result = cuv_native.unwrap(verts, tris, seams, constraints, {"max_iterations": 8})
+    uv = result["uv"]
+    assert np.isfinite(uv).all()
+    areas = signed_areas(uv)
+    assert (areas > 0).sum() == len(tris), "%d faces flipped or degenerate" % (areas <= 0).sum()
+    assert result["islands"][0]["stage"] == "local untangle"
+    for k, c in enumerate(constraints):
+        points = vertex_uvs(tris, uv, c["vertices"])
+        residual = line_residual(points) if c["type"] == "line" else circle_residual(points)
+        assert residual < 1e-9, "constraint %d (%s): residual %g" % (k, c["type"], residual)

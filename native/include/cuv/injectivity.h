@@ -39,7 +39,7 @@ struct InjectivityOutcome {
   int iterations = 0;        // re-weighting solves after the first one
   std::vector<int> flipped;  // faces still flipped at the end
   int bad_scales = 0;        // multipliers still <= 0 at the end
-  std::vector<double> seconds;  // wall time of each solve: the first, then one per iteration
+  std::vector<double> seconds;  // wall time of each solve: the first, then one per later solve
 };
 
 // Growth per iteration of the multiplicative and neighbourhood schedules.
@@ -115,6 +115,16 @@ constexpr double kProgress = 0.9;
 // 0.008 s). With rows the count falls slowly but steadily, and a shorter
 // window stopped constrained man early into a repair of 5.8 s against 1.1.
 constexpr size_t kStallIterationsWithoutRows = 3;
+
+// Re-weighting that reaches the iteration limit with a multiplier still
+// <= 0 (a constrained edge turned back) goes on with at most this many
+// solves that raise those multipliers' weights alone: the local repair
+// starts only from positive scales, and the whole-island stage it fell to
+// instead failed. Constrained man (the benchmark's set) at a limit of 7 or
+// 8: 2885 and 2777 faces left flipped after 3.9 and 5.4 s of it; one such
+// solve and the local repair took 0.5 s. They are not counted as
+// iterations (the faces' weights do not change).
+constexpr int kScaleSolvesPastLimit = 5;
 
 // The option's name in the case file ("additive", ...) and back; false for
 // an unknown name.
