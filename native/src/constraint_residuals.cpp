@@ -4,11 +4,11 @@
 #include <complex>
 #include <map>
 
-#include <Eigen/Geometry>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
 #include "cuv/chains.h"
+#include "cuv/shape_outline.h"
 
 namespace cuv {
 namespace {
@@ -73,33 +73,6 @@ double similarity_residual(const Points& X, const Points& P) {
   return worst / diameter;
 }
 
-// The chain's vertices projected on their best-fit plane, oriented by the
-// surface normals along it so a mirror image counts as wrong.
-Points plane_projection(const MeshInput& in, const std::vector<int>& chain) {
-  Eigen::MatrixXd X(chain.size(), 3);
-  Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
-  for (int v : chain) c += in.vertices.row(v) / double(chain.size());
-  for (size_t k = 0; k < chain.size(); ++k) X.row(k) = in.vertices.row(chain[k]) - c;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(X, Eigen::ComputeFullV);  // thin V has 2 columns for 2 points
-  Eigen::Vector3d e1 = svd.matrixV().col(0), n = svd.matrixV().col(2);
-  Eigen::Vector3d surface = Eigen::Vector3d::Zero();
-  std::map<int, int> on_chain;
-  for (int v : chain) on_chain[v] = 1;
-  for (Eigen::Index f = 0; f < in.triangles.rows(); ++f) {
-    int hits = 0;
-    for (int k = 0; k < 3; ++k) hits += on_chain.count(in.triangles(f, k));
-    if (hits < 2) continue;
-    const Eigen::Vector3d a = in.vertices.row(in.triangles(f, 0)), b = in.vertices.row(in.triangles(f, 1)),
-                          d = in.vertices.row(in.triangles(f, 2));
-    surface += (b - a).cross(d - a);
-  }
-  if (n.dot(surface) < 0) n = -n;
-  const Eigen::Vector3d e2 = n.cross(e1);
-  Points out;
-  for (size_t k = 0; k < chain.size(); ++k) out.emplace_back(X.row(k).dot(e1), X.row(k).dot(e2));
-  return out;
-}
-
 Points side_points(const Island& island, const MatX2d& uv, const ChainSide& side, bool closed) {
   const TriMesh& mesh = island.mesh;
   Points P;
@@ -152,12 +125,18 @@ std::vector<ConstraintReport> measure_constraints(const MeshInput& in,
         for (const ChainSide& s : sides())
           r = std::max(r, circle_residual(side_points(islands[s.island], uv[s.island], s, true)));
         break;
-      case ConstraintType::Shape: {
-        const Points X = plane_projection(in, c.vertices);
-        for (const ChainSide& s : sides())
-          r = std::max(r, similarity_residual(X, side_points(islands[s.island], uv[s.island], s, c.closed)));
+      case ConstraintType::Shape:
+        for (const ChainSide& s : sides()) {
+          const Points P = side_points(islands[s.island], uv[s.island], s, c.closed);
+          Points X = shape_outline(islands[s.island].mesh, s, c.closed);
+          double fit = similarity_residual(X, P);
+          if (c.closed) {  // (the lowering may have mirrored it to turn the right way: lower_constraints.cpp)
+            for (Eigen::Vector2d& x : X) x.y() = -x.y();
+            fit = std::min(fit, similarity_residual(X, P));
+          }
+          r = std::max(r, fit);
+        }
         break;
-      }
       case ConstraintType::Region:
         r = region_residual(in, islands, uv, c.faces);
         break;

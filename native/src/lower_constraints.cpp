@@ -4,13 +4,11 @@
 #include <map>
 #include <queue>
 
-#include <Eigen/Geometry>
-#include <Eigen/SVD>
-
 #include "cuv/chains.h"
 #include "cuv/cyclic_polygon.h"
 #include "cuv/errors.h"
 #include "cuv/fan_walk.h"
+#include "cuv/shape_outline.h"
 #include "cuv/union_find.h"
 
 namespace cuv {
@@ -313,55 +311,75 @@ class Lowering {
   void lower_shape(int ci, const Constraint& c) {
     for (const ChainSide& side : sides_[ci]) {
       const TriMesh& mesh = islands_[side.island].mesh;
-      const size_t n = c.vertices.size();
-      std::vector<Eigen::Vector3d> p(n);
-      for (size_t k = 0; k < n; ++k) {
-        const Halfedge h = side.halfedges[std::min(k, side.halfedges.size() - 1)];
-        const auto q = mesh.point(k < side.halfedges.size() ? mesh.from_vertex_handle(h) : mesh.to_vertex_handle(h));
-        p[k] = Eigen::Vector3d(q[0], q[1], q[2]);
-      }
-      const auto [e1, e2] = plane_basis(side, p);
-      std::vector<Eigen::Vector2d> q(n);
-      for (size_t k = 0; k < n; ++k) q[k] = Eigen::Vector2d(p[k].dot(e1), p[k].dot(e2));
-      std::vector<double> left(n, M_PI);
-      for (size_t k = 0; k < n; ++k) {
-        if (!c.closed && (k == 0 || k + 1 == n)) continue;
-        const Eigen::Vector2d out = q[(k + 1) % n] - q[k], back = q[(k + n - 1) % n] - q[k];
-        double a = std::atan2(out.x() * back.y() - out.y() * back.x(), out.dot(back));
-        left[k] = a < 0 ? a + kTwoPi : a;
-      }
+      std::vector<Eigen::Vector2d> q = shape_outline(mesh, side, c.closed);
+      std::vector<double> left = left_angles(q, c.closed);
+      if (c.closed) check_closed_shape(ci, side, q, left);
       add_chain_rows(ci, side, c.closed, left);
+      const size_t n = q.size();
       EdgeGroup g;
       g.owner = ci;
       const size_t edges = side.halfedges.size() - (c.closed ? 1 : 0);
       for (size_t k = 0; k < edges; ++k) {
         g.halfedges.push_back(side.halfedges[k]);
-        g.factor.push_back((q[(k + 1) % n] - q[k]).norm() / (p[(k + 1) % n] - p[k]).norm());
+        g.factor.push_back((q[(k + 1) % n] - q[k]).norm() / mesh.calc_edge_length(side.halfedges[k]));
       }
       if (c.closed) g.implied_squared_length = (q[0] - q[n - 1]).squaredNorm();  // (its closing edge)
       add_group(side.island, std::move(g));
     }
   }
 
-  // Best-fit plane of the chain, oriented like the surface next to it.
-  std::pair<Eigen::Vector3d, Eigen::Vector3d> plane_basis(const ChainSide& side,
-                                                          const std::vector<Eigen::Vector3d>& p) const {
+  // A closed shape around a disk of the surface: in a map without flipped
+  // faces its outline turns once, counter-clockwise with the disk on its
+  // left. One that turns the other way is the mirror image the plane's
+  // normal gave (the surface along the chain can face either way of a plane
+  // across it): mirrored. One that turns otherwise (an outline crossing
+  // itself) cannot be kept: as a shape, lion's loop 24 of the benchmark set
+  // left 46 faces flipped after 3.7 s of repair.
+  void check_closed_shape(int ci, const ChainSide& side, std::vector<Eigen::Vector2d>& q,
+                          std::vector<double>& left) const {
+    const bool inside_left = left_is_inside(side);
+    if (!bounds_a_disk(side, inside_left)) return;
+    const int turns = turning_number(left) * (inside_left ? 1 : -1);
+    if (turns == -1) {
+      for (Eigen::Vector2d& x : q) x.y() = -x.y();
+      left = left_angles(q, true);
+    } else if (turns != 1) {
+      fail(ci, "its outline, projected onto its best-fit plane, crosses itself (it turns " +
+                   std::to_string(turns) + " times around the part of the surface it encloses), so "
+                   "no map without flipped faces keeps it; mark it as a circle, or keep the shape of a part of it");
+    }
+  }
+
+  // Whether the faces on the enclosed side of a closed side (flooded without
+  // crossing it) reach no other boundary and make a disk (V - E + F = 1).
+  bool bounds_a_disk(const ChainSide& side, bool inside_left) const {
     const TriMesh& mesh = islands_[side.island].mesh;
-    Eigen::MatrixXd X(p.size(), 3);
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (const auto& x : p) centre += x / double(p.size());
-    for (size_t k = 0; k < p.size(); ++k) X.row(k) = (p[k] - centre).transpose();
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(X, Eigen::ComputeFullV);  // thin V has 2 columns for 2 points
-    Eigen::Vector3d e1 = svd.matrixV().col(0), normal = svd.matrixV().col(2);
-    Eigen::Vector3d surface = Eigen::Vector3d::Zero();
-    for (Halfedge h : side.halfedges)
-      for (Halfedge g : {h, mesh.opposite_halfedge_handle(h)})
-        if (!mesh.is_boundary(g)) {
-          const auto n = mesh.calc_face_normal(mesh.face_handle(g));
-          surface += Eigen::Vector3d(n[0], n[1], n[2]);
-        }
-    if (normal.dot(surface) < 0) normal = -normal;
-    return {e1, normal.cross(e1)};
+    std::vector<char> on_loop(mesh.n_edges(), 0), face_in(mesh.n_faces(), 0);
+    for (Halfedge h : side.halfedges) on_loop[mesh.edge_handle(h).idx()] = 1;
+    std::vector<TriMesh::FaceHandle> region;
+    for (Halfedge h : side.halfedges) {
+      const Halfedge in = inside_left ? h : mesh.opposite_halfedge_handle(h);
+      if (mesh.is_boundary(in)) return false;  // (a hole, or the outer boundary: no disk of faces)
+      const auto f = mesh.face_handle(in);
+      if (!face_in[f.idx()]) face_in[f.idx()] = 1, region.push_back(f);
+    }
+    for (size_t k = 0; k < region.size(); ++k)
+      for (Halfedge h : mesh.fh_range(region[k])) {
+        if (on_loop[mesh.edge_handle(h).idx()]) continue;
+        const Halfedge o = mesh.opposite_halfedge_handle(h);
+        if (mesh.is_boundary(o)) return false;
+        const auto f = mesh.face_handle(o);
+        if (!face_in[f.idx()]) face_in[f.idx()] = 1, region.push_back(f);
+      }
+    std::vector<char> vertex_in(mesh.n_vertices(), 0), edge_in(mesh.n_edges(), 0);
+    long vertices = 0, edges = 0;
+    for (const auto f : region)
+      for (Halfedge h : mesh.fh_range(f)) {
+        const int v = mesh.to_vertex_handle(h).idx(), e = mesh.edge_handle(h).idx();
+        if (!vertex_in[v]) vertex_in[v] = 1, ++vertices;
+        if (!edge_in[e]) edge_in[e] = 1, ++edges;
+      }
+    return vertices - edges + static_cast<long>(region.size()) == 1;
   }
 
   void lower_angle(int ci, const Constraint& c) {

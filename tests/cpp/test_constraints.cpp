@@ -1,6 +1,7 @@
 // Each constraint type on synthetic meshes, measured from the UVs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "cuv/errors.h"
@@ -58,6 +59,50 @@ cuv::Constraint pin(int v, double u, double w) {
 }
 
 std::string error_of(const cuv::MeshInput& in) { return unwrap_error(in); }
+
+cuv::Constraint closed_shape(std::vector<int> v) {
+  cuv::Constraint c;
+  c.type = cuv::ConstraintType::Shape;
+  c.vertices = std::move(v);
+  c.closed = true;
+  return c;
+}
+
+// A mushroom, open at the bottom of its stem: the surface of revolution of a
+// profile from the top of the cap (a pole) over its rim, along the underside
+// rising towards the stem, and down the stem. `underside`: a ring where the
+// surface faces down.
+cuv::MeshInput mushroom(std::vector<int>& underside) {
+  constexpr int kSectors = 24, kSteps = 8;
+  std::vector<Eigen::Vector2d> profile;  // (radius, height) of each ring
+  for (int k = 1; k <= kSteps; ++k) {
+    const double t = k * M_PI / (2 * kSteps);
+    profile.emplace_back(1.2 * std::sin(t), 1 - 0.4 * (1 - std::cos(t)));
+  }
+  for (int k = 1; k <= kSteps; ++k) profile.emplace_back(1.2 - 0.1 * k, 0.6 + 0.15 * k / kSteps);
+  for (int k = 1; k <= kSteps; ++k) profile.emplace_back(0.4 - 0.1 * k / kSteps, 0.75 - 1.25 * k / kSteps);
+  const int rings = static_cast<int>(profile.size());
+  auto at = [&](int ring, int k) { return 1 + ring * kSectors + (k % kSectors); };
+  cuv::MeshInput in;
+  in.vertices.resize(1 + rings * kSectors, 3);
+  in.vertices.row(0) << 0, 0, 1;
+  for (int i = 0; i < rings; ++i)
+    for (int k = 0; k < kSectors; ++k) {
+      const double a = 2 * M_PI * k / kSectors;
+      in.vertices.row(at(i, k)) << profile[i].x() * std::cos(a), profile[i].x() * std::sin(a), profile[i].y();
+    }
+  in.triangles.resize(kSectors * (1 + 2 * (rings - 1)), 3);
+  int f = 0;
+  for (int k = 0; k < kSectors; ++k) in.triangles.row(f++) << 0, at(0, k), at(0, k + 1);
+  for (int i = 0; i + 1 < rings; ++i)
+    for (int k = 0; k < kSectors; ++k) {
+      in.triangles.row(f++) << at(i, k), at(i + 1, k), at(i + 1, k + 1);
+      in.triangles.row(f++) << at(i, k), at(i + 1, k + 1), at(i, k + 1);
+    }
+  underside.clear();
+  for (int k = 0; k < kSectors; ++k) underside.push_back(at(kSteps + 4, k));
+  return in;
+}
 
 TEST(Constraints, LineAcrossTheBumpIsStraight) {
   cuv::MeshInput in = bumpy_grid();
@@ -180,6 +225,43 @@ TEST(Constraints, ShapeKeepsThePlanarProfile) {
     EXPECT_NEAR(std::abs(turn2), std::abs(turn3), 1e-9);
   }
   EXPECT_EQ(count_flipped(r), 0);
+}
+
+// The outline of a ring under the cap lies in a horizontal plane, and the
+// surface along it faces down: the plane's normal follows it down, and the
+// outline seen from below turns the other way round the cap from the way the
+// cap's map can. Taken so, the rows left 371 of the 1128 faces flipped.
+TEST(Constraints, ClosedShapeUnderAnOverhangTurnsWithTheSurface) {
+  std::vector<int> ring;
+  cuv::MeshInput in = mushroom(ring);
+  for (bool reversed : {false, true}) {
+    std::vector<int> loop = ring;
+    if (reversed) std::reverse(loop.begin(), loop.end());
+    in.constraints = {closed_shape(loop)};
+    const cuv::Result r = cuv::unwrap(in);
+    EXPECT_EQ(count_flipped(r), 0) << (reversed ? "reversed" : "");
+    EXPECT_LT(shape_residual(in, vertex_uv(in, r), loop), 1e-9);
+  }
+}
+
+// Round a strip of cells whose sides rise and fall in opposite ways, the
+// loop's outline on its best-fit plane (upright, along the strip) is a
+// figure of eight: it turns 0 times, where the strip's map turns once. (Two
+// corners cut along the cells' diagonals: a corner with one triangle inside
+// cannot turn at all.)
+TEST(ConstraintErrors, ClosedShapeWhoseOutlineCrossesItself) {
+  const double x0 = 2.0 / N, x1 = 13.0 / N, yc = 8.0 / N;
+  cuv::MeshInput in = grid(N, [&](double x, double y) { return 8 * (y - yc) * std::sin(2 * M_PI * (x - x0) / (x1 - x0)); });
+  std::vector<int> loop = row_chain(7, 2, 12);
+  loop.push_back(vid(13, 8));
+  loop.push_back(vid(13, 9));
+  for (int s = 12; s >= 3; --s) loop.push_back(vid(s, 9));
+  loop.push_back(vid(2, 8));
+  in.constraints = {closed_shape(loop)};
+  EXPECT_NE(error_of(in).find("constraint 0 (shape): its outline, projected onto its best-fit plane, crosses "
+                              "itself (it turns 0 times around the part of the surface it encloses)"),
+            std::string::npos)
+      << error_of(in);
 }
 
 TEST(Constraints, FlatRegionKeepsItsShape) {

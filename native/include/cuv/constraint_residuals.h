@@ -4,8 +4,9 @@
 //   line   - largest distance from the best-fit line / chain length
 //            (and for an axis, the direction's angle to it, radians)
 //   circle - largest |distance to the fitted centre - radius| / radius
-//   shape  - largest distance after the best similarity from the chain's
-//            plane projection, / the chain's UV diameter
+//   shape  - largest distance after the best similarity from the outline
+//            the lowering keeps (shape_outline.h; a closed one or its
+//            mirror image), / the chain's UV diameter
 //   region - largest |UV length / (s * 3D length) - 1| over its edges, s the mean ratio
 //   angle  - |measured - wanted| in radians
 //   pin    - UV distance from the pin
