@@ -333,8 +333,8 @@ class Lowering {
   // left. One that turns the other way is the mirror image the plane's
   // normal gave (the surface along the chain can face either way of a plane
   // across it): mirrored. One that turns otherwise (an outline crossing
-  // itself) cannot be kept: as a shape, lion's loop 24 of the benchmark set
-  // left 46 faces flipped after 3.7 s of repair.
+  // itself) cannot be kept: as a closed shape, lion's loop 24 of the
+  // benchmark set left 40 faces flipped after 2.5 s.
   void check_closed_shape(int ci, const ChainSide& side, std::vector<Eigen::Vector2d>& q,
                           std::vector<double>& left) const {
     const bool inside_left = left_is_inside(side);
