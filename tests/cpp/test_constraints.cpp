@@ -34,13 +34,16 @@ cuv::Constraint line(std::vector<int> v, char axis = 0) {
   return c;
 }
 
-cuv::Constraint circle(std::vector<int> v) {
+cuv::Constraint closed_chain(cuv::ConstraintType type, std::vector<int> v) {
   cuv::Constraint c;
-  c.type = cuv::ConstraintType::Circle;
+  c.type = type;
   c.vertices = std::move(v);
   c.closed = true;
   return c;
 }
+
+cuv::Constraint circle(std::vector<int> v) { return closed_chain(cuv::ConstraintType::Circle, std::move(v)); }
+cuv::Constraint closed_shape(std::vector<int> v) { return closed_chain(cuv::ConstraintType::Shape, std::move(v)); }
 
 cuv::Constraint angle(int a, int b, int c_, int d, double degrees) {
   cuv::Constraint c;
@@ -59,14 +62,6 @@ cuv::Constraint pin(int v, double u, double w) {
 }
 
 std::string error_of(const cuv::MeshInput& in) { return unwrap_error(in); }
-
-cuv::Constraint closed_shape(std::vector<int> v) {
-  cuv::Constraint c;
-  c.type = cuv::ConstraintType::Shape;
-  c.vertices = std::move(v);
-  c.closed = true;
-  return c;
-}
 
 // A mushroom, open at the bottom of its stem: the surface of revolution of a
 // profile from the top of the cap (a pole) over its rim, along the underside
