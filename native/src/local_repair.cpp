@@ -383,7 +383,7 @@ struct RepairInputs {
   const std::vector<FaceGeometry>& faces;
   const EdgeRows& rows;
   const Eigen::SparseMatrix<double, Eigen::RowMajor> C_by_row;  // rows.C in row-major order
-  const Eigen::VectorXd alpha;
+  Eigen::VectorXd alpha;  // the scales of the map as it stands (repair_flips_locally keeps them so)
   const double diagonal;
   const Options& options;
   const size_t largest;  // faces a patch may have: half the island's
@@ -550,17 +550,18 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
   LocalRepair out;
   if (flipped.empty() || options.untangle_iterations <= 0) return out;
   Eigen::VectorXd alpha;
+  std::optional<RowProjector> projector;
   if (rows.scales) {
-    const RowProjector projector(rows);
-    if (!projector.ok()) return out;
-    const Eigen::VectorXd x = projector.with_alpha(uv);
+    projector.emplace(rows);
+    if (!projector->ok()) return out;
+    const Eigen::VectorXd x = projector->with_alpha(uv);
     alpha = x.tail(rows.scales);
     // a constrained edge turned back is not a local defect
-    if (!(projector.violation(x) < 1e-9) || !(alpha.array() > 0).all()) return out;
+    if (!(projector->violation(x) < 1e-9) || !(alpha.array() > 0).all()) return out;
   }
-  const RepairInputs in{mesh, island_faces, rows, rows.C, alpha,
-                        (uv.colwise().maxCoeff() - uv.colwise().minCoeff()).norm(), options,
-                        island_faces.size() / 2, on_stuck, yield_after};
+  RepairInputs in{mesh, island_faces, rows, rows.C, alpha,
+                  (uv.colwise().maxCoeff() - uv.colwise().minCoeff()).norm(), options,
+                  island_faces.size() / 2, on_stuck, yield_after};
   std::vector<int> pending = flipped;  // flipped faces of the clusters not yet repaired
   auto give_up = [&] {  // the clusters repaired so far stay
     flipped = flipped_faces(mesh, uv);
@@ -580,9 +581,10 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
     }
     if (round.uv && round.attempts[0].repaired) uv = std::move(*round.uv);
     std::vector<int> failed;
-    bool stuck = false;
+    bool stuck = false, changed = false;
     for (size_t c = 0; c < round.attempts.size(); ++c) {
       const Attempt& a = round.attempts[c];
+      changed = changed || a.repaired;
       if (a.too_large) return give_up();  // the whole-island stage does better
       if (c == 0) out.sizes.push_back(rings);
       out.faces = std::max(out.faces, a.faces);
@@ -603,6 +605,12 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
     // of 3: repair 0.76 -> 0.46 s, the same map. On the other 15 constraint
     // sets and the 94 cases no cluster the repair grows gets stuck.
     if (stuck && !ahead) next = 4 * rings;
+    // A patch that kept every row of a scale was free to change it; a later
+    // patch that keeps only some of those rows holds the scale, at its new
+    // value. (At the value the repair began with, a grown patch moved its
+    // part of a circle back to the old size: with two pins, one of
+    // cylinder_locally_refined's circles came out 0.063 of its radius off.)
+    if (projector && changed) in.alpha = projector->with_alpha(uv).tail(rows.scales);
     pending.swap(failed);
   }
   flipped.clear();

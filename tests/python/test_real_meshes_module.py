@@ -9,6 +9,11 @@ whole-island untangling fails too). With the benchmark's 20 lines and 20
 circles and re-weighting held to 8 iterations, step 2 stops with
 constrained edges turned back; a solver that hands that map on leaves
 2777 faces flipped.
+
+cylinder_locally_refined.off with the benchmark's lines and circles and two
+pins away from where the map puts them: a repair that holds a circle's scale
+at the value it began with, after an earlier patch changed it, bends that
+circle.
 """
 
 import json
@@ -125,4 +130,27 @@ def test_man_with_the_benchmark_constraints_stopped_at_8_iterations_is_flip_free
     for k, c in enumerate(constraints):
         points = vertex_uvs(tris, uv, c["vertices"])
         residual = line_residual(points) if c["type"] == "line" else circle_residual(points)
+        assert residual < 1e-9, "constraint %d (%s): residual %g" % (k, c["type"], residual)
+
+
+def test_cylinder_with_the_benchmark_constraints_and_two_pins_keeps_them_all():
+    """The first solve leaves 237 faces flipped. One patch of the repair keeps
+    every row of circle 26 and changes its scale; a later, grown patch keeps
+    some of them and holds the scale. At the scale the repair began with,
+    it moved its part of the circle back to the old size, and the circle
+    came out 0.063 of its radius off."""
+    verts, tris = read_off_from_tarball("data/meshes/cylinder_locally_refined.off")
+    with open(os.path.join(FIXTURES, "cylinder_benchmark_constraints_pinned.json")) as f:
+        constraints = json.load(f)["constraints"]
+    result = cuv_native.unwrap(verts, tris, np.zeros((0, 2), dtype=np.int32), constraints)
+    uv = result["uv"]
+    assert np.isfinite(uv).all()
+    areas = signed_areas(uv)
+    assert (areas > 0).sum() == len(tris), "%d faces flipped or degenerate" % (areas <= 0).sum()
+    for k, c in enumerate(constraints):
+        if c["type"] == "pin":
+            residual = np.linalg.norm(vertex_uvs(tris, uv, [c["vertex"]])[0] - c["uv"])
+        else:
+            points = vertex_uvs(tris, uv, c["vertices"])
+            residual = line_residual(points) if c["type"] == "line" else circle_residual(points)
         assert residual < 1e-9, "constraint %d (%s): residual %g" % (k, c["type"], residual)
