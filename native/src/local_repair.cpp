@@ -4,6 +4,7 @@
 #include <atomic>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <unordered_map>
 
 #include "cuv/cancel.h"
@@ -559,7 +560,7 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
     // a constrained edge turned back is not a local defect
     if (!(projector->violation(x) < 1e-9) || !(alpha.array() > 0).all()) return out;
   }
-  RepairInputs in{mesh, island_faces, rows, rows.C, alpha,
+  RepairInputs in{mesh, island_faces, rows, rows.C, std::move(alpha),
                   (uv.colwise().maxCoeff() - uv.colwise().minCoeff()).norm(), options,
                   island_faces.size() / 2, on_stuck, yield_after};
   std::vector<int> pending = flipped;  // flipped faces of the clusters not yet repaired

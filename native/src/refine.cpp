@@ -172,7 +172,7 @@ RefineResult refine_flip_free(const std::vector<FaceGeometry>& faces, int n, con
                               std::shared_ptr<StepSetup> setup) {
   const int size = 2 * n + rows.scales;
   RefineResult out;
-  if (!setup || !setup->serves(faces, rows)) setup = std::make_shared<StepSetup>(faces, n, rows);
+  setup = setup_for(std::move(setup), faces, n, rows);
   const RowProjector& projector = setup->projector;
   // a start that satisfies the rows keeps its scales; any other is first
   // brought as close to them as a similarity can (scales at 1)

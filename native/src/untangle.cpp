@@ -96,7 +96,7 @@ UntangleResult untangle(const std::vector<FaceGeometry>& faces, int n, const Edg
   plan.short_faces.clear();
   const int s = rows.scales;
   UntangleResult out;
-  if (!plan.setup || !plan.setup->serves(faces, rows)) plan.setup = std::make_shared<StepSetup>(faces, n, rows);
+  plan.setup = setup_for(std::move(plan.setup), faces, n, rows);
   StepSetup& setup = *plan.setup;
   const RowProjector& projector = setup.projector;
   Eigen::VectorXd x = projector.feasible(start);

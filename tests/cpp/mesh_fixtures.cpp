@@ -148,6 +148,33 @@ cuv::MeshInput spherical_band(int rings, int sectors) {
   return in;
 }
 
+cuv::MeshInput mushroom(int sectors, std::vector<int>& underside) {
+  constexpr int kSteps = 8;
+  std::vector<Eigen::Vector2d> profile;  // (radius, height) of each ring, from the top
+  for (int k = 1; k <= kSteps; ++k) {
+    const double t = k * M_PI / (2 * kSteps);
+    profile.emplace_back(1.2 * std::sin(t), 1 - 0.4 * (1 - std::cos(t)));
+  }
+  for (int k = 1; k <= kSteps; ++k) profile.emplace_back(1.2 - 0.1 * k, 0.6 + 0.15 * k / kSteps);
+  for (int k = 1; k <= kSteps; ++k) profile.emplace_back(0.4 - 0.1 * k / kSteps, 0.75 - 1.25 * k / kSteps);
+  const int rings = static_cast<int>(profile.size()), pole = rings * sectors;
+  cuv::MeshInput in;
+  in.vertices.resize(pole + 1, 3);
+  for (int r = 0; r < rings; ++r)
+    for (int s = 0; s < sectors; ++s) {
+      const double a = 2 * M_PI * s / sectors;
+      in.vertices.row(r * sectors + s) << profile[r].x() * std::cos(a), profile[r].x() * std::sin(a), profile[r].y();
+    }
+  in.vertices.row(pole) << 0, 0, 1;
+  auto T = lattice(rings - 1, sectors, true);
+  for (auto& t : T) std::swap(t[1], t[2]);  // (facing out of the cap)
+  for (int s = 0; s < sectors; ++s) T.push_back({pole, s, (s + 1) % sectors});
+  in.triangles = to_triangles(T);
+  underside.clear();
+  for (int s = 0; s < sectors; ++s) underside.push_back((kSteps + 4) * sectors + s);
+  return in;
+}
+
 cuv::MeshInput sphere_with_hole(int rings, int sectors, double hole) {
   cuv::MeshInput in;
   in.vertices.resize(rings * sectors + 1, 3);

@@ -43,6 +43,12 @@ cuv::MeshInput spherical_band(int rings, int sectors);
 // with a small hole it flips triangles without re-weighting.
 cuv::MeshInput sphere_with_hole(int rings, int sectors, double hole);
 
+// A mushroom, open at the bottom of its stem: the surface of revolution of a
+// profile from the top of the cap (a pole) over its rim, along the underside
+// rising towards the stem, and down the stem. `underside`: a ring where the
+// surface faces down.
+cuv::MeshInput mushroom(int sectors, std::vector<int>& underside);
+
 // Closed surfaces: an octahedron (genus 0), a torus (genus 1).
 cuv::MeshInput octahedron();
 cuv::MeshInput torus(int rings, int sectors);

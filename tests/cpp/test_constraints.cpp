@@ -63,42 +63,6 @@ cuv::Constraint pin(int v, double u, double w) {
 
 std::string error_of(const cuv::MeshInput& in) { return unwrap_error(in); }
 
-// A mushroom, open at the bottom of its stem: the surface of revolution of a
-// profile from the top of the cap (a pole) over its rim, along the underside
-// rising towards the stem, and down the stem. `underside`: a ring where the
-// surface faces down.
-cuv::MeshInput mushroom(std::vector<int>& underside) {
-  constexpr int kSectors = 24, kSteps = 8;
-  std::vector<Eigen::Vector2d> profile;  // (radius, height) of each ring
-  for (int k = 1; k <= kSteps; ++k) {
-    const double t = k * M_PI / (2 * kSteps);
-    profile.emplace_back(1.2 * std::sin(t), 1 - 0.4 * (1 - std::cos(t)));
-  }
-  for (int k = 1; k <= kSteps; ++k) profile.emplace_back(1.2 - 0.1 * k, 0.6 + 0.15 * k / kSteps);
-  for (int k = 1; k <= kSteps; ++k) profile.emplace_back(0.4 - 0.1 * k / kSteps, 0.75 - 1.25 * k / kSteps);
-  const int rings = static_cast<int>(profile.size());
-  auto at = [&](int ring, int k) { return 1 + ring * kSectors + (k % kSectors); };
-  cuv::MeshInput in;
-  in.vertices.resize(1 + rings * kSectors, 3);
-  in.vertices.row(0) << 0, 0, 1;
-  for (int i = 0; i < rings; ++i)
-    for (int k = 0; k < kSectors; ++k) {
-      const double a = 2 * M_PI * k / kSectors;
-      in.vertices.row(at(i, k)) << profile[i].x() * std::cos(a), profile[i].x() * std::sin(a), profile[i].y();
-    }
-  in.triangles.resize(kSectors * (1 + 2 * (rings - 1)), 3);
-  int f = 0;
-  for (int k = 0; k < kSectors; ++k) in.triangles.row(f++) << 0, at(0, k), at(0, k + 1);
-  for (int i = 0; i + 1 < rings; ++i)
-    for (int k = 0; k < kSectors; ++k) {
-      in.triangles.row(f++) << at(i, k), at(i + 1, k), at(i + 1, k + 1);
-      in.triangles.row(f++) << at(i, k), at(i + 1, k + 1), at(i, k + 1);
-    }
-  underside.clear();
-  for (int k = 0; k < kSectors; ++k) underside.push_back(at(kSteps + 4, k));
-  return in;
-}
-
 TEST(Constraints, LineAcrossTheBumpIsStraight) {
   cuv::MeshInput in = bumpy_grid();
   const auto chain = row_chain(N / 2, 1, N - 1);
@@ -228,7 +192,7 @@ TEST(Constraints, ShapeKeepsThePlanarProfile) {
 // cap's map can. Taken so, the rows left 371 of the 1128 faces flipped.
 TEST(Constraints, ClosedShapeUnderAnOverhangTurnsWithTheSurface) {
   std::vector<int> ring;
-  cuv::MeshInput in = mushroom(ring);
+  cuv::MeshInput in = mushroom(24, ring);
   for (bool reversed : {false, true}) {
     std::vector<int> loop = ring;
     if (reversed) std::reverse(loop.begin(), loop.end());

@@ -42,4 +42,11 @@ struct StepSetup {
   const EdgeRows* rows_;
 };
 
+// `setup` if it serves these faces and rows, else a new one made for them.
+inline std::shared_ptr<StepSetup> setup_for(std::shared_ptr<StepSetup> setup, const std::vector<FaceGeometry>& faces,
+                                            int n, const EdgeRows& rows) {
+  if (setup && setup->serves(faces, rows)) return setup;
+  return std::make_shared<StepSetup>(faces, n, rows);
+}
+
 }  // namespace cuv
