@@ -1,6 +1,7 @@
 #include "cuv/refine_stage.h"
 
 #include <cmath>
+#include <limits>
 
 #include "cuv/edge_rows.h"
 #include "cuv/local_repair.h"
@@ -20,6 +21,35 @@ MatX2d scaled_tutte(const TriMesh& mesh, const LocalFrames& frames, const Topolo
     area3 += frames.area[f.idx()];
   }
   return start * std::sqrt(area3 / area2);
+}
+
+// How far the constraint that shrank most has shrunk: over the groups of
+// constrained edges, the least ratio of UV length to 3D length, over the
+// whole map's (area) ratio. An untangling that cannot unflip the faces
+// about a line may shrink the line to almost nothing instead (two lines at
+// 350 degrees on a flat grid: to 1e-7 of its size, 5 faces left flipped).
+// Below kLeastConstraintSize a constraint is given up in all but name, the
+// faces about it crushed as badly as flipped ones, and its map is not kept.
+// (Kept on man with its lines along u and v in turn: 0.04 and 0.14, 19
+// faces and 1 left flipped, against 7010 re-weighting left.)
+constexpr double kLeastConstraintSize = 1e-2;
+double least_constraint_size(const TriMesh& mesh, const IslandConstraints& constraints, const MatX2d& uv) {
+  double area2 = 0, area3 = 0;
+  for (auto f : mesh.faces()) {
+    area2 += std::abs(signed_uv_area(mesh, uv, f));
+    area3 += mesh.calc_face_area(f);
+  }
+  const double scale = std::sqrt(area2 / area3);
+  double least = std::numeric_limits<double>::infinity();
+  for (const EdgeGroup& g : constraints.groups) {
+    double l2 = 0, l3 = 0;
+    for (auto h : g.halfedges) {
+      l2 += (uv.row(mesh.to_vertex_handle(h).idx()) - uv.row(mesh.from_vertex_handle(h).idx())).norm();
+      l3 += mesh.calc_edge_length(h);
+    }
+    if (l3 > 0) least = std::min(least, l2 / (l3 * scale));
+  }
+  return least;
 }
 
 }  // namespace
@@ -83,11 +113,27 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
     report.refine_iterations = untangle_iterations + iterations;
     report.energy_after = energy;
   };
+  // The map with the fewest flipped faces an untangling left, its rows holding.
+  MatX2d fewest;
+  std::vector<int> fewest_flipped = flipped;
   auto untangle_and_refine = [&](const MatX2d& start) {
     if (options.untangle_iterations <= 0) return false;
-    const UntangleResult u = untangle(faces, n, rows, start, options.untangle_iterations);
+    // The last resort takes its whole budget: the count of inverted faces
+    // rises and falls as eps comes down (three lines from a vertex of
+    // mannequin-devil at 30 and 120 degrees: 376 inverted at step 24, 1075
+    // at 48, none at 119), and a patience on that count stopped it short.
+    UntangleSchedule whole;
+    whole.patience = options.untangle_iterations;
+    const UntangleResult u = untangle(faces, n, rows, start, options.untangle_iterations, nullptr, &whole);
     untangle_iterations += u.iterations;
-    if (!u.success) return false;
+    if (!u.success) {
+      if (u.violation < 1e-10 && (u.alpha.array() > 0).all()) {
+        std::vector<int> left = flipped_faces(mesh, u.uv);
+        if (left.size() < fewest_flipped.size() && least_constraint_size(mesh, constraints, u.uv) >= kLeastConstraintSize)
+          fewest = u.uv, fewest_flipped = std::move(left);
+      }
+      return false;
+    }
     const RefineResult r = refine_flip_free(faces, n, rows, u.uv, options.refine_iterations,
                                             options.refine_tolerance);
     if (r.success && r.energy_end <= r.energy_start)
@@ -101,6 +147,12 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
     // rows too short to reach them: untangle from its projection instead)
     if (untangle_and_refine(uv) || untangle_and_refine(fit_to_rows(rows, scaled_tutte(mesh, frames, topology)))) return report;
     report.refine_iterations = untangle_iterations;
+    if (fewest.rows() > 0) {  // fewer flipped faces than re-weighting left, not none
+      uv = fewest;
+      flipped = fewest_flipped;
+      report.stage = "untangle, flipped faces left";
+      report.energy_after = symmetric_dirichlet(faces, uv);
+    }
     return report;
   }
   const MatX2d tutte = scaled_tutte(mesh, frames, topology);

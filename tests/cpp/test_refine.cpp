@@ -97,6 +97,34 @@ TEST(Refine, KeepsConstraintRowsExact) {
   EXPECT_LT(line_residual(uv, line.vertices), 1e-9);
 }
 
+// Two lines from the middle of a flat grid, the second to turn 350 degrees
+// from the first: the quarter between them opens to 350 degrees and the
+// rest closes to 10. No attempt of the whole-island stage comes out
+// flip-free, and the untangling leaves 5 faces flipped where re-weighting
+// left 52, but only by shrinking the second line to 1e-7 of its size: that
+// map is not kept, and the lines keep their lengths.
+TEST(Refine, AnUntangledMapThatShrinksALineToNothingIsNotKept) {
+  constexpr int n = 16;
+  cuv::MeshInput in = grid(n);
+  const std::vector<int> right = grid_row(n, n / 2, n / 2, n / 2 + 5), up = grid_column(n, n / 2, n / 2, n / 2 + 5);
+  cuv::Constraint a, b, turn;
+  a.type = b.type = cuv::ConstraintType::Line;
+  a.vertices = right;
+  b.vertices = up;
+  turn.type = cuv::ConstraintType::Angle;
+  turn.edges = {{{right[0], right[1]}, {up[0], up[1]}}};
+  turn.degrees = 350;
+  in.constraints = {a, b, turn};
+  const cuv::Result r = cuv::unwrap(in);
+  EXPECT_GT(count_flipped(r), 0);
+  const Eigen::MatrixXd uv = vertex_uv(in, r);
+  EXPECT_LT(line_residual(uv, right), 1e-9);
+  EXPECT_LT(line_residual(uv, up), 1e-9);
+  EXPECT_NEAR(uv_angle(uv, right[0], right[1], up[0], up[1]), -10 * M_PI / 180, 1e-9);  // 350 degrees
+  auto length = [&](const std::vector<int>& chain) { return (uv.row(chain.back()) - uv.row(chain.front())).norm(); };
+  EXPECT_GT(length(up), 0.1 * length(right));  // the same 3D length
+}
+
 }  // namespace
 }  // namespace cuv_test
 

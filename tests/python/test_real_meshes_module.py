@@ -154,3 +154,51 @@ def test_cylinder_with_the_benchmark_constraints_and_two_pins_keeps_them_all():
             points = vertex_uvs(tris, uv, c["vertices"])
             residual = line_residual(points) if c["type"] == "line" else circle_residual(points)
         assert residual < 1e-9, "constraint %d (%s): residual %g" % (k, c["type"], residual)
+
+
+def test_mannequin_with_three_lines_from_a_vertex_at_30_and_120_degrees_is_flip_free():
+    """Three straight lines leave a saddle vertex, and the first two meet at
+    30 degrees where the surface has 67. Re-weighting leaves 782 faces
+    flipped and the local repair cannot mend them; the whole-island
+    untangling can, but its count of inverted faces rises from 376 to 1075
+    before it falls to none at step 119: stopped 40 steps after its last
+    fewest, it left them all flipped."""
+    verts, tris = read_off_from_tarball("data/meshes/mannequin-devil.off")
+    with open(os.path.join(FIXTURES, "mannequin_star_of_three_lines.json")) as f:
+        constraints = json.load(f)["constraints"]
+    result = cuv_native.unwrap(verts, tris, np.zeros((0, 2), dtype=np.int32), constraints)
+    uv = result["uv"]
+    assert np.isfinite(uv).all()
+    areas = signed_areas(uv)
+    assert (areas > 0).sum() == len(tris), "%d faces flipped or degenerate" % (areas <= 0).sum()
+    for k, c in enumerate(constraints):
+        if c["type"] == "line":
+            residual = line_residual(vertex_uvs(tris, uv, c["vertices"]))
+            assert residual < 1e-9, "line %d: residual %g" % (k, residual)
+        else:
+            (a, b), (p, q) = c["edges"]
+            d1, d2 = np.diff(vertex_uvs(tris, uv, [a, b, p, q]).reshape(2, 2, 2), axis=1)[:, 0]
+            turn = np.degrees(np.arctan2(d1[0] * d2[1] - d1[1] * d2[0], d1 @ d2)) % 360
+            assert abs(turn - c["degrees"]) < 1e-6, "angle %d: %g degrees" % (k, turn)
+
+
+def test_bear_bis_with_every_benchmark_line_along_u_keeps_the_fewest_flips():
+    """The benchmark's 20 lines all held along u (and its 20 circles): no
+    attempt comes out flip-free. Re-weighting leaves 2173 faces flipped, the
+    whole-island untangling 3, and its map is kept, its constraints held."""
+    verts, tris = read_off_from_tarball("data/meshes/bear_bis.off")
+    with open(os.path.join(FIXTURES, "bear_bis_benchmark_lines_along_u.json")) as f:
+        case = json.load(f)
+    seams = np.array(case["seams"], dtype=np.int32)
+    result = cuv_native.unwrap(verts, tris, seams, case["constraints"])
+    uv = result["uv"]
+    assert np.isfinite(uv).all()
+    flipped = int((signed_areas(uv) <= 0).sum())
+    assert 0 < flipped <= 10, "%d faces flipped" % flipped
+    for k, c in enumerate(case["constraints"]):
+        points = vertex_uvs(tris, uv, c["vertices"])
+        if c["type"] == "line":
+            assert line_residual(points) < 1e-9, "line %d" % k
+            assert np.ptp(points[:, 1]) < 1e-9 * np.ptp(points[:, 0]), "line %d is not along u" % k
+        else:
+            assert circle_residual(points) < 1e-9, "circle %d" % k

@@ -21,8 +21,10 @@ struct StageReport {
   // untangled and refined: local_repair.h), "local untangle+refinement" (then
   // SLIM over the island, with minimize_distortion), "refinement" (SLIM from
   // the flip-free re-weighted map or from a Tutte map), "untangle+refinement"
-  // (the whole island untangled with the rows hard, then SLIM) or "untangle"
-  // (untangled; the refinement did not improve it)
+  // (the whole island untangled with the rows hard, then SLIM), "untangle"
+  // (untangled; the refinement did not improve it) or "untangle, flipped
+  // faces left" (no attempt came out flip-free: the untangled map with the
+  // fewest flipped faces, fewer than re-weighting left)
   std::string stage = "reweighting";
   int refine_iterations = 0;  // Newton steps of the untangling plus SLIM iterations, every attempt
   double energy_before = 0, energy_after = 0;  // symmetric Dirichlet / area (4 = isometric)
@@ -34,11 +36,13 @@ struct StageReport {
 // holding. Flipped faces are first repaired where they are (local_repair.h);
 // failing that, the whole island starts over from the re-weighted map
 // untangled with the rows hard (untangle.h), failing that from a Tutte map
-// projected onto the rows and untangled; without rows, from a Tutte map.
-// uv and flipped are replaced only on success. `scope` may limit the
-// attempts to the local repair alone: on its failure uv and flipped are
-// left as they came, and the report counts its iterations. `faces`: the
-// island's face_geometry if made already (else made here).
+// projected onto the rows and untangled, each for its whole budget of
+// options.untangle_iterations; without rows, from a Tutte map. uv and
+// flipped are replaced on success, or by the untangled map with the fewest
+// flipped faces (its rows holding) if it has fewer than they do. `scope`
+// may limit the attempts to the local repair alone: on its failure uv and
+// flipped are left as they came, and the report counts its iterations.
+// `faces`: the island's face_geometry if made already (else made here).
 enum class RepairScope { local_then_whole_island, local };
 StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const Topology& topology,
                          const std::vector<double>& theta, const IslandConstraints& constraints,

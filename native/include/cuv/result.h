@@ -15,7 +15,7 @@ struct IslandReport {
   int boundary_loops = 0;  // 1 for a disk, 1 + holes otherwise
   int iterations = 0;      // re-weighting iterations used
   int flipped = 0;         // triangles still flipped at the end
-  std::string stage = "reweighting";  // what produced the UVs: "reweighting" or "refinement"
+  std::string stage = "reweighting";  // what produced the UVs (refine_stage.h lists them)
   int refine_iterations = 0;
   // symmetric Dirichlet energy per area (4 = isometric) before and after the refinement stage
   double energy_before = 0, energy_after = 0;
