@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <optional>
 
 #include "cuv/cancel.h"
@@ -10,6 +9,7 @@
 #include "cuv/face_system.h"
 #include "cuv/frames.h"
 #include "cuv/injectivity.h"
+#include "cuv/pin_frame.h"
 #include "cuv/refine_stage.h"
 #include "cuv/rotations.h"
 #include "cuv/stitch.h"
@@ -37,53 +37,6 @@ void align_to_axis(const TriMesh& mesh, const LocalFrames& frames, const AxisEdg
   const double now = uv_direction(mesh, frames, theta, axis.halfedge);
   const double want = axis.axis == 'u' ? 0.0 : M_PI / 2;
   rotate_all(theta, std::remainder(want - now, M_PI));
-}
-
-// Two pins or more fix the island's rotation and scale (method.md): the
-// similarity that best maps a free solution's pinned vertices onto the
-// pins (complex least squares about their centroids); where an axis fixes
-// the rotation, the scale alone and which way along the axis. From step 2
-// on the island is solved in the pins' frame, pins at (p - centre) /
-// scale, which a map of the mesh's own size meets, and the UVs come back
-// as centre + scale * uv. Held at their UVs in the mesh's own units
-// instead, two pins 0.54 apart on armadillo (its map puts them 152 apart)
-// took 12.9 s, 12.5 of them untangling and refining the crushed island.
-struct PinFrame {
-  double angle = 0, scale = 1;
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-};
-
-PinFrame fit_pins(const MatX2d& uv, const std::vector<PinTarget>& pins, bool turn) {
-  using C = std::complex<double>;
-  C cu, cp;
-  for (const auto& p : pins) {
-    cu += C(uv(p.vertex, 0), uv(p.vertex, 1));
-    cp += C(p.uv.x(), p.uv.y());
-  }
-  cu /= double(pins.size());
-  cp /= double(pins.size());
-  C z;
-  double spread = 0;
-  for (const auto& p : pins) {
-    const C from = C(uv(p.vertex, 0), uv(p.vertex, 1)) - cu;
-    z += std::conj(from) * (C(p.uv.x(), p.uv.y()) - cp);
-    spread += std::norm(from);
-  }
-  PinFrame frame;
-  frame.centre = Eigen::Vector2d(cp.real(), cp.imag());
-  const C similarity = z / spread;
-  // (an axis holds its direction modulo pi: the pins may reverse it)
-  const double scale = turn ? std::abs(similarity) : std::abs(similarity.real());
-  if (!(scale > 0) || !std::isfinite(scale)) return frame;  // (pins all in one place)
-  frame.angle = turn ? std::arg(similarity) : similarity.real() < 0 ? M_PI : 0.0;
-  frame.scale = scale;
-  return frame;
-}
-
-IslandConstraints in_pin_frame(const IslandConstraints& constraints, const PinFrame& frame) {
-  IslandConstraints out = constraints;
-  for (PinTarget& p : out.pins) p.uv = (p.uv - frame.centre) / frame.scale;
-  return out;
 }
 
 }  // namespace
@@ -153,10 +106,14 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   };
   PinFrame pin_frame;
   if (constraints.pins.size() >= 2) {
+    const std::optional<double> pinned =
+        constraints.axes.empty() ? turn_to_pinned_edges(mesh, frames, theta, constraints) : std::nullopt;
+    if (pinned) rotate_all(theta, *pinned);
     Stitcher free(mesh, frames, theta, &constraints, false);
     const StitchResult r = free.solve(std::vector<double>(mesh.n_faces(), 1.0),
                                       free.initial_scale_weights());
-    pin_frame = fit_pins(r.uv, constraints.pins, constraints.axes.empty());
+    const PinTurn turn = pinned ? PinTurn::none : constraints.axes.empty() ? PinTurn::free : PinTurn::half;
+    pin_frame = fit_pins(r.uv, constraints.pins, turn);
     rotate_all(theta, pin_frame.angle);
     framed.emplace(in_pin_frame(constraints, pin_frame));
     add_stats(free.stats());

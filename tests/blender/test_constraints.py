@@ -252,6 +252,25 @@ def test_pins_spread_apart_scale_the_whole_island():
     assert np.abs(uv - (centre + 2 * (first - centre))).max() < 4 * TOLERANCE
 
 
+def test_pinned_uvs_at_both_ends_of_a_sharp_line_and_one_more_hold():
+    """The two pinned corners of pins.blend end its bottom side; marked
+    sharp, that side is a line, whose direction the two pins fix. The turn
+    taken from a fit to all three pins missed it a little, and the operator
+    refused the mesh: "sharp chain through vertices 0..10 (line) cannot all
+    hold in the plane (their edges miss by 0.000190 of the island's size)"."""
+    ob = open_fixture("pins.blend")
+    loops = pinned_loops(ob.data)
+    co = np.array([v.co[:] for v in ob.data.vertices])
+    bottom = np.flatnonzero(np.abs(co[:, 1] - co[:, 1].min()) < 1e-6)
+    bottom = bottom[np.argsort(co[bottom, 0])]
+    for e in ob.data.edges:
+        e.use_edge_sharp = bool(np.isin(e.vertices[:], bottom).all())
+    before = loop_uvs(ob.data)
+    arrays, uv = unwrap_all(ob)
+    assert np.abs(uv[loops] - before[loops]).max() < TOLERANCE
+    assert line_residual(vertex_uvs(arrays, uv, bottom)) < TOLERANCE
+
+
 def test_several_objects_each_keep_their_constraints():
     ob = open_fixture("two_objects.blend", "Sheet")
     washer = bpy.data.objects["Washer"]

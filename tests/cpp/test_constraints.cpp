@@ -300,6 +300,60 @@ TEST(Constraints, PinsAlongAnAxisScaleTheMap) {
   EXPECT_NEAR(uv_area(r) / (scale * scale * uv_area(unpinned)), 1.0, 0.02);
 }
 
+// A line, a shape or a region with two pinned vertices fixes the map's turn
+// outright: the pins' direction is where the edges between them point.
+// Taken instead from a least-squares fit to all the pins, as a third pin
+// moved away pulls it, the turn missed that direction, and step 2 refused
+// the pins ("cannot all hold in the plane").
+TEST(Constraints, AConstraintHoldingTwoPinsTakesTheMapsTurnFromThem) {
+  cuv::MeshInput in = grid(N);
+  cuv::Constraint region;
+  region.type = cuv::ConstraintType::Region;
+  for (int r = 4; r < 8; ++r)
+    for (int s = 4; s < 12; ++s) region.faces.insert(region.faces.end(), {2 * (r * N + s), 2 * (r * N + s) + 1});
+  const std::vector<int> across = row_chain(N / 2, 2, N - 2);
+  std::vector<int> bent = across;
+  bent.push_back(vid(N - 2, N / 2 + 1));  // a corner: a shape, not a line
+  cuv::Constraint shape = line(bent);
+  shape.type = cuv::ConstraintType::Shape;
+  // the pins where a turn by 0.5 rad and a scale of 2 of the grid puts them
+  const double c = 2 * std::cos(0.5), s = 2 * std::sin(0.5);
+  auto placed = [&](int v, double du = 0, double dv = 0) {
+    const double x = in.vertices(v, 0), y = in.vertices(v, 1);
+    return pin(v, 3 + c * x - s * y + du, -1 + s * x + c * y + dv);
+  };
+  const std::vector<std::pair<cuv::Constraint, std::pair<int, int>>> holding = {
+      {line(across), {across.front(), across.back()}},
+      {shape, {across.front(), bent.back()}},
+      {region, {vid(4, 4), vid(12, 8)}}};
+  for (const auto& [constraint, pinned] : holding) {
+    const std::string what = std::to_string(int(constraint.type));
+    // the third pin moved off where the rest of the grid would put it
+    in.constraints = {constraint, placed(pinned.first), placed(pinned.second), placed(vid(N / 2, N), 0.1, 0.05)};
+    const cuv::Result r = cuv::unwrap(in);
+    const Eigen::MatrixXd uv = vertex_uv(in, r);
+    for (size_t k = 1; k < in.constraints.size(); ++k) {
+      const cuv::Constraint& p = in.constraints[k];
+      EXPECT_LT((uv.row(p.vertex).transpose() - p.uv).norm(), 1e-12) << what;
+    }
+    if (constraint.type == cuv::ConstraintType::Line) EXPECT_LT(line_residual(uv, across), 1e-9);
+    if (constraint.type == cuv::ConstraintType::Shape) EXPECT_LT(shape_residual(in, uv, bent), 1e-9);
+    if (constraint.type == cuv::ConstraintType::Region) EXPECT_LT(region_residual(in, r, region.faces), 1e-9);
+    EXPECT_EQ(count_flipped(r), 0) << what;
+  }
+}
+
+// Two lines whose pins point them apart: the message names the pins too.
+TEST(ConstraintErrors, PinnedLinesAtOdds) {
+  cuv::MeshInput in = grid(N);
+  const auto across = row_chain(N / 2, 2, N - 2), up = grid_column(N, N / 2, N / 2 + 2, N - 2);
+  in.constraints = {line(across), line(up), pin(across.front(), 0.125, 0.5), pin(across.back(), 0.875, 0.5),
+                    pin(up.front(), 0.5, 0.625), pin(up.back(), 0.6, 0.875)};
+  EXPECT_NE(error_of(in).find("cannot all hold in the plane with the pins (constraints 2, 3, 4, 5)"),
+            std::string::npos)
+      << error_of(in);
+}
+
 TEST(Constraints, EverythingTogether) {
   cuv::MeshInput in = bumpy_grid();
   const auto across = row_chain(2, 1, N - 1), loop = hexagon(5, 5, 3);
