@@ -408,7 +408,8 @@ def second_pass(
       pins fix the island's rotation, each takes its absolute nearest).
     - Angles: lines have no direction, so "90 degrees" may be +90 or -90
       and "parallel" 0 or 180: each takes the sense nearest to the first
-      solve.
+      solve, but never one whose edges leave a vertex they share in one
+      direction (``_folds``).
 
     :arg copy_uv: (c, 2) UV of each copy in the first solve.
     """
@@ -453,7 +454,20 @@ def second_pass(
         (a, b), (c, d) = constraints[index]["edges"]
         measured = _directed_angle(copy_uv[b] - copy_uv[a], copy_uv[d] - copy_uv[c])
         candidates = [degrees, -degrees, 180.0 - degrees, degrees - 180.0]
+        candidates = [x for x in candidates if not _folds((a, b), (c, d), x)] or candidates
         constraints[index]["degrees"] = min(
             candidates, key=lambda x: _circular_distance(x, measured)
         )
     return constraints
+
+
+def _folds(first, second, degrees: float) -> bool:
+    """True when edges meeting at a vertex would leave it in one direction:
+    the faces between them fold (a "parallel" between two chains that meet
+    there runs one on from the other instead)."""
+    shared = set(first) & set(second)
+    if len(shared) != 1 or set(first) == set(second):
+        return False
+    v = shared.pop()
+    away = degrees + (180.0 if first[1] == v else 0.0) + (180.0 if second[1] == v else 0.0)
+    return _circular_distance(away, 0.0) < 1e-9

@@ -385,8 +385,28 @@ class Lowering {
   void lower_angle(int ci, const Constraint& c) {
     const auto [island, h1] = angle_edges_[ci][0];
     const Halfedge h2 = angle_edges_[ci][1].second;
+    check_no_fold(ci, island, h1, h2, c.degrees);
     add_path_row(ci, island, h1, h2, c.degrees * M_PI / 180, kTwoPi);
     for (Halfedge h : {h1, h2}) add_group(island, EdgeGroup{{h}, {1.0}, true, ci});
+  }
+
+  // Two edges that leave an inner vertex in one direction close the faces
+  // between them on one side or the other to a zero angle: no map without
+  // flipped faces has that. (A "parallel" between two chains that meet
+  // there means 180 degrees, the one running on from the other.)
+  void check_no_fold(int ci, int island, Halfedge h1, Halfedge h2, double degrees) const {
+    const TriMesh& mesh = islands_[island].mesh;
+    if (mesh.edge_handle(h1) == mesh.edge_handle(h2)) return;
+    for (auto v : {mesh.from_vertex_handle(h1), mesh.to_vertex_handle(h1)})
+      for (auto w : {mesh.from_vertex_handle(h2), mesh.to_vertex_handle(h2)}) {
+        if (v != w || mesh.is_boundary(v)) continue;
+        // the angle between the two directions away from v
+        const double away = degrees + (v == mesh.to_vertex_handle(h1) ? 180 : 0) +
+                            (v == mesh.to_vertex_handle(h2) ? 180 : 0);
+        if (std::abs(std::remainder(away, 360.0)) < 1e-9)
+          fail(ci, "its two edges would leave vertex " + std::to_string(source(island, v)) +
+                       " in the same direction, folding the faces between them");
+      }
   }
 
   // Row: the UV direction of h2 minus that of h1 = target (mod modulus),

@@ -215,6 +215,30 @@ def test_perpendicular_angle():
     assert abs(line_angle(arrays, uv) - 90.0) < 1e-4
 
 
+def test_parallel_between_two_chains_of_a_t_runs_one_on_from_the_other():
+    """A sharp row and a sharp stem up from its middle: three chains at the
+    branch. Parallel between the stem and the right arm, whose first edges
+    may both leave the branch vertex at 90 degrees in the first solve: 0
+    and 180 are as near, and 0 folds the quarter between them."""
+    ob = open_fixture("sharp_open.blend")
+    side = 17  # sharp_open.blend: a sheet of 17 x 13 vertices
+    row = [5 * side + i for i in range(3, 14)]
+    stem = [j * side + 8 for j in range(5, 11)]
+    right = row[5:]
+    for e in ob.data.edges:
+        a, b = e.vertices
+        e.use_edge_sharp = any({a, b} <= set(c) and abs(a - b) in (1, side) for c in (row, stem))
+    select_edges(ob, [stem[2:4], right[2:4]])
+    assert bpy.ops.mesh.cuv_add_angle(kind="PARALLEL") == {"FINISHED"}
+    object_mode()
+    arrays, uv = unwrap(ob)  # no face flipped
+    d1 = np.diff(vertex_uvs(arrays, uv, stem)[[0, -1]], axis=0)[0]
+    d2 = np.diff(vertex_uvs(arrays, uv, right)[[0, -1]], axis=0)[0]
+    assert abs(d1 @ d2 / np.linalg.norm(d1) / np.linalg.norm(d2) + 1) < 1e-9  # away from the branch: opposite
+    for chain in (row[:6], right, stem):
+        assert line_residual(vertex_uvs(arrays, uv, chain)) < TOLERANCE
+
+
 def test_conflicting_angles_are_named_selected_and_leave_the_uvs():
     from constrained_uv.operators import UV_OT_constrained_unwrap
 

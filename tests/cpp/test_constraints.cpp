@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "cuv/errors.h"
 #include "geometry_checks.h"
@@ -341,6 +342,26 @@ TEST(Constraints, AConstraintHoldingTwoPinsTakesTheMapsTurnFromThem) {
     if (constraint.type == cuv::ConstraintType::Region) EXPECT_LT(region_residual(in, r, region.faces), 1e-9);
     EXPECT_EQ(count_flipped(r), 0) << what;
   }
+}
+
+// Two edges leaving a vertex in one direction fold the faces between them,
+// however they are given: an error at once, not a map full of flips (the
+// two lines at 0 degrees left 24 faces flipped on this grid).
+TEST(ConstraintErrors, AnAngleThatFoldsTheFacesAtAVertex) {
+  const int c = vid(N / 2, N / 2), right = vid(N / 2 + 1, N / 2), up = vid(N / 2, N / 2 + 1);
+  cuv::MeshInput in = grid(N);
+  const std::vector<int> across = row_chain(N / 2, N / 2, N / 2 + 5), stem = grid_column(N, N / 2, N / 2, N / 2 + 5);
+  for (const auto& [a, b, p, q, degrees] :
+       std::vector<std::tuple<int, int, int, int, double>>{{c, right, c, up, 0}, {c, right, c, up, 360},
+                                                           {right, c, c, up, 180}, {right, c, up, c, 0}}) {
+    in.constraints = {line(across), line(stem), angle(a, b, p, q, degrees)};
+    EXPECT_NE(error_of(in).find("constraint 2 (angle): its two edges would leave vertex " + std::to_string(c) +
+                                " in the same direction"),
+              std::string::npos)
+        << error_of(in);
+  }
+  in.constraints = {line(across), line(stem), angle(right, c, c, up, 0)};  // the stem runs on from the row
+  EXPECT_EQ(count_flipped(cuv::unwrap(in)), 0);
 }
 
 // Two lines whose pins point them apart: the message names the pins too.
