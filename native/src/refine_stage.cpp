@@ -129,8 +129,8 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
     if (!u.success) {
       if (u.violation < 1e-10 && (u.alpha.array() > 0).all()) {
         std::vector<int> left = flipped_faces(mesh, u.uv);
-        if (left.size() < fewest_flipped.size() && least_constraint_size(mesh, constraints, u.uv) >= kLeastConstraintSize)
-          fewest = u.uv, fewest_flipped = std::move(left);
+        const bool kept_up = least_constraint_size(mesh, constraints, u.uv) >= kLeastConstraintSize;
+        if (left.size() < fewest_flipped.size() && kept_up) fewest = u.uv, fewest_flipped = std::move(left);
       }
       return false;
     }

@@ -49,6 +49,15 @@ def signed_areas(uv):
     return 0.5 * (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
 
 
+def flip_free_uv(result, tris):
+    """The result's UVs (m, 3, 2), checked finite with no face flipped or degenerate."""
+    uv = result["uv"]
+    assert np.isfinite(uv).all()
+    areas = signed_areas(uv)
+    assert (areas > 0).sum() == len(tris), "%d faces flipped or degenerate" % (areas <= 0).sum()
+    return uv
+
+
 def vertex_uvs(tris, uv, vertices):
     """The UV of each listed vertex (from any corner of it: a line stays off the seams)."""
     corner = {}
@@ -83,10 +92,7 @@ def test_man_with_a_line_over_the_foot_is_flip_free():
         case = json.load(f)
     seams = np.array(case["seams"], dtype=np.int32)
     result = cuv_native.unwrap(verts, tris, seams, case["constraints"])
-    uv = result["uv"]
-    assert np.isfinite(uv).all()
-    areas = signed_areas(uv)
-    assert (areas > 0).sum() == len(tris), "%d faces flipped or degenerate" % (areas <= 0).sum()
+    uv = flip_free_uv(result, tris)
     assert result["islands"][0]["stage"] == "local untangle"  # not the whole-island stage
     line = case["constraints"][0]["vertices"]
     assert line_residual(vertex_uvs(tris, uv, line)) < 1e-9
@@ -103,10 +109,7 @@ def test_man_cut_open_without_constraints_is_flip_free():
         case = json.load(f)
     seams = np.array(case["seams"], dtype=np.int32)
     result = cuv_native.unwrap(verts, tris, seams, [])
-    uv = result["uv"]
-    assert np.isfinite(uv).all()
-    areas = signed_areas(uv)
-    assert (areas > 0).sum() == len(tris), "%d faces flipped or degenerate" % (areas <= 0).sum()
+    flip_free_uv(result, tris)
     assert result["islands"][0]["stage"] == "local untangle"  # not the whole-island stage
 
 
@@ -122,10 +125,7 @@ def test_man_with_the_benchmark_constraints_stopped_at_8_iterations_is_flip_free
     with open(os.path.join(FIXTURES, "man_benchmark_constraints.json")) as f:
         constraints = json.load(f)["constraints"]
     result = cuv_native.unwrap(verts, tris, seams, constraints, {"max_iterations": 8})
-    uv = result["uv"]
-    assert np.isfinite(uv).all()
-    areas = signed_areas(uv)
-    assert (areas > 0).sum() == len(tris), "%d faces flipped or degenerate" % (areas <= 0).sum()
+    uv = flip_free_uv(result, tris)
     assert result["islands"][0]["stage"] == "local untangle"
     for k, c in enumerate(constraints):
         points = vertex_uvs(tris, uv, c["vertices"])
@@ -143,10 +143,7 @@ def test_cylinder_with_the_benchmark_constraints_and_two_pins_keeps_them_all():
     with open(os.path.join(FIXTURES, "cylinder_benchmark_constraints_pinned.json")) as f:
         constraints = json.load(f)["constraints"]
     result = cuv_native.unwrap(verts, tris, np.zeros((0, 2), dtype=np.int32), constraints)
-    uv = result["uv"]
-    assert np.isfinite(uv).all()
-    areas = signed_areas(uv)
-    assert (areas > 0).sum() == len(tris), "%d faces flipped or degenerate" % (areas <= 0).sum()
+    uv = flip_free_uv(result, tris)
     for k, c in enumerate(constraints):
         if c["type"] == "pin":
             residual = np.linalg.norm(vertex_uvs(tris, uv, [c["vertex"]])[0] - c["uv"])
@@ -167,10 +164,7 @@ def test_mannequin_with_three_lines_from_a_vertex_at_30_and_120_degrees_is_flip_
     with open(os.path.join(FIXTURES, "mannequin_star_of_three_lines.json")) as f:
         constraints = json.load(f)["constraints"]
     result = cuv_native.unwrap(verts, tris, np.zeros((0, 2), dtype=np.int32), constraints)
-    uv = result["uv"]
-    assert np.isfinite(uv).all()
-    areas = signed_areas(uv)
-    assert (areas > 0).sum() == len(tris), "%d faces flipped or degenerate" % (areas <= 0).sum()
+    uv = flip_free_uv(result, tris)
     for k, c in enumerate(constraints):
         if c["type"] == "line":
             residual = line_residual(vertex_uvs(tris, uv, c["vertices"]))
