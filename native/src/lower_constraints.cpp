@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 #include <queue>
 
+#include "cuv/angle_folds.h"
 #include "cuv/chains.h"
 #include "cuv/cyclic_polygon.h"
 #include "cuv/errors.h"
@@ -49,6 +51,7 @@ class Lowering {
     sides_.resize(cs.size());
     for (size_t i = 0; i < cs.size(); ++i) fix_edges(int(i), cs[i]);
     for (size_t i = 0; i < cs.size(); ++i) lower(int(i), cs[i]);
+    check_angle_folds();
     return std::move(out_);
   }
 
@@ -385,28 +388,39 @@ class Lowering {
   void lower_angle(int ci, const Constraint& c) {
     const auto [island, h1] = angle_edges_[ci][0];
     const Halfedge h2 = angle_edges_[ci][1].second;
-    check_no_fold(ci, island, h1, h2, c.degrees);
+    note_angle_at_vertex(ci, island, h1, h2, c.degrees);
     add_path_row(ci, island, h1, h2, c.degrees * M_PI / 180, kTwoPi);
     for (Halfedge h : {h1, h2}) add_group(island, EdgeGroup{{h}, {1.0}, true, ci});
   }
 
-  // Two edges that leave an inner vertex in one direction close the faces
-  // between them on one side or the other to a zero angle: no map without
-  // flipped faces has that. (A "parallel" between two chains that meet
-  // there means 180 degrees, the one running on from the other.)
-  void check_no_fold(int ci, int island, Halfedge h1, Halfedge h2, double degrees) const {
+  // An angle between two edges at a shared inner vertex, for the check that
+  // no two edges leave it in one direction (angle_folds.h).
+  void note_angle_at_vertex(int ci, int island, Halfedge h1, Halfedge h2, double degrees) {
     const TriMesh& mesh = islands_[island].mesh;
     if (mesh.edge_handle(h1) == mesh.edge_handle(h2)) return;
     for (auto v : {mesh.from_vertex_handle(h1), mesh.to_vertex_handle(h1)})
       for (auto w : {mesh.from_vertex_handle(h2), mesh.to_vertex_handle(h2)}) {
         if (v != w || mesh.is_boundary(v)) continue;
-        // the angle between the two directions away from v
-        const double away = degrees + (v == mesh.to_vertex_handle(h1) ? 180 : 0) +
-                            (v == mesh.to_vertex_handle(h2) ? 180 : 0);
-        if (std::abs(std::remainder(away, 360.0)) < 1e-9)
-          fail(ci, "its two edges would leave vertex " + std::to_string(source(island, v)) +
-                       " in the same direction, folding the faces between them");
+        // each edge as the halfedge leaving v, turned half round if it comes in
+        const bool in1 = v == mesh.to_vertex_handle(h1), in2 = v == mesh.to_vertex_handle(h2);
+        const Halfedge out1 = in1 ? mesh.opposite_halfedge_handle(h1) : h1;
+        const Halfedge out2 = in2 ? mesh.opposite_halfedge_handle(h2) : h2;
+        angles_at_vertices_.push_back({ci, island, v.idx(), out1.idx(), out2.idx(),
+                                       degrees + (in2 ? 180.0 : 0.0) - (in1 ? 180.0 : 0.0)});
       }
+  }
+
+  void check_angle_folds() const {
+    const std::optional<AngleFold> fold = find_angle_fold(angles_at_vertices_);
+    if (!fold) return;
+    const std::string vertex = std::to_string(source(fold->island, TriMesh::VertexHandle(fold->vertex)));
+    if (fold->owners.size() == 1)
+      fail(fold->owners.front(), "its two edges would leave vertex " + vertex +
+                                     " in the same direction, folding the faces between them");
+    std::string list;
+    for (int o : fold->owners) list += (list.empty() ? "" : ", ") + std::to_string(o);
+    throw InputError("constraints " + list + ": together they would have two edges leave vertex " + vertex +
+                     " in the same direction, folding the faces between them");
   }
 
   // Row: the UV direction of h2 minus that of h1 = target (mod modulus),
@@ -525,6 +539,7 @@ class Lowering {
   std::map<std::pair<int, int>, int> loop_of_halfedge_;  // (island, boundary halfedge) -> loop
   std::vector<std::vector<ChainSide>> sides_;
   std::map<int, std::vector<std::pair<int, Halfedge>>> angle_edges_;
+  std::vector<AngleAtVertex> angles_at_vertices_;
   std::map<int, std::vector<char>> region_faces_;
   std::map<int, int> region_island_;
   std::map<int, int> pin_of_vertex_;  // input vertex -> its first pin constraint

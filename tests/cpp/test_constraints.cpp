@@ -364,6 +364,32 @@ TEST(ConstraintErrors, AnAngleThatFoldsTheFacesAtAVertex) {
   EXPECT_EQ(count_flipped(cuv::unwrap(in)), 0);
 }
 
+// Two angles can do it together: arms at 180 and 180 degrees from a third
+// put the first and the third in one direction (23 faces flipped on
+// mech-holes-shark's stars of that kind, 183 on lion-head's).
+TEST(ConstraintErrors, TwoAnglesThatFoldTheFacesAtAVertex) {
+  const int c = vid(N / 2, N / 2), right = vid(N / 2 + 1, N / 2), up = vid(N / 2, N / 2 + 1);
+  const int left = vid(N / 2 - 1, N / 2);
+  cuv::MeshInput in = grid(N);
+  std::vector<int> leftward = row_chain(N / 2, N / 2 - 5, N / 2);
+  std::reverse(leftward.begin(), leftward.end());
+  const std::vector<cuv::Constraint> arms = {line(row_chain(N / 2, N / 2, N / 2 + 5)),
+                                             line(grid_column(N, N / 2, N / 2, N / 2 + 5)), line(leftward)};
+  in.constraints = arms;
+  in.constraints.push_back(angle(c, right, c, up, 180));
+  in.constraints.push_back(angle(c, up, c, left, 180));
+  EXPECT_NE(error_of(in).find("constraints 3, 4: together they would have two edges leave vertex " +
+                              std::to_string(c) + " in the same direction"),
+            std::string::npos)
+      << error_of(in);
+  in.constraints = arms;  // at 90 and 90 the left arm runs on from the right one
+  in.constraints.push_back(angle(c, right, c, up, 90));
+  in.constraints.push_back(angle(c, up, c, left, 90));
+  const cuv::Result r = cuv::unwrap(in);
+  EXPECT_EQ(count_flipped(r), 0);
+  EXPECT_LT(line_residual(vertex_uv(in, r), grid_row(N, N / 2, N / 2 - 5, N / 2 + 5)), 1e-9);
+}
+
 // Two lines whose pins point them apart: the message names the pins too.
 TEST(ConstraintErrors, PinnedLinesAtOdds) {
   cuv::MeshInput in = grid(N);
