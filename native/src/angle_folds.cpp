@@ -35,6 +35,7 @@ std::optional<AngleFold> find_angle_fold(const std::vector<AngleAtVertex>& angle
       if (direction.count(start)) continue;
       std::vector<int> component{start};
       std::set<int> owners;
+      bool consistent = true;
       direction[start] = 0;
       std::queue<int> queue;
       queue.push(start);
@@ -43,12 +44,17 @@ std::optional<AngleFold> find_angle_fold(const std::vector<AngleAtVertex>& angle
         queue.pop();
         for (const Link& l : links[e]) {
           owners.insert(l.owner);
-          if (direction.emplace(l.other, direction[e] + l.degrees).second) {
+          const double want = direction[e] + l.degrees;
+          const auto [it, fresh] = direction.emplace(l.other, want);
+          if (fresh) {
             component.push_back(l.other);
             queue.push(l.other);
+          } else if (std::abs(std::remainder(it->second - want, 360.0)) > 1e-9) {
+            consistent = false;  // the angles contradict each other: step 1 names them
           }
         }
       }
+      if (!consistent) continue;
       std::vector<double> turns;
       for (int e : component) turns.push_back(turn_degrees(direction[e]));
       std::sort(turns.begin(), turns.end());

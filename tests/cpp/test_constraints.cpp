@@ -382,6 +382,12 @@ TEST(ConstraintErrors, TwoAnglesThatFoldTheFacesAtAVertex) {
                               std::to_string(c) + " in the same direction"),
             std::string::npos)
       << error_of(in);
+  in.constraints = arms;  // three angles that contradict each other are no fold: step 1 names them
+  in.constraints.push_back(angle(c, right, c, up, 90));
+  in.constraints.push_back(angle(c, up, c, left, 90));
+  in.constraints.push_back(angle(c, right, c, left, 90));
+  EXPECT_EQ(error_of(in).find("in the same direction"), std::string::npos) << error_of(in);
+  EXPECT_NE(error_of(in).find("conflict"), std::string::npos) << error_of(in);
   in.constraints = arms;  // at 90 and 90 the left arm runs on from the right one
   in.constraints.push_back(angle(c, right, c, up, 90));
   in.constraints.push_back(angle(c, up, c, left, 90));
