@@ -4,6 +4,7 @@
 #include <complex>
 #include <queue>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace cuv {
 
@@ -84,22 +85,27 @@ std::optional<double> turn_to_pinned_edges(const TriMesh& mesh, const LocalFrame
   std::optional<double> turn;
   double farthest = 0;
   for (const EdgeGroup& group : constraints.groups) {
-    for (size_t i = 0; i < constraints.pins.size(); ++i) {
-      const PinTarget& p = constraints.pins[i];
-      std::unordered_map<int, Eigen::Vector2d> offset;  // made once a pin is on the group
-      for (size_t j = i + 1; j < constraints.pins.size(); ++j) {
-        const PinTarget& q = constraints.pins[j];
-        const double apart = (q.uv - p.uv).norm();
-        if (!(apart > farthest)) continue;
-        if (offset.empty()) offset = group_offsets(mesh, frames, theta, group, p.vertex);
-        const auto found = offset.find(q.vertex);
-        if (found == offset.end() || offset.size() < 2 || !(found->second.norm() > 0)) continue;
-        const Eigen::Vector2d& now = found->second;
-        const Eigen::Vector2d want = q.uv - p.uv;
-        turn = std::atan2(now.x() * want.y() - now.y() * want.x(), now.dot(want));
-        farthest = apart;
-      }
+    std::unordered_set<int> vertices;
+    for (auto h : group.halfedges) {
+      vertices.insert(mesh.from_vertex_handle(h).idx());
+      vertices.insert(mesh.to_vertex_handle(h).idx());
     }
+    std::vector<const PinTarget*> on;  // the pins on the group's vertices
+    for (const PinTarget& p : constraints.pins)
+      if (vertices.count(p.vertex)) on.push_back(&p);
+    if (on.size() < 2) continue;
+    // offsets from one pin give every pair's: b - a = offset(b) - offset(a)
+    const std::unordered_map<int, Eigen::Vector2d> offset = group_offsets(mesh, frames, theta, group, on[0]->vertex);
+    for (size_t i = 0; i < on.size(); ++i)
+      for (size_t j = i + 1; j < on.size(); ++j) {
+        const Eigen::Vector2d want = on[j]->uv - on[i]->uv;
+        const auto a = offset.find(on[i]->vertex), b = offset.find(on[j]->vertex);
+        if (!(want.norm() > farthest) || a == offset.end() || b == offset.end()) continue;
+        const Eigen::Vector2d now = b->second - a->second;
+        if (!(now.norm() > 0)) continue;
+        turn = std::atan2(now.x() * want.y() - now.y() * want.x(), now.dot(want));
+        farthest = want.norm();
+      }
   }
   return turn;
 }
