@@ -4,6 +4,14 @@
 
 namespace cuv {
 
+Eigen::Vector2d edge_target(const TriMesh& mesh, const LocalFrames& frames, const std::vector<double>& theta,
+                            const EdgeGroup& group, size_t k) {
+  const auto h = group.halfedges[k];
+  const double length = group.factor[k] * mesh.calc_edge_length(h);
+  const double dir = uv_direction(mesh, frames, theta, h);
+  return {length * std::cos(dir), length * std::sin(dir)};
+}
+
 EdgeRows build_edge_rows(const TriMesh& mesh, const LocalFrames& frames,
                          const std::vector<double>& theta, const IslandConstraints& constraints,
                          bool with_pins, LineScales lines) {
@@ -17,9 +25,8 @@ EdgeRows build_edge_rows(const TriMesh& mesh, const LocalFrames& frames,
     for (size_t k = 0; k < g.halfedges.size(); ++k) {
       const auto h = g.halfedges[k];
       const int alpha = 2 * n + rows.scales + (per_edge ? static_cast<int>(k) : 0);
-      const double length = g.factor[k] * mesh.calc_edge_length(h);
-      const double dir = uv_direction(mesh, frames, theta, h);
-      const double t[2] = {length * std::cos(dir), length * std::sin(dir)};
+      const Eigen::Vector2d t = edge_target(mesh, frames, theta, g, k);
+      const double length = g.factor[k] * mesh.calc_edge_length(h);  // (|t| but for round-off)
       if (per_edge) rows.sized.push_back(0.0);
       rows.sized.back() += length * length;
       const int i = mesh.from_vertex_handle(h).idx(), j = mesh.to_vertex_handle(h).idx();

@@ -4,7 +4,8 @@
 #include <complex>
 #include <queue>
 #include <unordered_map>
-#include <unordered_set>
+
+#include "cuv/edge_rows.h"
 
 namespace cuv {
 
@@ -49,32 +50,41 @@ IslandConstraints in_pin_frame(const IslandConstraints& constraints, const PinFr
 
 namespace {
 
-// The group's edge targets summed along its edges from vertex a to each
-// vertex it reaches (breadth first): b - a in UV, up to the scales. A line's
-// edges all point one way, so that holds whatever each edge's own scale.
-std::unordered_map<int, Eigen::Vector2d> group_offsets(const TriMesh& mesh, const LocalFrames& frames,
-                                                       const std::vector<double>& theta,
-                                                       const EdgeGroup& group, int a) {
+// Where the group's edges put each vertex they touch: the edge targets
+// summed breadth first from a first vertex of each connected piece of the
+// group, so that b - a in UV (up to the scales) is offset(b) - offset(a)
+// for two vertices of one piece. A line's edges all point one way, so that
+// holds whatever each edge's own scale.
+struct GroupOffset {
+  int piece;
+  Eigen::Vector2d offset;
+};
+std::unordered_map<int, GroupOffset> group_offsets(const TriMesh& mesh, const LocalFrames& frames,
+                                                   const std::vector<double>& theta, const EdgeGroup& group) {
   std::unordered_map<int, std::vector<std::pair<int, Eigen::Vector2d>>> next;
   for (size_t k = 0; k < group.halfedges.size(); ++k) {
     const auto h = group.halfedges[k];
-    const double length = group.factor[k] * mesh.calc_edge_length(h);
-    const double dir = uv_direction(mesh, frames, theta, h);
-    const Eigen::Vector2d t(length * std::cos(dir), length * std::sin(dir));
+    const Eigen::Vector2d t = edge_target(mesh, frames, theta, group, k);
     const int i = mesh.from_vertex_handle(h).idx(), j = mesh.to_vertex_handle(h).idx();
     next[i].push_back({j, t});
     next[j].push_back({i, -t});
   }
-  std::unordered_map<int, Eigen::Vector2d> offset{{a, Eigen::Vector2d::Zero()}};
-  std::queue<int> queue;
-  queue.push(a);
-  while (!queue.empty()) {
-    const int v = queue.front();
-    queue.pop();
-    for (const auto& [w, t] : next[v])
-      if (offset.emplace(w, offset[v] + t).second) queue.push(w);
+  std::unordered_map<int, GroupOffset> at;
+  int pieces = 0;
+  for (auto h : group.halfedges) {
+    const int a = mesh.from_vertex_handle(h).idx();
+    if (!at.emplace(a, GroupOffset{pieces, Eigen::Vector2d::Zero()}).second) continue;
+    std::queue<int> queue;
+    queue.push(a);
+    while (!queue.empty()) {
+      const int v = queue.front();
+      queue.pop();
+      for (const auto& [w, t] : next[v])
+        if (at.emplace(w, GroupOffset{pieces, at[v].offset + t}).second) queue.push(w);
+    }
+    ++pieces;
   }
-  return offset;
+  return at;
 }
 
 }  // namespace
@@ -85,23 +95,16 @@ std::optional<double> turn_to_pinned_edges(const TriMesh& mesh, const LocalFrame
   std::optional<double> turn;
   double farthest = 0;
   for (const EdgeGroup& group : constraints.groups) {
-    std::unordered_set<int> vertices;
-    for (auto h : group.halfedges) {
-      vertices.insert(mesh.from_vertex_handle(h).idx());
-      vertices.insert(mesh.to_vertex_handle(h).idx());
-    }
-    std::vector<const PinTarget*> on;  // the pins on the group's vertices
+    const std::unordered_map<int, GroupOffset> at = group_offsets(mesh, frames, theta, group);
+    std::vector<const PinTarget*> on;  // the pins on the group
     for (const PinTarget& p : constraints.pins)
-      if (vertices.count(p.vertex)) on.push_back(&p);
-    if (on.size() < 2) continue;
-    // offsets from one pin give every pair's: b - a = offset(b) - offset(a)
-    const std::unordered_map<int, Eigen::Vector2d> offset = group_offsets(mesh, frames, theta, group, on[0]->vertex);
+      if (at.count(p.vertex)) on.push_back(&p);
     for (size_t i = 0; i < on.size(); ++i)
       for (size_t j = i + 1; j < on.size(); ++j) {
+        const GroupOffset &a = at.at(on[i]->vertex), &b = at.at(on[j]->vertex);
         const Eigen::Vector2d want = on[j]->uv - on[i]->uv;
-        const auto a = offset.find(on[i]->vertex), b = offset.find(on[j]->vertex);
-        if (!(want.norm() > farthest) || a == offset.end() || b == offset.end()) continue;
-        const Eigen::Vector2d now = b->second - a->second;
+        if (a.piece != b.piece || !(want.norm() > farthest)) continue;
+        const Eigen::Vector2d now = b.offset - a.offset;
         if (!(now.norm() > 0)) continue;
         turn = std::atan2(now.x() * want.y() - now.y() * want.x(), now.dot(want));
         farthest = want.norm();

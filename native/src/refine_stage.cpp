@@ -33,11 +33,12 @@ MatX2d scaled_tutte(const TriMesh& mesh, const LocalFrames& frames, const Topolo
 // (Kept on man with its lines along u and v in turn: 0.04 and 0.14, 19
 // faces and 1 left flipped, against 7010 re-weighting left.)
 constexpr double kLeastConstraintSize = 1e-2;
-double least_constraint_size(const TriMesh& mesh, const IslandConstraints& constraints, const MatX2d& uv) {
+double least_constraint_size(const TriMesh& mesh, const LocalFrames& frames, const IslandConstraints& constraints,
+                             const MatX2d& uv) {
   double area2 = 0, area3 = 0;
   for (auto f : mesh.faces()) {
     area2 += std::abs(signed_uv_area(mesh, uv, f));
-    area3 += mesh.calc_face_area(f);
+    area3 += frames.area[f.idx()];
   }
   const double scale = std::sqrt(area2 / area3);
   double least = std::numeric_limits<double>::infinity();
@@ -129,7 +130,7 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
     if (!u.success) {
       if (u.violation < 1e-10 && (u.alpha.array() > 0).all()) {
         std::vector<int> left = flipped_faces(mesh, u.uv);
-        const bool kept_up = least_constraint_size(mesh, constraints, u.uv) >= kLeastConstraintSize;
+        const bool kept_up = least_constraint_size(mesh, frames, constraints, u.uv) >= kLeastConstraintSize;
         if (left.size() < fewest_flipped.size() && kept_up) fewest = u.uv, fewest_flipped = std::move(left);
       }
       return false;

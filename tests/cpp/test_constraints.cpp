@@ -344,6 +344,36 @@ TEST(Constraints, AConstraintHoldingTwoPinsTakesTheMapsTurnFromThem) {
   }
 }
 
+// A region in two pieces: its pinned pair on the second piece, the first
+// piece holding one pin. Walked from the first piece's pin, the pair was
+// never reached, no turn was set, and step 2 refused the pins.
+TEST(Constraints, ARegionInTwoPiecesTakesTheTurnFromThePinnedPairOnEither) {
+  cuv::MeshInput in = grid(N);
+  cuv::Constraint region;
+  region.type = cuv::ConstraintType::Region;
+  auto add_block = [&](int r0, int r1, int s0, int s1) {
+    for (int r = r0; r < r1; ++r)
+      for (int s = s0; s < s1; ++s) region.faces.insert(region.faces.end(), {2 * (r * N + s), 2 * (r * N + s) + 1});
+  };
+  add_block(1, 3, 1, 3);   // vertices s, r in 1..3
+  add_block(8, 12, 4, 12); // vertices s in 4..12, r in 8..12
+  const double c = 2 * std::cos(0.5), s = 2 * std::sin(0.5);
+  auto placed = [&](int v, double du = 0, double dv = 0) {
+    const double x = in.vertices(v, 0), y = in.vertices(v, 1);
+    return pin(v, 3 + c * x - s * y + du, -1 + s * x + c * y + dv);
+  };
+  in.constraints = {region, placed(vid(2, 2), 0.02, -0.03), placed(vid(4, 8)), placed(vid(12, 12)),
+                    placed(vid(N / 2, N), 0.1, 0.05)};
+  const cuv::Result r = cuv::unwrap(in);
+  const Eigen::MatrixXd uv = vertex_uv(in, r);
+  for (size_t k = 1; k < in.constraints.size(); ++k) {
+    const cuv::Constraint& p = in.constraints[k];
+    EXPECT_LT((uv.row(p.vertex).transpose() - p.uv).norm(), 1e-12) << k;
+  }
+  EXPECT_LT(region_residual(in, r, region.faces), 1e-9);
+  EXPECT_EQ(count_flipped(r), 0);
+}
+
 // Two edges leaving a vertex in one direction fold the faces between them,
 // however they are given: an error at once, not a map full of flips (the
 // two lines at 0 degrees left 24 faces flipped on this grid).

@@ -49,6 +49,16 @@ def signed_areas(uv):
     return 0.5 * (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
 
 
+def unwrap_fixture(member, fixture):
+    """The mesh from the tarball unwrapped with a fixture's seams (if any)
+    and constraints: (triangles, constraints, result)."""
+    verts, tris = read_off_from_tarball(member)
+    with open(os.path.join(FIXTURES, fixture)) as f:
+        case = json.load(f)
+    seams = np.array(case.get("seams", []), dtype=np.int32).reshape(-1, 2)
+    return tris, case["constraints"], cuv_native.unwrap(verts, tris, seams, case["constraints"])
+
+
 def flip_free_uv(result, tris):
     """The result's UVs (m, 3, 2), checked finite with no face flipped or degenerate."""
     uv = result["uv"]
@@ -87,14 +97,10 @@ def circle_residual(points):
 
 
 def test_man_with_a_line_over_the_foot_is_flip_free():
-    verts, tris = read_off_from_tarball("data/meshes/man.off")
-    with open(os.path.join(FIXTURES, "man_foot_line.json")) as f:
-        case = json.load(f)
-    seams = np.array(case["seams"], dtype=np.int32)
-    result = cuv_native.unwrap(verts, tris, seams, case["constraints"])
+    tris, constraints, result = unwrap_fixture("data/meshes/man.off", "man_foot_line.json")
     uv = flip_free_uv(result, tris)
     assert result["islands"][0]["stage"] == "local untangle"  # not the whole-island stage
-    line = case["constraints"][0]["vertices"]
+    line = constraints[0]["vertices"]
     assert line_residual(vertex_uvs(tris, uv, line)) < 1e-9
 
 
@@ -139,10 +145,8 @@ def test_cylinder_with_the_benchmark_constraints_and_two_pins_keeps_them_all():
     some of them and holds the scale. At the scale the repair began with,
     it moved its part of the circle back to the old size, and the circle
     came out 0.063 of its radius off."""
-    verts, tris = read_off_from_tarball("data/meshes/cylinder_locally_refined.off")
-    with open(os.path.join(FIXTURES, "cylinder_benchmark_constraints_pinned.json")) as f:
-        constraints = json.load(f)["constraints"]
-    result = cuv_native.unwrap(verts, tris, np.zeros((0, 2), dtype=np.int32), constraints)
+    tris, constraints, result = unwrap_fixture(
+        "data/meshes/cylinder_locally_refined.off", "cylinder_benchmark_constraints_pinned.json")
     uv = flip_free_uv(result, tris)
     for k, c in enumerate(constraints):
         if c["type"] == "pin":
@@ -160,10 +164,8 @@ def test_mannequin_with_three_lines_from_a_vertex_at_30_and_120_degrees_is_flip_
     untangling can, but its count of inverted faces rises from 376 to 1075
     before it falls to none at step 119: stopped 40 steps after its last
     fewest, it left them all flipped."""
-    verts, tris = read_off_from_tarball("data/meshes/mannequin-devil.off")
-    with open(os.path.join(FIXTURES, "mannequin_star_of_three_lines.json")) as f:
-        constraints = json.load(f)["constraints"]
-    result = cuv_native.unwrap(verts, tris, np.zeros((0, 2), dtype=np.int32), constraints)
+    tris, constraints, result = unwrap_fixture(
+        "data/meshes/mannequin-devil.off", "mannequin_star_of_three_lines.json")
     uv = flip_free_uv(result, tris)
     for k, c in enumerate(constraints):
         if c["type"] == "line":
@@ -180,16 +182,12 @@ def test_bear_bis_with_every_benchmark_line_along_u_keeps_the_fewest_flips():
     """The benchmark's 20 lines all held along u (and its 20 circles): no
     attempt comes out flip-free. Re-weighting leaves 2173 faces flipped, the
     whole-island untangling 3, and its map is kept, its constraints held."""
-    verts, tris = read_off_from_tarball("data/meshes/bear_bis.off")
-    with open(os.path.join(FIXTURES, "bear_bis_benchmark_lines_along_u.json")) as f:
-        case = json.load(f)
-    seams = np.array(case["seams"], dtype=np.int32)
-    result = cuv_native.unwrap(verts, tris, seams, case["constraints"])
+    tris, constraints, result = unwrap_fixture("data/meshes/bear_bis.off", "bear_bis_benchmark_lines_along_u.json")
     uv = result["uv"]
     assert np.isfinite(uv).all()
     flipped = int((signed_areas(uv) <= 0).sum())
     assert 0 < flipped <= 10, "%d faces flipped" % flipped
-    for k, c in enumerate(case["constraints"]):
+    for k, c in enumerate(constraints):
         points = vertex_uvs(tris, uv, c["vertices"])
         if c["type"] == "line":
             assert line_residual(points) < 1e-9, "line %d" % k

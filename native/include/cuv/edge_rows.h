@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include <Eigen/Core>
 #include <Eigen/SparseCore>
 
 #include "cuv/local_frames.h"
@@ -28,6 +29,11 @@ struct EdgeRows {
 // refinement each edge its own (the line stays straight, its edges may
 // change length).
 enum class LineScales { per_edge, shared };
+
+// The target t of a group's k-th edge: its rotated 3D vector (the UV
+// direction step 1's frames give it) at the group's length factor.
+Eigen::Vector2d edge_target(const TriMesh& mesh, const LocalFrames& frames, const std::vector<double>& theta,
+                            const EdgeGroup& group, size_t k);
 
 EdgeRows build_edge_rows(const TriMesh& mesh, const LocalFrames& frames,
                          const std::vector<double>& theta, const IslandConstraints& constraints,
