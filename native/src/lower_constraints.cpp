@@ -177,6 +177,7 @@ class Lowering {
     const Halfedge back = mesh.opposite_halfedge_handle(h_in);
     AngleRow row;
     row.owner = ci;
+    row.owner_name = name(ci);
     ArcWalk walk = walk_arc(mesh, frames, h_out, back);
     row.target = left_target;
     if (!walk.complete) {
@@ -434,6 +435,7 @@ class Lowering {
     if (path.empty() && f1 != f2) path = dual_path(island, f1, f2, false);
     AngleRow row;
     row.owner = ci;
+    row.owner_name = name(ci);
     row.modulus = modulus;
     row.crossed = path;
     row.target = target;

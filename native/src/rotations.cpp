@@ -51,7 +51,7 @@ bool all_cancel(const Row& row) {
 void check_fixed_row(const AngleRow& c, double miss) {
   if (std::abs(miss) < 1e-9) return;
   const double deg = 180 / M_PI;
-  throw InputError("constraint " + std::to_string(c.owner) + ": the angle " + c.where +
+  throw InputError(c.owner_name + ": the angle " + c.where +
                    " cannot change: no free rotation is left there (it misses by " +
                    std::to_string(std::abs(miss) * deg) + " degrees); refine the mesh or relax it");
 }

@@ -534,8 +534,8 @@ def main():
        extra={"seams": [[vid(2, r), vid(2, r + 1)] for r in range(N)]}, reliability="BC-04")
     cc("BC-01a", "two edges of one triangle made parallel",
        [{"type": "angle", "edges": [[vid(0, 0), vid(1, 0)], [vid(1, 0), vid(1, 1)]], "degrees": 0}],
-       "constraint 0: the angle between two edges of the single triangle 0 cannot change: no free rotation is left "
-       "there (it misses by 90.000000 degrees); refine the mesh or relax it", reliability="BC-01")
+       "constraint 0 (angle): the angle between two edges of the single triangle 0 cannot change: no free rotation "
+       "is left there (it misses by 90.000000 degrees); refine the mesh or relax it", reliability="BC-01")
     cc("BC-01b", "non-developable region", [{"type": "line", "vertices": row(1, 1, 4)},
                                             {"type": "region", "faces": list(range(2 * N * N))}],
        "constraint 1 (region): the region is not developable: vertex 56 has angle defect -0.000061 rad, so it cannot "

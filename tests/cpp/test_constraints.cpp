@@ -454,7 +454,7 @@ TEST(Constraints, EverythingTogether) {
 TEST(ConstraintErrors, TwoEdgesOfOneTriangleCannotBeParallel) {
   cuv::MeshInput in = bumpy_grid();  // triangle 0 is (0, 1, N+2)
   in.constraints = {angle(vid(0, 0), vid(1, 0), vid(1, 0), vid(1, 1), 0.0)};
-  EXPECT_NE(error_of(in).find("constraint 0: the angle between two edges of the single triangle 0 cannot change"),
+  EXPECT_NE(error_of(in).find("constraint 0 (angle): the angle between two edges of the single triangle 0 cannot change"),
             std::string::npos)
       << error_of(in);
 }
@@ -487,7 +487,7 @@ TEST(ConstraintErrors, LineThroughASingleTriangleCorner) {
   cuv::MeshInput in = bumpy_grid();
   // (1,1) -> (2,1) -> (2,2): the corner's inside is one triangle of quad (1,1)
   in.constraints = {line({vid(1, 1), vid(2, 1), vid(2, 2)})};
-  EXPECT_NE(error_of(in).find("constraint 0: the angle at vertex " + std::to_string(vid(2, 1)) +
+  EXPECT_NE(error_of(in).find("constraint 0 (line): the angle at vertex " + std::to_string(vid(2, 1)) +
                               " (inside the single triangle"),
             std::string::npos)
       << error_of(in);

@@ -31,6 +31,7 @@ struct AngleRow {
   double target = 0, fixed_angle = 0;
   double modulus = 0;  // > 0: the right-hand side is only defined modulo this
   int owner = -1;      // constraint index
+  std::string owner_name;  // "constraint 3 (circle)", for messages
   std::string where;   // "at vertex 12", for messages
 };
 
