@@ -418,9 +418,7 @@ class Lowering {
     if (fold->owners.size() == 1)
       fail(fold->owners.front(), "its two edges would leave vertex " + vertex +
                                      " in the same direction, folding the faces between them");
-    std::string list;
-    for (int o : fold->owners) list += (list.empty() ? "" : ", ") + std::to_string(o);
-    throw InputError("constraints " + list + ": together they would have two edges leave vertex " + vertex +
+    throw InputError("constraints " + index_list(fold->owners) + ": together they would have two edges leave vertex " + vertex +
                      " in the same direction, folding the faces between them");
   }
 

@@ -270,9 +270,7 @@ std::vector<double> solve_rotations(const RotationSystem& sys, const std::string
   if (!(residual < 1e-8)) {
     const std::vector<int> owners = conflicting_constraints(sys, where);
     if (!owners.empty()) {
-      std::string list;
-      for (int o : owners) list += (list.empty() ? "" : ", ") + std::to_string(o);
-      throw InputError("constraints " + list + " conflict: their angles cannot all hold together");
+      throw InputError("constraints " + index_list(owners) + " conflict: their angles cannot all hold together");
     }
     throw SolverError("step 1 of " + where + ": the rotation rows cannot all hold (" +
                       sys.row_name(worst) + " misses by " + std::to_string(residual) + " rad)");

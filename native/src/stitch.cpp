@@ -638,20 +638,14 @@ StitchResult Stitcher::solve_multipliers(double tolerance, bool check) {
     std::set<int> owners;
     for (Eigen::Index i = 0; i < r.size(); ++i)
       if (std::abs(r(i)) > 1e-3 * violation) owners.insert(row_owner_[i]);
-    std::string list;
-    for (int o : owners) list += (list.empty() ? "" : ", ") + std::to_string(o);
     // pins are no rows: they count among the causes all the same
     std::string with_pins;
     if (pinned_) {
       std::set<int> pins;
       for (const PinTarget& p : constraints_->pins) pins.insert(p.owner);
-      int shown = 0;
-      for (int o : pins)
-        if (shown++ < 8) with_pins += (with_pins.empty() ? "" : ", ") + std::to_string(o);
-      if (shown > 8) with_pins += ", ...";
-      with_pins = " with the pins (constraints " + with_pins + ")";
+      with_pins = " with the pins (constraints " + index_list(pins, 8) + ")";
     }
-    throw InputError("constraints " + list + " cannot all hold in the plane" + with_pins +
+    throw InputError("constraints " + index_list(owners) + " cannot all hold in the plane" + with_pins +
                      " (their edges miss by " + std::to_string(violation) + " of the island's size)");
   }
   return expand(x.segment(0, n_free_), x.segment(n_free_, n_free_), x.tail(n_alpha_));

@@ -301,6 +301,32 @@ TEST(Constraints, PinsAlongAnAxisScaleTheMap) {
   EXPECT_NEAR(uv_area(r) / (scale * scale * uv_area(unpinned)), 1.0, 0.02);
 }
 
+// The grid's faces in the quads of rows r0..r1-1 and columns s0..s1-1, as a region.
+void add_quads(cuv::Constraint& region, int r0, int r1, int s0, int s1) {
+  region.type = cuv::ConstraintType::Region;
+  for (int r = r0; r < r1; ++r)
+    for (int s = s0; s < s1; ++s) {
+      region.faces.push_back(2 * (r * N + s));
+      region.faces.push_back(2 * (r * N + s) + 1);
+    }
+}
+
+// A pin where a turn by 0.5 rad and a scale of 2 of the flat grid put v
+// (then moved by du, dv).
+cuv::Constraint turned_pin(const cuv::MeshInput& in, int v, double du = 0, double dv = 0) {
+  const double c = 2 * std::cos(0.5), s = 2 * std::sin(0.5);
+  const double x = in.vertices(v, 0), y = in.vertices(v, 1);
+  return pin(v, 3 + c * x - s * y + du, -1 + s * x + c * y + dv);
+}
+
+// Every pin among the constraints from the first on holds its UV.
+void expect_pins_held(const cuv::MeshInput& in, const Eigen::MatrixXd& uv, const std::string& what) {
+  for (size_t k = 1; k < in.constraints.size(); ++k) {
+    const cuv::Constraint& p = in.constraints[k];
+    EXPECT_LT((uv.row(p.vertex).transpose() - p.uv).norm(), 1e-12) << what << ", constraint " << k;
+  }
+}
+
 // A line, a shape or a region with two pinned vertices fixes the map's turn
 // outright: the pins' direction is where the edges between them point.
 // Taken instead from a least-squares fit to all the pins, as a third pin
@@ -309,20 +335,12 @@ TEST(Constraints, PinsAlongAnAxisScaleTheMap) {
 TEST(Constraints, AConstraintHoldingTwoPinsTakesTheMapsTurnFromThem) {
   cuv::MeshInput in = grid(N);
   cuv::Constraint region;
-  region.type = cuv::ConstraintType::Region;
-  for (int r = 4; r < 8; ++r)
-    for (int s = 4; s < 12; ++s) region.faces.insert(region.faces.end(), {2 * (r * N + s), 2 * (r * N + s) + 1});
+  add_quads(region, 4, 8, 4, 12);
   const std::vector<int> across = row_chain(N / 2, 2, N - 2);
   std::vector<int> bent = across;
   bent.push_back(vid(N - 2, N / 2 + 1));  // a corner: a shape, not a line
   cuv::Constraint shape = line(bent);
   shape.type = cuv::ConstraintType::Shape;
-  // the pins where a turn by 0.5 rad and a scale of 2 of the grid puts them
-  const double c = 2 * std::cos(0.5), s = 2 * std::sin(0.5);
-  auto placed = [&](int v, double du = 0, double dv = 0) {
-    const double x = in.vertices(v, 0), y = in.vertices(v, 1);
-    return pin(v, 3 + c * x - s * y + du, -1 + s * x + c * y + dv);
-  };
   const std::vector<std::pair<cuv::Constraint, std::pair<int, int>>> holding = {
       {line(across), {across.front(), across.back()}},
       {shape, {across.front(), bent.back()}},
@@ -330,13 +348,11 @@ TEST(Constraints, AConstraintHoldingTwoPinsTakesTheMapsTurnFromThem) {
   for (const auto& [constraint, pinned] : holding) {
     const std::string what = std::to_string(int(constraint.type));
     // the third pin moved off where the rest of the grid would put it
-    in.constraints = {constraint, placed(pinned.first), placed(pinned.second), placed(vid(N / 2, N), 0.1, 0.05)};
+    in.constraints = {constraint, turned_pin(in, pinned.first), turned_pin(in, pinned.second),
+                      turned_pin(in, vid(N / 2, N), 0.1, 0.05)};
     const cuv::Result r = cuv::unwrap(in);
     const Eigen::MatrixXd uv = vertex_uv(in, r);
-    for (size_t k = 1; k < in.constraints.size(); ++k) {
-      const cuv::Constraint& p = in.constraints[k];
-      EXPECT_LT((uv.row(p.vertex).transpose() - p.uv).norm(), 1e-12) << what;
-    }
+    expect_pins_held(in, uv, what);
     if (constraint.type == cuv::ConstraintType::Line) EXPECT_LT(line_residual(uv, across), 1e-9);
     if (constraint.type == cuv::ConstraintType::Shape) EXPECT_LT(shape_residual(in, uv, bent), 1e-9);
     if (constraint.type == cuv::ConstraintType::Region) EXPECT_LT(region_residual(in, r, region.faces), 1e-9);
@@ -350,26 +366,13 @@ TEST(Constraints, AConstraintHoldingTwoPinsTakesTheMapsTurnFromThem) {
 TEST(Constraints, ARegionInTwoPiecesTakesTheTurnFromThePinnedPairOnEither) {
   cuv::MeshInput in = grid(N);
   cuv::Constraint region;
-  region.type = cuv::ConstraintType::Region;
-  auto add_block = [&](int r0, int r1, int s0, int s1) {
-    for (int r = r0; r < r1; ++r)
-      for (int s = s0; s < s1; ++s) region.faces.insert(region.faces.end(), {2 * (r * N + s), 2 * (r * N + s) + 1});
-  };
-  add_block(1, 3, 1, 3);   // vertices s, r in 1..3
-  add_block(8, 12, 4, 12); // vertices s in 4..12, r in 8..12
-  const double c = 2 * std::cos(0.5), s = 2 * std::sin(0.5);
-  auto placed = [&](int v, double du = 0, double dv = 0) {
-    const double x = in.vertices(v, 0), y = in.vertices(v, 1);
-    return pin(v, 3 + c * x - s * y + du, -1 + s * x + c * y + dv);
-  };
-  in.constraints = {region, placed(vid(2, 2), 0.02, -0.03), placed(vid(4, 8)), placed(vid(12, 12)),
-                    placed(vid(N / 2, N), 0.1, 0.05)};
+  add_quads(region, 1, 3, 1, 3);   // vertices s, r in 1..3
+  add_quads(region, 8, 12, 4, 12); // vertices s in 4..12, r in 8..12
+  in.constraints = {region, turned_pin(in, vid(2, 2), 0.02, -0.03), turned_pin(in, vid(4, 8)),
+                    turned_pin(in, vid(12, 12)), turned_pin(in, vid(N / 2, N), 0.1, 0.05)};
   const cuv::Result r = cuv::unwrap(in);
   const Eigen::MatrixXd uv = vertex_uv(in, r);
-  for (size_t k = 1; k < in.constraints.size(); ++k) {
-    const cuv::Constraint& p = in.constraints[k];
-    EXPECT_LT((uv.row(p.vertex).transpose() - p.uv).norm(), 1e-12) << k;
-  }
+  expect_pins_held(in, uv, "two pieces");
   EXPECT_LT(region_residual(in, r, region.faces), 1e-9);
   EXPECT_EQ(count_flipped(r), 0);
 }

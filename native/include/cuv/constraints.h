@@ -4,6 +4,8 @@
 // the input mesh.
 
 #include <array>
+#include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,5 +31,18 @@ const char* type_name(ConstraintType type);
 
 // "constraint 3 (circle)": how errors name a constraint.
 std::string describe_constraint(int index, const Constraint& c);
+
+// "2, 5, 7": constraint indices as errors list them, the first `most` of
+// them and ", ..." after that.
+template <class Indices>
+std::string index_list(const Indices& indices, size_t most = std::numeric_limits<size_t>::max()) {
+  std::string list;
+  size_t shown = 0;
+  for (int i : indices) {
+    if (shown++ == most) return list + ", ...";
+    list += (list.empty() ? "" : ", ") + std::to_string(i);
+  }
+  return list;
+}
 
 }  // namespace cuv
