@@ -251,23 +251,70 @@ class Lowering {
 
   void lower_circle(int ci) {
     for (const ChainSide& side : sides_[ci]) {
-      std::vector<double> lengths = edge_lengths(side.island, side.halfedges);
-      std::vector<double> interior;
+      const std::vector<double> lengths = edge_lengths(side.island, side.halfedges);
+      CyclicPolygon polygon;
       try {
-        interior = cyclic_polygon_angles(lengths);
+        polygon = cyclic_polygon(lengths);
       } catch (const InputError& e) {
         fail(ci, e.what());
       }
-      // interior[k] is the angle at vertex k between sides k-1 and k, inside the circle.
       const bool inside_left = left_is_inside(side);
+      std::vector<double> chord = lengths;  // each side's UV length, up to the common scale
+      if (space_around_fixed_angles(side, inside_left, polygon)) {
+        for (size_t k = 0; k < chord.size(); ++k) chord[k] = 2 * polygon.radius * std::sin(polygon.arcs[k] / 2);
+      }
+      // interior[k] is the angle at vertex k between sides k-1 and k, inside the circle.
+      const std::vector<double> interior = inscribed_angles(polygon.arcs);
       std::vector<double> left(interior.size());
       for (size_t k = 0; k < interior.size(); ++k) left[k] = inside_left ? interior[k] : kTwoPi - interior[k];
       add_chain_rows(ci, side, true, left);
       std::vector<Halfedge> hs(side.halfedges.begin(), side.halfedges.end() - 1);  // closing edge follows
-      EdgeGroup g{hs, std::vector<double>(hs.size(), 1.0), false, ci};
-      g.implied_squared_length = std::pow(lengths.back(), 2);
+      std::vector<double> factor(hs.size());
+      for (size_t k = 0; k < hs.size(); ++k) factor[k] = chord[k] / lengths[k];
+      EdgeGroup g{hs, factor, false, ci};
+      g.implied_squared_length = std::pow(chord.back(), 2);
       add_group(side.island, std::move(g));
     }
+  }
+
+  // A circle through a vertex where a single triangle holds both of its
+  // edges, on either side, must take that triangle's angle there: step 1
+  // turns the triangle as a whole. Its vertices are then spaced anew along
+  // the same circle (arcs_with_fixed_angles), so that it still holds
+  // exactly: the rim of a hole whose cap is a fan of triangles has two
+  // such vertices, and float32 positions leave their angles 1e-5 rad off
+  // the even spacing. Returns whether the arcs changed; if no spacing can
+  // give those angles, the arcs stay, and the rows' check names the vertex.
+  bool space_around_fixed_angles(const ChainSide& side, bool inside_left, CyclicPolygon& polygon) const {
+    const size_t n = side.halfedges.size();
+    std::vector<std::optional<double>> fixed(n);
+    bool any = false;
+    for (size_t k = 0; k < n; ++k) {
+      const std::optional<double> left =
+          fixed_left_angle(side.island, side.halfedges[(k + n - 1) % n], side.halfedges[k]);
+      if (left) fixed[k] = inside_left ? *left : kTwoPi - *left;
+      any = any || left.has_value();
+    }
+    if (!any) return false;
+    std::vector<double> arcs = arcs_with_fixed_angles(polygon.arcs, fixed);
+    if (arcs.empty()) return false;
+    polygon.arcs = std::move(arcs);
+    return true;
+  }
+
+  // The UV angle on the chain's left between h_in (a->v) and h_out (v->b)
+  // where no rotation can change it: a single triangle holds both edges on
+  // the left, or on the right (around an inner vertex the UV angles add up
+  // to 2 pi; where the left leaves the surface the row is the right's).
+  std::optional<double> fixed_left_angle(int island, Halfedge h_in, Halfedge h_out) const {
+    const TriMesh& mesh = islands_[island].mesh;
+    const LocalFrames& frames = prepared_[island].frames;
+    const Halfedge back = mesh.opposite_halfedge_handle(h_in);
+    const ArcWalk left = walk_arc(mesh, frames, h_out, back);
+    if (left.complete && left.faces == 1) return left.angle_sum;
+    const ArcWalk right = walk_arc(mesh, frames, back, h_out);
+    if (right.complete && right.faces == 1) return kTwoPi - right.angle_sum;
+    return std::nullopt;
   }
 
   // Whether the disk the closed side bounds (the side away from the outer

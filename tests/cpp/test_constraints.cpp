@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <tuple>
 
@@ -135,6 +136,63 @@ TEST(Constraints, CircleOnAHoleAndOnTheOuterBoundary) {
   EXPECT_LT(circle_residual(uv, inner), 1e-9);
   EXPECT_LT(circle_residual(uv, outer), 1e-9);
   EXPECT_EQ(count_flipped(r), 0);
+}
+
+// A hole's rim whose cap is a fan of triangles from rim vertex 0 (a CAD
+// disk, rounded): rim vertices 1 and n - 1 hold the circle's two edges in
+// a single triangle, whose angle no rotation can change, and the rim's
+// noise leaves it off the evenly spaced circle's. The circle is spaced
+// anew there instead of refused.
+cuv::MeshInput fan_capped_disk(int n, double noise) {
+  cuv::MeshInput in;
+  in.vertices.resize(2 * n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double t = 2 * M_PI * i / n, r = 1 + noise * std::sin(5.0 * i);
+    in.vertices.row(i) << r * std::cos(t), r * std::sin(t), 0.1 * std::cos(3 * t);
+    in.vertices.row(n + i) << 1.6 * std::cos(t), 1.6 * std::sin(t), 0.2 * std::sin(2 * t);
+  }
+  std::vector<std::array<int, 3>> T;
+  for (int k = 1; k + 1 < n; ++k) T.push_back({0, k, k + 1});
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    T.push_back({i, n + i, n + j});
+    T.push_back({i, n + j, j});
+  }
+  in.triangles.resize(static_cast<Eigen::Index>(T.size()), 3);
+  for (size_t f = 0; f < T.size(); ++f) in.triangles.row(static_cast<Eigen::Index>(f)) << T[f][0], T[f][1], T[f][2];
+  return in;
+}
+
+TEST(Constraints, ACircleThroughSingleTrianglesIsSpacedAnewAndHolds) {
+  const int n = 20;
+  cuv::MeshInput in = fan_capped_disk(n, 0.03);
+  std::vector<int> rim(n);
+  for (int i = 0; i < n; ++i) rim[i] = i;
+  in.constraints = {circle(rim)};
+  const cuv::Result r = cuv::unwrap(in);
+  const Eigen::MatrixXd uv = vertex_uv(in, r);
+  EXPECT_LT(circle_residual(uv, rim), 1e-9);
+  EXPECT_EQ(count_flipped(r), 0);
+  // the single triangles' UV angles at vertices 1 and n - 1 are their 3D ones
+  for (auto [a, v, b] : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{n - 2, n - 1, 0}}) {
+    auto angle = [&](auto p, auto q, auto o) { return std::acos((p - o).normalized().dot((q - o).normalized())); };
+    const Eigen::Vector3d A = in.vertices.row(a), V = in.vertices.row(v), B = in.vertices.row(b);
+    const Eigen::Vector2d a2 = uv.row(a), v2 = uv.row(v), b2 = uv.row(b);
+    EXPECT_NEAR(angle(a2, b2, v2), angle(A, B, V), 1e-9) << "vertex " << v;
+  }
+}
+
+TEST(ConstraintErrors, ACircleWithSharpCornersIsRefused) {
+  // a lattice triangle's boundary: the inside of each corner is a single
+  // triangle (45, 90 and 45 degrees), which would need the arcs beside the
+  // three corners to span 270, 180 and 270 degrees of the circle's 360
+  cuv::MeshInput in = bumpy_grid();
+  std::vector<int> loop = grid_row(N, 4, 4, 10);                 // (4,4) .. (10,4)
+  for (int k = 1; k <= 6; ++k) loop.push_back(vid(10, 4 + k));  // up the column to (10,10)
+  for (int k = 5; k >= 1; --k) loop.push_back(vid(4 + k, 4 + k));  // down the diagonal
+  in.constraints = {circle(loop)};
+  EXPECT_NE(error_of(in).find("constraint 0 (circle): the angle at vertex"), std::string::npos) << error_of(in);
+  EXPECT_NE(error_of(in).find("(inside the single triangle"), std::string::npos) << error_of(in);
 }
 
 TEST(Constraints, AngleBetweenSeparateEdges) {
