@@ -275,3 +275,48 @@ def chain_sides_of(cut: Cut, chains: list[np.ndarray]) -> list[list[Chain]]:
             side.edges = [local[e] for e in side.edges]
         out.append(sides)
     return out
+
+
+def single_triangle_nodes(cut: Cut, sides: list[Chain]) -> list[list[int]]:
+    """Per side (a chain over copies), the positions ``k`` of its nodes
+    where one triangle holds both of the side's edges there, the triangle of
+    ``nodes[k - 1], nodes[k], nodes[k + 1]`` (the inner nodes of an open
+    side; every node of a closed one, cyclically).
+
+    On that triangle's side the UV angle at the node is the triangle's own:
+    step 1 turns each triangle as a whole, so no rotation can open it to the
+    180 degrees a straight line needs (the solver's "inside the single
+    triangle" error).
+    """
+    nodes = [np.asarray(s.nodes, dtype=np.int64) for s in sides]
+    triples = []
+    for side, n in zip(sides, nodes):
+        if side.closed and len(n) >= 3:
+            triples.append(np.column_stack([np.roll(n, 1), n, np.roll(n, -1)]))
+        elif len(n) >= 3:
+            triples.append(np.column_stack([n[:-2], n[1:-1], n[2:]]))
+        else:
+            triples.append(np.zeros((0, 3), dtype=np.int64))
+    if not any(len(t) for t in triples):
+        return [[] for _ in sides]
+    on_side = np.zeros(len(cut.copy_vertex), dtype=bool)
+    for n in nodes:
+        on_side[n] = True
+    triangles = cut.triangles.astype(np.int64)
+    candidates = np.sort(triangles[on_side[triangles].all(axis=1)], axis=1)
+    known = set(map(tuple, candidates.tolist()))
+    out = []
+    for side, t in zip(sides, triples):
+        first = 0 if side.closed else 1
+        keys = map(tuple, np.sort(t, axis=1).tolist())
+        out.append([k + first for k, key in enumerate(keys) if key in known])
+    return out
+
+
+def split_at(side: Chain, positions: list[int]) -> list[Chain]:
+    """An open chain cut into consecutive pieces at the given inner node positions."""
+    bounds = [0, *positions, len(side.nodes) - 1]
+    return [
+        Chain(side.nodes[a : b + 1], side.edges[a:b], False, side.kind)
+        for a, b in zip(bounds, bounds[1:])
+    ]

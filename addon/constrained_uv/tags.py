@@ -219,18 +219,113 @@ def build(snapshot, cut: cutting.Cut, options: TagOptions) -> ConstraintSet:
 
 
 def _add_chains(out, snapshot, cut, options, in_triangles) -> None:
+    pieces = _chain_pieces(snapshot, cut, options, in_triangles)
+    for piece in _sharp_pairs_as_loops(pieces, cut, out.notes):
+        vertices = cut.copy_vertex[piece.side.nodes].astype(np.int64)
+        edges = np.array(piece.side.edges, dtype=np.int64)
+        origin = Origin(piece.label, "", edges=edges, vertices=vertices)
+        _add_chain(out, piece.chain_class, piece.side, origin, options)
+
+
+@dataclass
+class _Piece:
+    """One constraint's chain over copies; its edges are Blender edge ids."""
+
+    chain_class: int
+    side: cutting.Chain
+    label: str
+    junctions: tuple[int, ...] = ()  # a loop of two sharp lines: the node positions where they meet
+
+
+def _chain_pieces(snapshot, cut, options, in_triangles) -> list[_Piece]:
+    """Every side of every tagged chain, sharp lines split at their corners."""
     chains = blender_chains(snapshot, options, in_triangles)
     all_sides = cutting.chain_sides_of(cut, [snapshot.edge_vertices[c.edges] for c in chains])
-    for chain, sides in zip(chains, all_sides):
+    corners = _sharp_line_corners(cut, chains, all_sides)
+    out = []
+    for c, (chain, sides) in enumerate(zip(chains, all_sides)):
         source = CLASS_SOURCE[chain.chain_class]
         for number, side in enumerate(sides):
-            vertices = cut.copy_vertex[side.nodes].tolist()
-            label = chain_label(source, vertices, side.closed, len(side.edges))
-            if len(sides) > 1:
-                label += f", side {number + 1} of {len(sides)}"
-            edges = np.array([chain.edges[e] for e in side.edges], dtype=np.int64)
-            origin = Origin(label, "", edges=edges, vertices=np.array(vertices, dtype=np.int64))
-            _add_chain(out, chain.chain_class, side, origin, options)
+            pieces = cutting.split_at(side, corners[c, number]) if (c, number) in corners else [side]
+            for part, piece in enumerate(pieces):
+                vertices = cut.copy_vertex[piece.nodes].tolist()
+                label = chain_label(source, vertices, piece.closed, len(piece.edges))
+                if len(sides) > 1:
+                    label += f", side {number + 1} of {len(sides)}"
+                if len(pieces) > 1:
+                    label += f", part {part + 1} of {len(pieces)}"
+                edges = [chain.edges[e] for e in piece.edges]  # Blender's
+                side_of_piece = cutting.Chain(piece.nodes, edges, piece.closed)
+                out.append(_Piece(chain.chain_class, side_of_piece, label))
+    return out
+
+
+def _sharp_pairs_as_loops(pieces: list[_Piece], cut, notes: list[str]) -> list[_Piece]:
+    """Two sharp lines between the same two UV vertices would lie on each
+    other: the pair becomes one loop, and so a circle (a hole's rim that two
+    sharp edges meet is two chains; as lines the holes of cheese and
+    elephant were refused). Where a single triangle holds both chains at an
+    end, that corner keeps any circle off too (its angle is the triangle's),
+    and the pair is left free, with a note. A third line between the two
+    vertices stays a line.
+    """
+    out: list[_Piece] = []
+    open_by_ends: dict[frozenset, int] = {}
+    for piece in pieces:
+        nodes = piece.side.nodes
+        if piece.chain_class == SHARP_AUTO and not piece.side.closed and nodes[0] != nodes[-1]:
+            ends = frozenset((nodes[0], nodes[-1]))
+            first = open_by_ends.pop(ends, None)
+            if first is not None:
+                out[first] = _joined(out[first], piece)
+                continue
+            open_by_ends[ends] = len(out)
+        out.append(piece)
+    loops = [p for p in out if p.junctions]
+    cornered = {
+        id(loop)
+        for loop, at in zip(loops, cutting.single_triangle_nodes(cut, [p.side for p in loops]))
+        if set(at) & set(loop.junctions)
+    }
+    for piece in out:
+        if id(piece) in cornered:
+            notes.append(
+                f"{piece.label}: two sharp chains between the same two vertices, with a corner "
+                "of one triangle where they meet; no line or circle holds there, left free"
+            )
+    return [piece for piece in out if id(piece) not in cornered]
+
+
+def _joined(a: _Piece, b: _Piece) -> _Piece:
+    """The loop of ``a`` (s to t) and then ``b`` back from t to s."""
+    nodes, edges = b.side.nodes, b.side.edges
+    if nodes[0] == a.side.nodes[0]:
+        nodes, edges = nodes[::-1], edges[::-1]
+    loop = cutting.Chain(a.side.nodes + nodes[1:-1], a.side.edges + edges, True)
+    label = f"{a.label} and {b.label}, one loop"
+    return _Piece(a.chain_class, loop, label, junctions=(0, len(a.side.nodes) - 1))
+
+
+def _sharp_line_corners(cut, chains, all_sides) -> dict[tuple[int, int], list[int]]:
+    """{(chain, side): node positions} where a sharp chain's line splits.
+
+    A sharp open chain becomes lines that meet at its corners: the nodes
+    where a single triangle holds both of its edges
+    (``cutting.single_triangle_nodes``). A line cannot bend there: with
+    Smart UV Project's seams and the edges sharper than 30 degrees marked
+    sharp, 13 of 35 CGAL meshes each had such a line, and the unwrap was
+    refused. Marked lines stay whole: the artist asked for one straight
+    line, and the solver names the vertex.
+    """
+    wanted = [
+        (c, number)
+        for c, (chain, sides) in enumerate(zip(chains, all_sides))
+        if chain.chain_class == SHARP_AUTO
+        for number, side in enumerate(sides)
+        if not side.closed and len(side.nodes) >= 3
+    ]
+    found = cutting.single_triangle_nodes(cut, [all_sides[c][number] for c, number in wanted])
+    return {key: positions for key, positions in zip(wanted, found) if positions}
 
 
 def _add_chain(out, chain_class, side, origin, options) -> None:
@@ -239,8 +334,8 @@ def _add_chain(out, chain_class, side, origin, options) -> None:
     if chain_class in (SHARP_AUTO, EdgeTag.LINE, EdgeTag.LINE_U, EdgeTag.LINE_V):
         if side.closed:
             if chain_class == SHARP_AUTO:
-                if len(nodes) < 3:
-                    return
+                if len(nodes) <= 3:
+                    return  # (any three points lie on a circle; as a row it would fix their triangle)
                 origin.type = "circle"
                 out.add({"type": "circle", "vertices": nodes}, origin)
                 return

@@ -1,0 +1,137 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Sharp chains that no single line or circle can follow, judged from the UVs.
+
+Selecting the sharp edges by angle and marking them sharp (with Smart UV
+Project's seams, or marked seams) made one such chain on 24 of 35 CGAL
+meshes, and the unwrap was refused. These meshes are built here, triangle
+by triangle, so that which triangle holds a corner is known.
+"""
+
+from __future__ import annotations
+
+import math
+
+import bmesh
+import bpy
+import numpy as np
+import pytest
+from helpers import circle_residual, line_residual, mesh_arrays, vertex_uvs
+from test_constraints import TOLERANCE, snapshot_and_cut, unwrap_all
+
+pytestmark = pytest.mark.usefixtures("solver")
+
+N = 10  # grid: (N + 1)^2 vertices, vertex (s, r) is r (N + 1) + s
+
+
+def vid(s: int, r: int) -> int:
+    return r * (N + 1) + s
+
+
+def triangle_object(name, positions, triangles, sharp_pairs) -> bpy.types.Object:
+    """A mesh of exactly these triangles, ``sharp_pairs`` (vertex pairs) marked sharp."""
+    for ob in list(bpy.data.objects):
+        bpy.data.objects.remove(ob)
+    bm = bmesh.new()
+    verts = [bm.verts.new(p) for p in positions]
+    for t in triangles:
+        bm.faces.new([verts[i] for i in t])
+    for a, b in sharp_pairs:
+        bm.edges.get((verts[a], verts[b])).smooth = False
+    mesh = bpy.data.meshes.new(name)
+    bm.to_mesh(mesh)
+    bm.free()
+    mesh.uv_layers.new(name="UVMap")
+    ob = bpy.data.objects.new(name, mesh)
+    bpy.context.scene.collection.objects.link(ob)
+    return ob
+
+
+def bumpy_grid():
+    """(N + 1)^2 vertices on a gentle bump; each quad split from (s, r) to (s + 1, r + 1)."""
+    positions = [
+        (s / N, r / N, 0.2 * math.sin(2.5 * s / N) * math.cos(2.0 * r / N))
+        for r in range(N + 1)
+        for s in range(N + 1)
+    ]
+    triangles = []
+    for r in range(N):
+        for s in range(N):
+            a, b, c, d = vid(s, r), vid(s + 1, r), vid(s + 1, r + 1), vid(s, r + 1)
+            triangles += [(a, b, c), (a, c, d)]
+    return positions, triangles
+
+
+def pairs(path):
+    return list(zip(path, path[1:]))
+
+
+def test_a_sharp_chain_that_turns_inside_one_triangle_becomes_two_lines():
+    # along row 2, then up column 6: inside the turn at (6, 2) lies the one
+    # triangle (5, 2), (6, 2), (6, 3), whose angle no rotation changes
+    along = [vid(s, 2) for s in range(2, 7)]
+    up = [vid(6, r) for r in range(2, 7)]
+    positions, triangles = bumpy_grid()
+    ob = triangle_object("L", positions, triangles, pairs(along) + pairs(up))
+    from constrained_uv import tags
+
+    built = tags.build(*snapshot_and_cut(ob), tags.TagOptions())
+    assert [(c["type"], o.label.endswith(f"part {k} of 2")) for k, (c, o) in
+            enumerate(zip(built.constraints, built.origins), 1)] == [("line", True), ("line", True)]
+
+    arrays, uv = unwrap_all(ob)
+    for leg in (along, up):
+        assert line_residual(vertex_uvs(arrays, uv, leg)) < TOLERANCE
+    # where the legs meet, the triangle keeps its corner
+    corner = vertex_uvs(arrays, uv, [vid(5, 2), vid(6, 2), vid(6, 3)])
+    first, second = corner[0] - corner[1], corner[2] - corner[1]
+    cosine = first @ second / np.linalg.norm(first) / np.linalg.norm(second)
+    p = np.array([positions[i] for i in (vid(5, 2), vid(6, 2), vid(6, 3))])
+    cosine_3d = (p[0] - p[1]) @ (p[2] - p[1]) / np.linalg.norm(p[0] - p[1]) / np.linalg.norm(p[2] - p[1])
+    assert abs(cosine - cosine_3d) < 1e-5
+
+
+def polar_band(rings: int = 5, sectors: int = 24):
+    """An annulus on a low dome: ring k of ``sectors`` vertices, ring 0 the hole."""
+    positions = []
+    for k in range(rings + 1):
+        radius = 0.5 + 0.25 * k
+        for j in range(sectors):
+            t = 2 * math.pi * (j + 0.5 * (k % 2)) / sectors
+            positions.append((radius * math.cos(t), radius * math.sin(t), 0.15 * math.cos(radius)))
+    triangles = []
+    for k in range(rings):
+        for j in range(sectors):
+            a, b = k * sectors + j, k * sectors + (j + 1) % sectors
+            c, d = (k + 1) * sectors + (j + 1) % sectors, (k + 1) * sectors + j
+            triangles += [(a, b, c), (a, c, d)]
+    return positions, triangles
+
+
+def test_two_sharp_chains_between_the_same_two_vertices_become_one_circle():
+    # ring 2 is sharp, and two sharp spokes leave it outwards at sectors 0
+    # and 12: the ring is two chains between the same two vertices, which as
+    # two lines would lie on each other
+    sectors = 24
+    ring = [2 * sectors + j for j in range(sectors)]
+    spokes = [(ring[0], 3 * sectors), (ring[12], 3 * sectors + 12)]
+    positions, triangles = polar_band(sectors=sectors)
+    ob = triangle_object("Band", positions, triangles, pairs(ring + ring[:1]) + spokes)
+    from constrained_uv import tags
+
+    built = tags.build(*snapshot_and_cut(ob), tags.TagOptions())
+    assert sorted(c["type"] for c in built.constraints) == ["circle", "line", "line"]
+
+    arrays, uv = unwrap_all(ob)
+    assert circle_residual(vertex_uvs(arrays, uv, ring)) < TOLERANCE
+
+
+def test_a_sharp_loop_of_three_edges_is_left_free():
+    # any three points lie on a circle: as a circle's rows it would only fix
+    # its triangle's shape (and did, where a single triangle held it outside)
+    positions, triangles = bumpy_grid()
+    loop = [vid(3, 3), vid(4, 3), vid(4, 4)]
+    ob = triangle_object("Triangle", positions, triangles, pairs(loop + loop[:1]))
+    from constrained_uv import tags
+
+    assert tags.build(*snapshot_and_cut(ob), tags.TagOptions()).constraints == []
+    unwrap_all(ob)
