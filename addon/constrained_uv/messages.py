@@ -149,6 +149,14 @@ class Translator:
 
     # --- whole messages --------------------------------------------------------
 
+    def constraint_indices(self, message: str) -> list[int]:
+        """Every constraint the message names, by its index."""
+        found = []
+        for match in _PATTERN.finditer(message.partition(" is out of range ")[0]):
+            if match.group("constraints"):
+                found += _numbers(match.group("constraint_list"))
+        return found
+
     def translate(self, message: str) -> tuple[str, Selection]:
         """The message with every index in Blender's terms, and what it names."""
         selection = Selection()

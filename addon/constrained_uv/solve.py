@@ -242,41 +242,79 @@ def _prepare_object(ob, mesh, settings: Settings, notes: list[str], cuv):
     )
 
 
-def _solve_prepared(cuv, p: _Prepared, cancel=None):
+# How many constraints of the sharp-edge default one object's unwrap may
+# leave free (each one costs a solve that stops where it fails).
+MAX_LEFT_FREE = 32
+
+
+def _solve_prepared(cuv, p: _Prepared, cancel=None, notes: list[str] | None = None):
     """Run the solver on one prepared object (any thread: no bpy here).
 
+    A constraint the sharp-edge default made (not a mark) that cannot hold
+    is left free, with a note, and the unwrap runs again without it: edges
+    are marked sharp for shading as often as for the UVs. With Smart UV
+    Project's seams and the edges sharper than 30 degrees marked sharp, 9
+    of 35 CGAL meshes were refused for such chains even after the tag
+    mapping's own splits (tags.py); 1 still is, after 32 left free. What
+    the artist marked stays an error.
+
     :arg cancel: a ``cuv_native.CancelToken`` or None.
+    :arg notes: receives what was left free.
     :return: ``_Solved``, or an error Outcome (``cancelled`` set when cancelled).
     """
     extra = {} if cancel is None else {"cancel": cancel}
-    cset, cut, translator = p.cset, p.cut, p.translator
+    cset, translator = p.cset, p.translator
     cancelled = getattr(cuv, "Cancelled", None)
     start = time.perf_counter()
-    try:
-        constraints = cset.constraints
-        if cset.needs_first_pass:
-            first = [
-                c
-                for i, c in enumerate(cset.constraints)
-                if i not in {index for index, _ in cset.angles}
-            ]
-            kept = [i for i in range(len(cset.constraints)) if i not in {a for a, _ in cset.angles}]
-            translator.origins = [cset.origins[i] for i in kept]
-            result = cuv.unwrap(p.positions, p.triangles, p.seams, first, p.options, **extra)
-            copy_uv = np.zeros((len(p.positions), 2))
-            copy_uv[cut.copy_of_corner] = np.asarray(result["uv"]).reshape(-1, 2)
-            constraints = tags.second_pass(cset, cut, copy_uv, p.positions)
-            translator.origins = cset.origins
-        result = cuv.unwrap(p.positions, p.triangles, p.seams, constraints, p.options, **extra)
-    except (cuv.InputError, cuv.SolverError) as error:
-        text, selection = translator.translate(str(error))
-        return _failure(p.ob, text, selection)
-    except Exception as error:
-        if cancelled is not None and isinstance(error, cancelled):
-            return Outcome(error="Cancelled", cancelled=True)
-        raise
+    for left_free in range(MAX_LEFT_FREE + 1):
+        try:
+            result, constraints = _unwrap(cuv, p, cset, extra)
+            break
+        except (cuv.InputError, cuv.SolverError) as error:
+            text, selection = translator.translate(str(error))
+            at_fault = None  # (a SolverError is the numerics', never the tags')
+            if isinstance(error, cuv.InputError):
+                at_fault = _default_at_fault(translator, str(error))
+            if at_fault is None or left_free == MAX_LEFT_FREE:
+                return _failure(p.ob, text, selection)
+            if notes is not None:
+                notes.append(f"{p.ob.name}: left {at_fault.name()} free: {text}")
+            cset = cset.without(next(i for i, o in enumerate(cset.origins) if o is at_fault))
+        except Exception as error:
+            if cancelled is not None and isinstance(error, cancelled):
+                return Outcome(error="Cancelled", cancelled=True)
+            raise
     cset.constraints = constraints
-    return _Solved(p.ob, p.snapshot, cut, cset, result, time.perf_counter() - start)
+    return _Solved(p.ob, p.snapshot, p.cut, cset, result, time.perf_counter() - start)
+
+
+def _unwrap(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict):
+    """One unwrap of ``p`` with ``cset`` (two when its axes and angles
+    need a first pass): the native result and the constraints it took."""
+    translator = p.translator
+    translator.origins = cset.origins
+    constraints = cset.constraints
+    if cset.needs_first_pass:
+        angles = {index for index, _ in cset.angles}
+        kept = [i for i in range(len(cset.constraints)) if i not in angles]
+        translator.origins = [cset.origins[i] for i in kept]
+        first = [cset.constraints[i] for i in kept]
+        result = cuv.unwrap(p.positions, p.triangles, p.seams, first, p.options, **extra)
+        copy_uv = np.zeros((len(p.positions), 2))
+        copy_uv[p.cut.copy_of_corner] = np.asarray(result["uv"]).reshape(-1, 2)
+        constraints = tags.second_pass(cset, p.cut, copy_uv, p.positions)
+        translator.origins = cset.origins
+    return cuv.unwrap(p.positions, p.triangles, p.seams, constraints, p.options, **extra), constraints
+
+
+def _default_at_fault(translator: messages.Translator, message: str):
+    """The origin of the sharp default's constraint to leave free for this
+    error, or None: of those the message names, the last one (a conflict
+    names the constraint that first fails after the ones it fails with)."""
+    origins = translator.origins
+    named = [i for i in translator.constraint_indices(message) if i < len(origins)]
+    defaults = [i for i in named if origins[i].from_default]
+    return origins[max(defaults)] if defaults else None
 
 
 class Plan:
@@ -325,7 +363,7 @@ class Plan:
             if cancel is not None and cancel.is_set():
                 self.outcome = Outcome(error="Cancelled", cancelled=True)
                 break
-            item = _solve_prepared(self.cuv, p, cancel)
+            item = _solve_prepared(self.cuv, p, cancel, self.notes)
             if isinstance(item, Outcome):
                 self.outcome = item
                 break

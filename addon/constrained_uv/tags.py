@@ -6,7 +6,10 @@ The tag mapping (each part switchable in the operator's options):
 - seams cut islands (done in ``cut.py``);
 - marked-sharp edges form chains, split at branch vertices: an open chain
   becomes a ``line``, a closed loop a ``circle`` (or both ``shape`` when the
-  operator says so);
+  operator says so); where no line or circle can follow them, the lines
+  split at corners of one triangle, two lines with the same ends make one
+  loop, and loops of three edges stay free (``_sharp_line_corners``,
+  ``_sharp_pairs_as_loops``);
 - the per-edge attribute ``cuv_constraint`` (the Mark Line / Circle / Keep
   Shape / Clear operators) overrides the sharp default edge by edge;
 - each face group (face map in 3.x, boolean face attribute in 4.x+) becomes
@@ -77,6 +80,9 @@ class Origin:
     edges: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     faces: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     vertices: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    # made by the sharp-edge default, not asked for by a mark: the unwrap
+    # may leave it free when it cannot hold (solve.py)
+    from_default: bool = False
 
     def name(self) -> str:
         return f"{self.label} ({self.type})"
@@ -127,6 +133,21 @@ class ConstraintSet:
     @property
     def needs_first_pass(self) -> bool:
         return bool(self.free_axis_lines or self.angles)
+
+    def without(self, index: int) -> ConstraintSet:
+        """This set with constraint ``index`` taken out (the later ones renumbered)."""
+
+        def renumbered(i: int) -> int:
+            return i - (i > index)
+
+        return ConstraintSet(
+            constraints=self.constraints[:index] + self.constraints[index + 1 :],
+            origins=self.origins[:index] + self.origins[index + 1 :],
+            notes=list(self.notes),
+            free_axis_lines=[renumbered(i) for i in self.free_axis_lines if i != index],
+            angles=[(renumbered(i), d) for i, d in self.angles if i != index],
+            island_scale=dict(self.island_scale),
+        )
 
 
 def chain_label(source: str, vertices: list[int], closed: bool, n_edges: int) -> str:
@@ -223,7 +244,8 @@ def _add_chains(out, snapshot, cut, options, in_triangles) -> None:
     for piece in _sharp_pairs_as_loops(pieces, cut, out.notes):
         vertices = cut.copy_vertex[piece.side.nodes].astype(np.int64)
         edges = np.array(piece.side.edges, dtype=np.int64)
-        origin = Origin(piece.label, "", edges=edges, vertices=vertices)
+        default = piece.chain_class in (SHARP_AUTO, SHARP_SHAPE)
+        origin = Origin(piece.label, "", edges=edges, vertices=vertices, from_default=default)
         _add_chain(out, piece.chain_class, piece.side, origin, options)
 
 

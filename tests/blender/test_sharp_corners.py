@@ -1,10 +1,10 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """Sharp chains that no single line or circle can follow, judged from the UVs.
 
-Selecting the sharp edges by angle and marking them sharp (with Smart UV
-Project's seams, or marked seams) made one such chain on 24 of 35 CGAL
-meshes, and the unwrap was refused. These meshes are built here, triangle
-by triangle, so that which triangle holds a corner is known.
+Selecting the edges sharper than 30 degrees and marking them sharp (with
+Smart UV Project's seams, or those edges as seams too) made such chains on
+23 of 35 CGAL meshes, and the unwrap was refused. The meshes here are built
+triangle by triangle, so that which triangle holds a corner is known.
 """
 
 from __future__ import annotations
@@ -15,8 +15,17 @@ import bmesh
 import bpy
 import numpy as np
 import pytest
-from helpers import circle_residual, line_residual, mesh_arrays, vertex_uvs
+from helpers import (
+    circle_residual,
+    line_residual,
+    loop_uvs,
+    mesh_arrays,
+    object_mode,
+    uv_signed_areas,
+    vertex_uvs,
+)
 from test_constraints import TOLERANCE, snapshot_and_cut, unwrap_all
+from test_marks import mark
 
 pytestmark = pytest.mark.usefixtures("solver")
 
@@ -135,3 +144,29 @@ def test_a_sharp_loop_of_three_edges_is_left_free():
 
     assert tags.build(*snapshot_and_cut(ob), tags.TagOptions()).constraints == []
     unwrap_all(ob)
+
+
+def test_a_sharp_loop_no_circle_can_follow_is_left_free_with_a_note():
+    # the border of quad (4, 4): inside, the corners (5, 4) and (4, 5) are
+    # single triangles whose angles no circle through the four takes (on
+    # the bump they do not add up to 180 degrees)
+    from constrained_uv import solve
+
+    loop = [vid(4, 4), vid(5, 4), vid(5, 5), vid(4, 5)]
+    positions, triangles = bumpy_grid()
+    ob = triangle_object("Quad", positions, triangles, pairs(loop + loop[:1]))
+    outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False))
+    assert outcome.ok, outcome.error
+    assert [note.split(": the angle")[0] for note in outcome.notes] == [
+        f"Quad: left sharp loop of 4 edges through vertex {min(loop)} (circle) free: "
+        f"sharp loop of 4 edges through vertex {min(loop)} (circle)"
+    ]
+    assert (uv_signed_areas(mesh_arrays(ob.data), loop_uvs(ob.data)) > 0).all()
+
+    # marked as a circle by the artist, it stays an error, naming the loop
+    mark(ob, pairs(loop + loop[:1]), bpy.ops.mesh.cuv_mark_circle)
+    object_mode()
+    outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False))
+    assert not outcome.ok
+    marked = f"marked circle loop of 4 edges through vertex {min(loop)} (circle)"
+    assert outcome.error.startswith(f"Quad: {marked}")
