@@ -302,13 +302,13 @@ def single_triangle_nodes(cut: Cut, sides: list[Chain]) -> list[list[int]]:
     on_side = np.zeros(len(cut.copy_vertex), dtype=bool)
     for n in nodes:
         on_side[n] = True
-    triangles = cut.triangles.astype(np.int64)
-    candidates = np.sort(triangles[on_side[triangles].all(axis=1)], axis=1)
+    t = cut.triangles
+    candidates = np.sort(t[on_side[t[:, 0]] & on_side[t[:, 1]] & on_side[t[:, 2]]], axis=1)
     known = set(map(tuple, candidates.tolist()))
     out = []
-    for side, t in zip(sides, triples):
+    for side, inner in zip(sides, triples):
         first = 0 if side.closed else 1
-        keys = map(tuple, np.sort(t, axis=1).tolist())
+        keys = map(tuple, np.sort(inner, axis=1).tolist())
         out.append([k + first for k, key in enumerate(keys) if key in known])
     return out
 
