@@ -250,22 +250,55 @@ MAX_LEFT_FREE = 32
 def _solve_prepared(cuv, p: _Prepared, cancel=None, notes: list[str] | None = None):
     """Run the solver on one prepared object (any thread: no bpy here).
 
-    A constraint the sharp-edge default made (not a mark) that cannot hold
-    is left free, with a note, and the unwrap runs again without it: edges
-    are marked sharp for shading as often as for the UVs. With Smart UV
-    Project's seams and the edges sharper than 30 degrees marked sharp, 9
-    of 35 CGAL meshes were refused for such chains even after the tag
-    mapping's own splits (tags.py); 1 still is, after 32 left free. What
-    the artist marked stays an error.
+    The sharp-edge default's constraints (not the marks) give way, each
+    with a note, where they cannot hold (``_solve_leaving_free``) and where
+    an island keeps flipped faces with them: edges are marked sharp for
+    shading as often as for the UVs. Such an island's sharp chains are then
+    left free if the unwrap without them flips fewer faces.
 
     :arg cancel: a ``cuv_native.CancelToken`` or None.
     :arg notes: receives what was left free.
     :return: ``_Solved``, or an error Outcome (``cancelled`` set when cancelled).
     """
     extra = {} if cancel is None else {"cancel": cancel}
-    cset, translator = p.cset, p.translator
-    cancelled = getattr(cuv, "Cancelled", None)
+    notes = [] if notes is None else notes
     start = time.perf_counter()
+    solved = _solve_leaving_free(cuv, p, p.cset, extra, notes)
+    if isinstance(solved, Outcome):
+        return solved
+    result, cset, constraints = solved
+    freed, faces = _defaults_in_flipped_islands(p, cset, result)
+    if freed:
+        notes_again: list[str] = []
+        again = _solve_leaving_free(cuv, p, cset.without(freed), extra, notes_again)
+        if isinstance(again, Outcome) and again.cancelled:
+            return again
+        before = len(result["flipped_faces"])
+        if not isinstance(again, Outcome) and len(again[0]["flipped_faces"]) < before:
+            notes.append(
+                f"{p.ob.name}: left the {len(freed)} sharp chain(s) of the island(s) around "
+                f"{faces} free: with them {before} triangles stayed flipped, "
+                f"without them {len(again[0]['flipped_faces'])}"
+            )
+            notes.extend(notes_again)
+            result, cset, constraints = again
+    cset.constraints = constraints  # (as the final solve took them: axes chosen, angles' senses)
+    return _Solved(p.ob, p.snapshot, p.cut, cset, result, time.perf_counter() - start)
+
+
+def _solve_leaving_free(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict, notes: list[str]):
+    """The unwrap with ``cset``; a sharp-default constraint that cannot hold
+    is left free (a note each) and the unwrap runs again without it, up to
+    MAX_LEFT_FREE times. With Smart UV Project's seams and the edges sharper
+    than 30 degrees marked sharp, 9 of 35 CGAL meshes were refused for such
+    chains even after the tag mapping's own splits (tags.py); 1 still is.
+    What the artist marked stays an error.
+
+    :return: (the native result, the constraint set left, the constraints the
+       final solve took), or an error Outcome.
+    """
+    translator = p.translator
+    cancelled = getattr(cuv, "Cancelled", None)
     for left_free in range(MAX_LEFT_FREE + 1):
         try:
             result, constraints = _unwrap(cuv, p, cset, extra)
@@ -277,15 +310,31 @@ def _solve_prepared(cuv, p: _Prepared, cancel=None, notes: list[str] | None = No
                 at_fault = _default_at_fault(translator, str(error))
             if at_fault is None or left_free == MAX_LEFT_FREE:
                 return _failure(p.ob, text, selection)
-            if notes is not None:
-                notes.append(f"{p.ob.name}: left {at_fault.name()} free: {text}")
-            cset = cset.without(next(i for i, o in enumerate(cset.origins) if o is at_fault))
+            notes.append(f"{p.ob.name}: left {at_fault.name()} free: {text}")
+            cset = cset.without([next(i for i, o in enumerate(cset.origins) if o is at_fault)])
         except Exception as error:
             if cancelled is not None and isinstance(error, cancelled):
                 return Outcome(error="Cancelled", cancelled=True)
             raise
-    cset.constraints = constraints
-    return _Solved(p.ob, p.snapshot, p.cut, cset, result, time.perf_counter() - start)
+    return result, cset, constraints
+
+
+def _defaults_in_flipped_islands(p: _Prepared, cset: tags.ConstraintSet, result: dict):
+    """The sharp-default constraints (indices into ``cset``) in islands that
+    kept flipped faces, and those islands named by a face each."""
+    flipped = np.asarray(result["flipped_faces"], dtype=np.int64)
+    if len(flipped) == 0:
+        return [], ""
+    islands = np.unique(p.cut.island_of_triangle[flipped])
+    freed = [
+        i
+        for i, (c, origin) in enumerate(zip(cset.constraints, cset.origins))
+        if origin.from_default and p.cut.island_of_copy[c["vertices"][0]] in islands
+    ]
+    island_of_flipped = p.cut.island_of_triangle[flipped]
+    first = [int(flipped[island_of_flipped == island][0]) for island in islands[:3].tolist()]
+    faces = p.translator.faces_text(first, messages.Selection()) or "their faces"
+    return freed, faces + (", ..." if len(islands) > 3 else "")
 
 
 def _unwrap(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict):

@@ -134,18 +134,17 @@ class ConstraintSet:
     def needs_first_pass(self) -> bool:
         return bool(self.free_axis_lines or self.angles)
 
-    def without(self, index: int) -> ConstraintSet:
-        """This set with constraint ``index`` taken out (the later ones renumbered)."""
-
-        def renumbered(i: int) -> int:
-            return i - (i > index)
-
+    def without(self, indices) -> ConstraintSet:
+        """This set with the constraints at ``indices`` taken out (the others renumbered)."""
+        gone = set(indices)
+        number = np.cumsum([i not in gone for i in range(len(self.constraints))]) - 1
+        kept = [i for i in range(len(self.constraints)) if i not in gone]
         return ConstraintSet(
-            constraints=self.constraints[:index] + self.constraints[index + 1 :],
-            origins=self.origins[:index] + self.origins[index + 1 :],
+            constraints=[self.constraints[i] for i in kept],
+            origins=[self.origins[i] for i in kept],
             notes=list(self.notes),
-            free_axis_lines=[renumbered(i) for i in self.free_axis_lines if i != index],
-            angles=[(renumbered(i), d) for i, d in self.angles if i != index],
+            free_axis_lines=[int(number[i]) for i in self.free_axis_lines if i not in gone],
+            angles=[(int(number[i]), d) for i, d in self.angles if i not in gone],
             island_scale=dict(self.island_scale),
         )
 

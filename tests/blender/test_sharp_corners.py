@@ -10,6 +10,7 @@ triangle by triangle, so that which triangle holds a corner is known.
 from __future__ import annotations
 
 import math
+import os
 
 import bmesh
 import bpy
@@ -17,6 +18,7 @@ import numpy as np
 import pytest
 from helpers import (
     circle_residual,
+    edit_faces,
     line_residual,
     loop_uvs,
     mesh_arrays,
@@ -170,3 +172,43 @@ def test_a_sharp_loop_no_circle_can_follow_is_left_free_with_a_note():
     assert not outcome.ok
     marked = f"marked circle loop of 4 edges through vertex {min(loop)} (circle)"
     assert outcome.error.startswith(f"Quad: {marked}")
+
+
+TARBALL = "/usr/share/doc/libcgal-dev/data.tar.gz"
+
+
+def cgal_object(member: str) -> bpy.types.Object:
+    """A triangle mesh of Debian's libcgal-demo (installed by scripts/setup.sh)."""
+    import tarfile
+
+    if not os.path.exists(TARBALL):
+        pytest.skip(TARBALL + " is missing: scripts/setup.sh installs libcgal-demo")
+    with tarfile.open(TARBALL) as tar:
+        words = tar.extractfile(member).read().decode().split()
+    n_vertices, n_faces = int(words[1]), int(words[2])
+    positions = np.array(words[4 : 4 + 3 * n_vertices], dtype=np.float64).reshape(-1, 3)
+    faces = np.array(words[4 + 3 * n_vertices :][: 4 * n_faces], dtype=np.int64).reshape(-1, 4)
+    assert (faces[:, 0] == 3).all(), "a triangle mesh"
+    return triangle_object(os.path.basename(member), positions.tolist(), faces[:, 1:].tolist(), [])
+
+
+def test_sharp_chains_that_keep_faces_flipped_are_left_free():
+    # CGAL's joint, its edges sharper than 30 degrees marked sharp and as
+    # seams: with the lines they make, one island kept 34 triangles flipped
+    from constrained_uv import solve
+
+    ob = cgal_object("data/meshes/joint.off")
+    edit_faces(ob)
+    bpy.ops.mesh.select_mode(type="EDGE")
+    bpy.ops.mesh.select_all(action="DESELECT")
+    bpy.ops.mesh.edges_select_sharp(sharpness=math.radians(30))
+    bpy.ops.mesh.mark_sharp()
+    bpy.ops.mesh.mark_seam()
+    object_mode()
+    outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False))
+    assert outcome.ok, outcome.error
+    assert (uv_signed_areas(mesh_arrays(ob.data), loop_uvs(ob.data)) > 0).all()
+    freed = [note for note in outcome.notes if "sharp chain(s) of the island(s) around" in note]
+    assert len(freed) == 1 and freed[0].endswith("without them 0"), outcome.notes
+    # and every constraint left holds
+    assert outcome.objects[0].constraints and all(c.satisfied for c in outcome.objects[0].constraints)
