@@ -9,7 +9,8 @@ The tag mapping (each part switchable in the operator's options):
   operator says so); where no line or circle can follow them, the lines
   split at corners of one triangle, two lines with the same ends make one
   loop, and loops of three edges stay free (``_sharp_line_corners``,
-  ``_sharp_pairs_as_loops``);
+  ``_sharp_pairs_as_loops``); those that still cannot hold are left free
+  by the unwrap, with a note (``Origin.from_default``, solve.py);
 - the per-edge attribute ``cuv_constraint`` (the Mark Line / Circle / Keep
   Shape / Clear operators) overrides the sharp default edge by edge;
 - each face group (face map in 3.x, boolean face attribute in 4.x+) becomes
