@@ -313,6 +313,14 @@ def single_triangle_nodes(cut: Cut, sides: list[Chain]) -> list[list[int]]:
     return out
 
 
+def turning_back_nodes(cut: Cut, side: Chain) -> list[int]:
+    """The inner node positions of an open side where it turns back along
+    the same Blender edge: the tip of a seam that ends inside the surface,
+    which the side runs up on one bank and down on the other."""
+    vertex = cut.copy_vertex[np.asarray(side.nodes, dtype=np.int64)]
+    return (np.flatnonzero(vertex[:-2] == vertex[2:]) + 1).tolist()
+
+
 def split_at(side: Chain, positions: list[int]) -> list[Chain]:
     """An open chain cut into consecutive pieces at the given inner node positions."""
     bounds = [0, *positions, len(side.nodes) - 1]

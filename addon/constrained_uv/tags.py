@@ -333,7 +333,8 @@ def _sharp_line_corners(cut, chains, all_sides) -> dict[tuple[int, int], list[in
 
     A sharp open chain becomes lines that meet at its corners: the nodes
     where a single triangle holds both of its edges
-    (``cutting.single_triangle_nodes``). A line cannot bend there: with
+    (``cutting.single_triangle_nodes``), and the tips where it turns back
+    along a seam that ends in the surface. A line cannot bend there: with
     Smart UV Project's seams and the edges sharper than 30 degrees marked
     sharp, 13 of 35 CGAL meshes each had such a line, and the unwrap was
     refused. Marked lines stay whole: the artist asked for one straight
@@ -346,8 +347,14 @@ def _sharp_line_corners(cut, chains, all_sides) -> dict[tuple[int, int], list[in
         for number, side in enumerate(sides)
         if not side.closed and len(side.nodes) >= 3
     ]
-    found = cutting.single_triangle_nodes(cut, [all_sides[c][number] for c, number in wanted])
-    return {key: positions for key, positions in zip(wanted, found) if positions}
+    sides = [all_sides[c][number] for c, number in wanted]
+    found = cutting.single_triangle_nodes(cut, sides)
+    corners = {}
+    for key, side, positions in zip(wanted, sides, found):
+        positions = sorted(set(positions) | set(cutting.turning_back_nodes(cut, side)))
+        if positions:
+            corners[key] = positions
+    return corners
 
 
 def _add_chain(out, chain_class, side, origin, options) -> None:

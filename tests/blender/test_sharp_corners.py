@@ -212,3 +212,26 @@ def test_sharp_chains_that_keep_faces_flipped_are_left_free():
     assert len(freed) == 1 and freed[0].endswith("without them 0"), outcome.notes
     # and every constraint left holds
     assert outcome.objects[0].constraints and all(c.satisfied for c in outcome.objects[0].constraints)
+
+
+def test_a_sharp_seam_that_ends_in_the_surface_is_a_line_on_each_bank():
+    # a slit up column 5 from the border to (5, 6), marked sharp and as a
+    # seam: in the cut mesh one side runs up one bank and down the other,
+    # turning back at the tip, where no line can pass
+    slit = [vid(5, r) for r in range(0, 7)]
+    positions, triangles = bumpy_grid()
+    ob = triangle_object("Slit", positions, triangles, pairs(slit))
+    for edge in ob.data.edges:
+        edge.use_seam = edge.use_edge_sharp
+    from constrained_uv import tags
+
+    built = tags.build(*snapshot_and_cut(ob), tags.TagOptions())
+    assert [(c["type"], len(c["vertices"])) for c in built.constraints] == [("line", 7), ("line", 7)]
+    arrays, uv = unwrap_all(ob)
+    # each bank from the UVs of the slit's corners in the faces on that side
+    x_of_polygon = np.array([np.mean([positions[v][0] for v in p.vertices]) for p in ob.data.polygons])
+    polygon_of_loop = np.repeat(np.arange(len(ob.data.polygons)), [len(p.vertices) for p in ob.data.polygons])
+    for left in (True, False):
+        side = (x_of_polygon[polygon_of_loop] < 0.5) == left
+        bank = [uv[np.flatnonzero((arrays.loop_vertex == v) & side)[0]] for v in slit]
+        assert line_residual(np.array(bank)) < TOLERANCE
