@@ -5,9 +5,10 @@
 #include <functional>
 #include <numeric>
 
-#include <Eigen/Dense>
+#include <Eigen/SparseCore>
 
 #include "cuv/errors.h"
+#include "cuv/linalg/sparse_qr.h"
 
 namespace cuv {
 namespace {
@@ -66,29 +67,30 @@ std::vector<double> cyclic_polygon_angles(const std::vector<double>& sides) {
 std::vector<double> arcs_with_fixed_angles(const std::vector<double>& arcs,
                                            const std::vector<std::optional<double>>& fixed) {
   // Rows B a = c: a[i-1] + a[i] = 2 pi - 2 fixed[i] at each fixed vertex,
-  // and the arcs' sum 2 pi. The nearest a in the metric diag(1 / arcs) is
-  // arcs + W B^T y with (B W B^T) y = c - B arcs, W = diag(arcs).
+  // and the arcs' sum 2 pi. With a = arcs + W z, W = diag(sqrt(arcs)), the
+  // nearest a in the metric diag(1 / arcs) is the least-norm z of
+  // (B W) z = c - B arcs: SPQR's, sparse, and rank-revealing where every
+  // vertex is fixed and the rows depend on each other.
   const int n = static_cast<int>(arcs.size());
-  std::vector<int> rows;
-  for (int i = 0; i < n; ++i)
-    if (fixed[i]) rows.push_back(i);
-  const int k = static_cast<int>(rows.size()) + 1;
-  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(k, n);
-  Eigen::VectorXd c(k);
-  for (int r = 0; r + 1 < k; ++r) {
-    const int i = rows[r];
-    B(r, (i + n - 1) % n) += 1;
-    B(r, i) += 1;
-    c(r) = 2 * M_PI - 2 * *fixed[i];
-  }
-  B.row(k - 1).setOnes();
-  c(k - 1) = 2 * M_PI;
+  std::vector<Eigen::Triplet<double>> triplets;
+  std::vector<double> rhs;
   const Eigen::VectorXd a0 = Eigen::Map<const Eigen::VectorXd>(arcs.data(), n);
-  const Eigen::MatrixXd BW = B * a0.asDiagonal();
-  // (all vertices fixed make the rows dependent: hence a rank-revealing solve)
-  const Eigen::VectorXd y = (BW * B.transpose()).completeOrthogonalDecomposition().solve(c - B * a0);
-  const Eigen::VectorXd a = a0 + BW.transpose() * y;
-  if (!((B * a - c).cwiseAbs().maxCoeff() < 1e-9) || !(a.minCoeff() > 0)) return {};
+  const Eigen::VectorXd w = a0.cwiseSqrt();
+  for (int i = 0; i < n; ++i) {
+    if (!fixed[i]) continue;
+    const int r = static_cast<int>(rhs.size()), prev = (i + n - 1) % n;
+    triplets.emplace_back(r, prev, w(prev));
+    triplets.emplace_back(r, i, w(i));
+    rhs.push_back(2 * M_PI - 2 * *fixed[i] - a0(prev) - a0(i));
+  }
+  const int sum_row = static_cast<int>(rhs.size());
+  for (int i = 0; i < n; ++i) triplets.emplace_back(sum_row, i, w(i));
+  rhs.push_back(2 * M_PI - a0.sum());
+  Eigen::SparseMatrix<double> BW(sum_row + 1, n);
+  BW.setFromTriplets(triplets.begin(), triplets.end());
+  const Eigen::VectorXd c = Eigen::Map<const Eigen::VectorXd>(rhs.data(), sum_row + 1);
+  const Eigen::VectorXd a = a0 + w.cwiseProduct(min_norm_solve(BW, c, "a circle's spacing"));
+  if (!((BW * (a - a0).cwiseQuotient(w) - c).cwiseAbs().maxCoeff() < 1e-9) || !(a.minCoeff() > 0)) return {};
   return std::vector<double>(a.data(), a.data() + n);
 }
 
