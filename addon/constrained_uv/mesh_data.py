@@ -585,6 +585,12 @@ def load_edit_mesh(ob: bpy.types.Object, mesh: bpy.types.Mesh) -> None:
 # without rotating. Later packers search rotations of their own.
 PACKER_TURNS_BY_BOX_FIT = bpy.app.version < (3, 5)
 
+# From 3.6 the packer packs the islands' exact shapes unless told otherwise
+# (shape_method CONCAVE): in 5.0.1, 2.3-5.2 s on meshes of Smart UV Project's
+# islands that Blender's own Unwrap packs in 1-10 ms, by bounding boxes, as
+# here (the same layout, measured on rotor and fandisk).
+PACKER_SHAPE = {"shape_method": "AABB"} if bpy.app.version >= (3, 6) else {}
+
 
 def box_fit_angle(points: list) -> float:
     """The packer's own fit: the angle that turns ``points`` (2D) into the
@@ -622,7 +628,7 @@ def pack_islands(
             active[mesh] = mesh.uv_layers.active.name
             mesh.uv_layers.active = layer
     try:
-        result = call_operator("uv.pack_islands", rotate=rotate, margin=margin)
+        result = call_operator("uv.pack_islands", rotate=rotate, margin=margin, **PACKER_SHAPE)
     finally:
         tool_settings.use_uv_select_sync = sync
         for mesh, name in active.items():
