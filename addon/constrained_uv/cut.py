@@ -286,7 +286,7 @@ def single_triangle_nodes(cut: Cut, sides: list[Chain]) -> list[list[int]]:
     On that triangle's side the UV angle at the node is the triangle's own:
     step 1 turns each triangle as a whole, so no rotation can open it to the
     180 degrees a straight line needs (the solver's "inside the single
-    triangle" error).
+    triangle" error), and a circle must take that angle there.
     """
     nodes = [np.asarray(s.nodes, dtype=np.int64) for s in sides]
     triples = []

@@ -586,7 +586,7 @@ def load_edit_mesh(ob: bpy.types.Object, mesh: bpy.types.Mesh) -> None:
 PACKER_TURNS_BY_BOX_FIT = bpy.app.version < (3, 5)
 
 # From 3.6 the packer packs the islands' exact shapes unless told otherwise
-# (shape_method CONCAVE): in 5.0.1, 2.3-5.2 s on meshes of Smart UV Project's
+# (shape_method CONCAVE): in 5.0.1, 1.8-8.3 s on meshes of Smart UV Project's
 # islands that Blender's own Unwrap packs in 1-10 ms, by bounding boxes, as
 # here (the same layout, measured on rotor and fandisk).
 PACKER_SHAPE = {"shape_method": "AABB"} if bpy.app.version >= (3, 6) else {}
