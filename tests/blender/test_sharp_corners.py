@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 
 import bmesh
 import bpy
@@ -28,6 +29,9 @@ from helpers import (
 )
 from test_constraints import TOLERANCE, snapshot_and_cut, unwrap_all
 from test_marks import mark
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
+from cgal_tarball import read_off_from_tarball  # noqa: E402  (the module tests' reader)
 
 pytestmark = pytest.mark.usefixtures("solver")
 
@@ -174,22 +178,10 @@ def test_a_sharp_loop_no_circle_can_follow_is_left_free_with_a_note():
     assert outcome.error.startswith(f"Quad: {marked}")
 
 
-TARBALL = "/usr/share/doc/libcgal-dev/data.tar.gz"
-
-
 def cgal_object(member: str) -> bpy.types.Object:
-    """A triangle mesh of Debian's libcgal-demo (installed by scripts/setup.sh)."""
-    import tarfile
-
-    if not os.path.exists(TARBALL):
-        pytest.skip(TARBALL + " is missing: scripts/setup.sh installs libcgal-demo")
-    with tarfile.open(TARBALL) as tar:
-        words = tar.extractfile(member).read().decode().split()
-    n_vertices, n_faces = int(words[1]), int(words[2])
-    positions = np.array(words[4 : 4 + 3 * n_vertices], dtype=np.float64).reshape(-1, 3)
-    faces = np.array(words[4 + 3 * n_vertices :][: 4 * n_faces], dtype=np.int64).reshape(-1, 4)
-    assert (faces[:, 0] == 3).all(), "a triangle mesh"
-    return triangle_object(os.path.basename(member), positions.tolist(), faces[:, 1:].tolist(), [])
+    """A triangle mesh of Debian's libcgal-demo, as an object."""
+    positions, triangles = read_off_from_tarball(member)
+    return triangle_object(os.path.basename(member), positions.tolist(), triangles.tolist(), [])
 
 
 def test_sharp_chains_that_keep_faces_flipped_are_left_free():

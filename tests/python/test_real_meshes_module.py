@@ -18,29 +18,13 @@ circle.
 
 import json
 import os
-import tarfile
 
 import cuv_native
 import numpy as np
 import pytest
+from cgal_tarball import read_off_from_tarball
 
-TARBALL = "/usr/share/doc/libcgal-dev/data.tar.gz"
 FIXTURES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fixtures")
-
-
-def read_off_from_tarball(member: str):
-    if not os.path.exists(TARBALL):
-        pytest.skip(TARBALL + " is missing: scripts/setup.sh installs libcgal-demo")
-    with tarfile.open(TARBALL) as tar:
-        words = tar.extractfile(member).read().decode().split()
-    assert words[0] == "OFF"
-    n_vertices, n_faces = int(words[1]), int(words[2])
-    at = 4
-    verts = np.array(words[at : at + 3 * n_vertices], dtype=np.float64).reshape(-1, 3)
-    at += 3 * n_vertices
-    faces = np.array(words[at : at + 4 * n_faces], dtype=np.int64).reshape(-1, 4)
-    assert (faces[:, 0] == 3).all(), "a triangle mesh"
-    return verts, faces[:, 1:].astype(np.int32)
 
 
 def signed_areas(uv):
