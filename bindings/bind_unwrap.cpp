@@ -53,7 +53,8 @@ void bind_unwrap(py::module_& m) {
       "vertices (n,3) float64, triangles (m,3) int32 (counter-clockwise), seams (k,2) int32\n"
       "vertex pairs. Returns a dict with 'uv' (m,3,2) per corner and the report fields.\n"
       "options may hold memory_limit_mb (0: none). cancel: a CancelToken, or None.\n"
-      "Raises InputError (ValueError) for bad input, SolverError (RuntimeError),\n"
+      "Raises InputError (ValueError) for bad input (its 'also': the messages of the\n"
+      "other faults the same call found, a list of str), SolverError (RuntimeError),\n"
       "MemoryLimitError (a SolverError and a MemoryError) over memory_limit_mb, and\n"
       "Cancelled when the token was set.");
 }

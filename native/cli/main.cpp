@@ -3,8 +3,9 @@
 //   exit 2  bad input or usage (cuv::InputError)
 //   exit 3  the solver failed (cuv::SolverError)
 //   exit 1  anything unexpected
-// A failure prints exactly one line, "cuv: error: <message>", and never
-// leaves a partial output file behind.
+// A failure prints one line, "cuv: error: <message>" (bad input: one more
+// for each further fault the same solve found), and never leaves a partial
+// output file behind.
 
 #include "cuv/errors.h"
 #include "cuv/io/constraint_file.h"
@@ -168,7 +169,9 @@ int run(const Arguments& args) {
     input.constraints = std::move(constraints);
     result = cuv::unwrap(input, case_file.options);
   } catch (const cuv::InputError& e) {
-    throw cuv::InputError(in_input_terms(e.what(), tri));
+    cuv::InputError error(in_input_terms(e.what(), tri));
+    for (const std::string& other : e.also) error.also.push_back(in_input_terms(other, tri));
+    throw error;
   } catch (const cuv::SolverError& e) {
     throw cuv::SolverError(in_input_terms(e.what(), tri));
   }
@@ -227,7 +230,9 @@ int main(int argc, char** argv) {
     }
     return run(args);
   } catch (const cuv::InputError& e) {
-    return fail(2, e.what());
+    const int status = fail(2, e.what());
+    for (const std::string& other : e.also) fail(2, other);  // a line each: the same pass found them
+    return status;
   } catch (const cuv::SolverError& e) {
     return fail(3, e.what());
   } catch (const std::exception& e) {

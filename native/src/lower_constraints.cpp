@@ -1,9 +1,11 @@
 #include "cuv/lower_constraints.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
 #include <queue>
+#include <set>
 
 #include "cuv/angle_folds.h"
 #include "cuv/chains.h"
@@ -36,7 +38,7 @@ class Lowering {
         index_(index_constraint_edges(islands, input.constraints, static_cast<int>(input.vertices.rows()))) {
     out_.resize(islands.size());
     for (size_t i = 0; i < islands.size(); ++i) {
-      out_[i].zero_edge.assign(islands[i].mesh.n_edges(), 0);
+      out_[i].zero_edge.assign(islands[i].mesh.n_edges(), -1);
       out_[i].hole_replaced.assign(prepared[i].topology.loops.size(), 0);
       for (size_t l = 0; l < prepared[i].topology.loops.size(); ++l)
         for (Halfedge h : prepared[i].topology.loops[l]) loop_of_halfedge_[{int(i), h.idx()}] = int(l);
@@ -48,9 +50,15 @@ class Lowering {
     for (size_t i = 0; i < cs.size(); ++i) check_indices(int(i), cs[i]);
     // Pass 1: every edge with a fixed (zero) extra rotation, so that the
     // dual paths of pass 2 can avoid them.
+    // Each pass names every constraint it cannot take at once (errors.h);
+    // a failed one's partial rows do not matter, as nothing is returned.
     sides_.resize(cs.size());
-    for (size_t i = 0; i < cs.size(); ++i) fix_edges(int(i), cs[i]);
-    for (size_t i = 0; i < cs.size(); ++i) lower(int(i), cs[i]);
+    std::vector<InputError> errors;
+    for (size_t i = 0; i < cs.size(); ++i) collect(errors, [&] { fix_edges(int(i), cs[i]); });
+    throw_together(errors);
+    check_fully_fixed_vertices(errors);
+    for (size_t i = 0; i < cs.size(); ++i) collect(errors, [&] { lower(int(i), cs[i]); });
+    throw_together(errors);
     check_angle_folds();
     return std::move(out_);
   }
@@ -58,6 +66,15 @@ class Lowering {
  private:
   std::string name(int ci) const { return describe_constraint(ci, input_.constraints[ci]); }
   [[noreturn]] void fail(int ci, const std::string& what) const { throw InputError(name(ci) + ": " + what); }
+
+  template <typename F>
+  static void collect(std::vector<InputError>& errors, F&& f) {
+    try {
+      f();
+    } catch (const InputError& e) {
+      errors.push_back(e);
+    }
+  }
 
   void check_indices(int ci, const Constraint& c) const {
     const int n = static_cast<int>(input_.vertices.rows());
@@ -97,9 +114,10 @@ class Lowering {
 
   // ---- pass 1 -----------------------------------------------------------
 
-  void zero(int island, Halfedge h) {
+  void zero(int ci, int island, Halfedge h) {
     const TriMesh& mesh = islands_[island].mesh;
-    out_[island].zero_edge[mesh.edge_handle(h).idx()] = 1;
+    int& owner = out_[island].zero_edge[mesh.edge_handle(h).idx()];
+    if (owner < 0) owner = ci;
   }
 
   void fix_edges(int ci, const Constraint& c) {
@@ -109,13 +127,13 @@ class Lowering {
       case ConstraintType::Shape:
         sides_[ci] = find_chain_sides(islands_, index_, c.vertices, c.closed, name(ci));
         for (const ChainSide& s : sides_[ci])
-          for (Halfedge h : s.halfedges) zero(s.island, h);
+          for (Halfedge h : s.halfedges) zero(ci, s.island, h);
         break;
       case ConstraintType::Angle:
         for (const auto& e : c.edges) {
           const auto found = find_directed_edge(islands_, index_, e[0], e[1]);
           angle_edges_[ci].push_back(found.front());
-          zero(found.front().first, found.front().second);
+          zero(ci, found.front().first, found.front().second);
         }
         if (angle_edges_[ci][0].first != angle_edges_[ci][1].first)
           fail(ci, "the two edges lie in different islands (a seam separates them)");
@@ -125,6 +143,42 @@ class Lowering {
         break;
       case ConstraintType::Pin:
         break;
+    }
+  }
+
+  // An inner vertex all of whose edges constraints fix keeps its 3D angles:
+  // step 1 turns no face there. Unless they sum to a full turn already, no
+  // map holds, and the constraints that fix its edges are named (step 1
+  // would only find its vertex row missing, with no constraint to blame).
+  // A region's inner vertices are its own check's (lower_region).
+  void check_fully_fixed_vertices(std::vector<InputError>& errors) const {
+    for (size_t i = 0; i < islands_.size(); ++i) {
+      const TriMesh& mesh = islands_[i].mesh;
+      const std::vector<int>& fixed = out_[i].zero_edge;
+      std::vector<char> seen(mesh.n_vertices(), 0);
+      for (auto e : mesh.edges()) {
+        if (fixed[e.idx()] < 0) continue;
+        for (auto v : {mesh.from_vertex_handle(mesh.halfedge_handle(e, 0)), mesh.to_vertex_handle(mesh.halfedge_handle(e, 0))}) {
+          if (seen[v.idx()] || mesh.is_boundary(v)) continue;
+          seen[v.idx()] = 1;
+          std::set<int> owners;
+          for (Halfedge h : mesh.voh_range(v)) owners.insert(fixed[mesh.edge_handle(h).idx()]);
+          if (owners.count(-1) || std::any_of(owners.begin(), owners.end(), [&](int ci) {
+                return input_.constraints[ci].type == ConstraintType::Region;  // (its own check names it)
+              }))
+            continue;
+          const double sum = walk_arc(mesh, prepared_[i].frames, mesh.halfedge_handle(v), Halfedge()).angle_sum;
+          if (std::abs(kTwoPi - sum) < 1e-9) continue;
+          const std::string at = "vertex " + std::to_string(source(int(i), v));
+          const std::string why = " cannot change: they sum to " + std::to_string(sum * 180 / M_PI) +
+                                  " degrees, not 360; refine the mesh there or relax them";
+          if (owners.size() == 1)
+            errors.emplace_back(name(*owners.begin()) + ": every edge at " + at + " lies on it, so the angles around it" + why);
+          else
+            errors.emplace_back("constraints " + index_list(owners) + ": every edge at " + at +
+                                " lies on one of them, so the angles around it" + why);
+        }
+      }
     }
   }
 
@@ -149,7 +203,7 @@ class Lowering {
       const auto h = mesh.halfedge_handle(e, 0);
       if (in_region[mesh.face_handle(h).idx()] &&
           in_region[mesh.face_handle(mesh.opposite_halfedge_handle(h)).idx()])
-        out_[island].zero_edge[e.idx()] = 1;
+        zero(ci, island, h);
     }
   }
 
@@ -508,7 +562,7 @@ class Lowering {
       queue.pop();
       for (Halfedge h : mesh.fh_range(f)) {
         const Halfedge o = mesh.opposite_halfedge_handle(h);
-        if (mesh.is_boundary(o) || (avoid_fixed && fixed[mesh.edge_handle(h).idx()])) continue;
+        if (mesh.is_boundary(o) || (avoid_fixed && fixed[mesh.edge_handle(h).idx()] >= 0)) continue;
         const auto g = mesh.face_handle(o);
         if (seen[g.idx()]) continue;
         seen[g.idx()] = 1;

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "cuv/cancel.h"
+#include "cuv/errors.h"
 
 namespace cuv {
 namespace {
@@ -74,8 +75,20 @@ void parallel_for(const std::vector<int>& order, int threads_wanted,
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  // The first error in index order; if it is an InputError, the other
+  // jobs' InputErrors come with it (errors.h): one pass finds them all.
+  std::vector<InputError> input_errors;
+  for (auto& e : errors) {
+    if (!e) continue;
+    try {
+      std::rethrow_exception(e);
+    } catch (const InputError& error) {
+      input_errors.push_back(error);
+    } catch (...) {
+      if (input_errors.empty()) throw;
+    }
+  }
+  throw_together(input_errors);
 }
 
 RuntimeSetting::RuntimeSetting(const char* getter, const char* setter,

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "cuv/errors.h"
@@ -47,11 +48,12 @@ bool all_cancel(const Row& row) {
   return true;
 }
 
-// A constraint row with no free rotation left must already hold.
-void check_fixed_row(const AngleRow& c, double miss) {
-  if (std::abs(miss) < 1e-9) return;
+// A constraint row with no free rotation left must already hold: the
+// error if it does not.
+std::optional<InputError> fixed_row_error(const AngleRow& c, double miss) {
+  if (std::abs(miss) < 1e-9) return std::nullopt;
   const double deg = 180 / M_PI;
-  throw InputError(c.owner_name + ": the angle " + c.where +
+  return InputError(c.owner_name + ": the angle " + c.where +
                    " cannot change: no free rotation is left there (it misses by " +
                    std::to_string(std::abs(miss) * deg) + " degrees); refine the mesh or relax it");
 }
@@ -71,8 +73,10 @@ bool consistent(const RotationSystem& sys, const std::vector<char>& keep, const 
 
 // The smallest prefix of constraints (in index order) that cannot hold
 // gives the culprit k; the earlier constraints whose removal lets k hold are
-// the ones it conflicts with. Only run on failure: a few extra solves.
-std::vector<int> conflicting_constraints(const RotationSystem& sys, const std::string& where) {
+// the ones it conflicts with. The scan then goes on without k, so that one
+// failed solve names every such conflict: each group ends with its culprit.
+// Only run on failure: a solve per constraint, a few more per conflict.
+std::vector<std::vector<int>> conflicting_constraints(const RotationSystem& sys, const std::string& where) {
   std::set<int> owner_set(sys.row_owner.begin(), sys.row_owner.end());
   owner_set.erase(-1);
   const std::vector<int> owners(owner_set.begin(), owner_set.end());
@@ -82,21 +86,23 @@ std::vector<int> conflicting_constraints(const RotationSystem& sys, const std::s
       keep[i] = sys.row_owner[i] < 0 || chosen.count(sys.row_owner[i]);
     return keep;
   };
+  std::vector<std::vector<int>> groups;
   std::set<int> prefix;
   for (int k : owners) {
     prefix.insert(k);
     if (consistent(sys, rows_of(prefix), where)) continue;
     std::vector<int> culprits;
-    for (int j : owners) {
+    for (int j : prefix) {
       if (j >= k) break;
       std::set<int> without = prefix;
       without.erase(j);
       if (consistent(sys, rows_of(without), where)) culprits.push_back(j);
     }
     culprits.push_back(k);
-    return culprits;
+    groups.push_back(std::move(culprits));
+    prefix.erase(k);
   }
-  return {};
+  return groups;
 }
 
 }  // namespace
@@ -118,7 +124,7 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
   sys.unknown_of_edge.assign(mesh.n_edges(), -1);
   int n_unknowns = 0;
   for (auto e : mesh.edges())
-    if (!mesh.is_boundary(e) && !(constraints && constraints->zero_edge[e.idx()]))
+    if (!mesh.is_boundary(e) && !(constraints && constraints->zero_edge[e.idx()] >= 0))
       sys.unknown_of_edge[e.idx()] = n_unknowns++;
 
   // Vertex rows straight into the triplets (one per island vertex: no row
@@ -157,19 +163,21 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
     sys.row_owner.push_back(-1);
   }
   if (constraints) {
+    std::vector<InputError> fixed_row_errors;  // every one at once (errors.h)
     for (const AngleRow& c : constraints->rows) {
       Row row;
       add_crossings(mesh, sys.unknown_of_edge, c.crossed, row);
       row.rhs = c.target - c.fixed_angle;
       if (c.modulus > 0) row.rhs = std::remainder(row.rhs, c.modulus);  // the nearest turn
       if (all_cancel(row)) {
-        check_fixed_row(c, row.rhs);
+        if (auto error = fixed_row_error(c, row.rhs)) fixed_row_errors.push_back(std::move(*error));
         continue;
       }
       rows.push_back(std::move(row));
       sys.other_row_names.push_back(c.where);
       sys.row_owner.push_back(c.owner);
     }
+    throw_together(fixed_row_errors);
   }
 
   const size_t first = rhs.size();
@@ -268,10 +276,10 @@ std::vector<double> solve_rotations(const RotationSystem& sys, const std::string
   Eigen::Index worst = 0;
   const double residual = r.cwiseAbs().maxCoeff(&worst);
   if (!(residual < 1e-8)) {
-    const std::vector<int> owners = conflicting_constraints(sys, where);
-    if (!owners.empty()) {
-      throw InputError("constraints " + index_list(owners) + " conflict: their angles cannot all hold together");
-    }
+    std::vector<InputError> conflicts;
+    for (const std::vector<int>& owners : conflicting_constraints(sys, where))
+      conflicts.emplace_back("constraints " + index_list(owners) + " conflict: their angles cannot all hold together");
+    throw_together(conflicts);
     throw SolverError("step 1 of " + where + ": the rotation rows cannot all hold (" +
                       sys.row_name(worst) + " misses by " + std::to_string(residual) + " rad)");
   }

@@ -11,6 +11,7 @@
 #include "cuv/errors.h"
 #include "cuv/linalg/pattern.h"
 #include "cuv/parallel.h"
+#include "cuv/row_conflicts.h"
 #include "cuv/timer.h"
 
 namespace cuv {
@@ -633,20 +634,28 @@ StitchResult Stitcher::solve_multipliers(double tolerance, bool check) {
     if (violation < tolerance) break;
   }
   if (check && !(violation < 1e3 * tolerance)) {
-    // the edge equations contradict each other (or the pins): name the owners
+    // the edge equations contradict each other (or the pins): name the
+    // owners, each independent conflict apart (pins join them all); a group
+    // that misses by no more than is accepted only waits on the others' rows
     const Eigen::VectorXd r = C_ * x - d_;
-    std::set<int> owners;
-    for (Eigen::Index i = 0; i < r.size(); ++i)
-      if (std::abs(r(i)) > 1e-3 * violation) owners.insert(row_owner_[i]);
+    const double missed = 1e-3 * violation;
+    std::vector<MissedRows> groups = missed_row_groups(C_, r, missed, row_owner_, n_free_);
     // pins are no rows: they count among the causes all the same
     std::string with_pins;
     if (pinned_) {
-      std::set<int> pins;
+      std::set<int> pins, owners;
       for (const PinTarget& p : constraints_->pins) pins.insert(p.owner);
       with_pins = " with the pins (constraints " + index_list(pins, 8) + ")";
+      for (const MissedRows& group : groups) owners.insert(group.owners.begin(), group.owners.end());
+      groups = {{std::vector<int>(owners.begin(), owners.end()), violation}};
     }
-    throw InputError("constraints " + index_list(owners) + " cannot all hold in the plane" + with_pins +
-                     " (their edges miss by " + std::to_string(violation) + " of the island's size)");
+    std::vector<InputError> conflicts;
+    for (const MissedRows& group : groups) {
+      if (group.worst < 1e3 * tolerance) continue;
+      conflicts.emplace_back("constraints " + index_list(group.owners) + " cannot all hold in the plane" + with_pins +
+                             " (their edges miss by " + std::to_string(group.worst) + " of the island's size)");
+    }
+    throw_together(conflicts);
   }
   return expand(x.segment(0, n_free_), x.segment(n_free_, n_free_), x.tail(n_alpha_));
 }

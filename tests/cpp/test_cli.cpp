@@ -1,11 +1,13 @@
-// The `cuv` executable as a user runs it: exit codes, the one-line error, and
+// The `cuv` executable as a user runs it: exit codes, a line per error, and
 // the OBJ it writes (same faces in order, one vt per corner, isometric UVs
 // for a planar mesh).
 
 #include <gtest/gtest.h>
+
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -228,6 +230,22 @@ TEST(CliErrors, SolverInputErrorsNameTheInputFace) {
   std::ofstream(in) << "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\nv 1 0 1\nv 1 1 1\n"
                        "f 1 2 5 4\nf 2 3 6 5\nf 2 7 8 5\n";
   expect_bad_input("unwrap '" + in + "'", "(triangle ");
+}
+
+TEST(CliErrors, EveryFaultTheSolveFoundHasItsLine) {
+  // two "circles" along the rows of a 4 x 3 grid: no edge closes either
+  const std::string in = write_obj("two_faults.obj", planar_quad_grid(4, 3));
+  const std::string json = tmp_path("two_faults.json");
+  std::ofstream(json) << R"({"constraints": [{"type": "circle", "vertices": [0, 1, 2]},
+                                             {"type": "circle", "vertices": [10, 11, 12]}]})";
+  const std::string out = tmp_path("two_faults_out.obj");
+  fs::remove(out);
+  const CommandRun run = run_cli("unwrap '" + in + "' --constraints '" + json + "' -o '" + out + "'");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(run.err.rfind("cuv: error: constraint 0 (circle): vertices ", 0), 0u) << run.err;
+  EXPECT_NE(run.err.find("\ncuv: error: constraint 1 (circle): vertices "), std::string::npos) << run.err;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 2) << run.err;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(CliErrors, UsageErrors) {

@@ -125,6 +125,30 @@ def test_array_shapes_name_the_argument():
     assert input_error("not an array", t, s) == "vertices must be a numeric array"
 
 
+def grid(n=4):
+    """(n + 1)^2 vertices on a low dome, each quad split along one diagonal."""
+    s, r = np.meshgrid(np.arange(n + 1), np.arange(n + 1))
+    x, y = s.ravel() / n, r.ravel() / n
+    v = np.column_stack([x, y, 0.2 * (1 - (x - 0.5) ** 2 - (y - 0.5) ** 2)])
+    quads = [(r * (n + 1) + s, r * (n + 1) + s + 1, (r + 1) * (n + 1) + s + 1, (r + 1) * (n + 1) + s)
+             for r in range(n) for s in range(n)]
+    t = np.array([tri for a, b, c, d in quads for tri in ((a, b, c), (a, c, d))], dtype=np.int32)
+    return v, t, np.zeros((0, 2), dtype=np.int32)
+
+
+def test_every_fault_one_call_found_comes_with_the_error():
+    v, t, s = grid()
+    open_row = {"type": "circle", "vertices": [0, 1, 2]}  # no edge closes it
+    constraints = [open_row, {"type": "line", "vertices": [5, 6, 7]}, dict(open_row, vertices=[10, 11, 12])]
+    with pytest.raises(cuv_native.InputError) as error:
+        cuv_native.unwrap(v, t, s, constraints)
+    assert str(error.value).startswith("constraint 0 (circle): vertices ")
+    assert len(error.value.also) == 1 and error.value.also[0].startswith("constraint 2 (circle): vertices ")
+    with pytest.raises(cuv_native.InputError) as error:
+        cuv_native.unwrap(v, t, s, constraints[:1])
+    assert error.value.also == []
+
+
 def test_nan_and_inf_arrive_as_the_library_names_them():
     v, t, s = square()
     v[2, 0] = np.nan

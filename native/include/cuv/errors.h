@@ -7,13 +7,22 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace cuv {
 
 class InputError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
+  // The messages of the other faults that the same pass found (other
+  // islands, other constraints, further conflicts), so that a caller can
+  // answer them all before it solves again. what() is the first fault.
+  std::vector<std::string> also;
 };
+
+// Throws the first of `errors` with the others' messages (and their own
+// `also`) in its `also`; returns if there are none.
+void throw_together(const std::vector<InputError>& errors);
 
 class SolverError : public std::runtime_error {
  public:

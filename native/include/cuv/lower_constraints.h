@@ -61,7 +61,7 @@ struct AxisEdge {
 };
 
 struct IslandConstraints {
-  std::vector<char> zero_edge;     // per edge: w fixed at 0
+  std::vector<int> zero_edge;      // per edge: the first constraint that fixes w at 0 there, or -1
   std::vector<char> hole_replaced; // per boundary loop: its default row is dropped
   std::vector<AngleRow> rows;
   std::vector<EdgeGroup> groups;

@@ -23,7 +23,8 @@ std::vector<int> largest_first(int n, const std::function<size_t(int)>& size);
 // Runs job(order[k]) for k in [0, n) on thread_count(n, threads_wanted)
 // threads, taking the jobs in that order (largest first balances the
 // threads); rethrows the error of the lowest failing index so the message
-// does not depend on thread timing. Each worker runs inside the calling
+// does not depend on thread timing, and if that is an InputError, with the
+// other jobs' InputErrors in its `also`. Each worker runs inside the calling
 // thread's island scope (cancel polls and the memory limit, cancel.h).
 void parallel_for(const std::vector<int>& order, int threads_wanted,
                   const std::function<void(int)>& job);

@@ -1,0 +1,165 @@
+// One failed solve names every fault it found (InputError::also): other
+// islands', other constraints', further conflicts. The add-on leaves the
+// sharp-edge default's constraints at fault free and solves again, once
+// for all of them rather than once each.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "cuv/errors.h"
+#include "cuv/row_conflicts.h"
+#include "geometry_checks.h"
+#include "mesh_fixtures.h"
+
+namespace cuv_test {
+namespace {
+
+constexpr int N = 16;
+int vid(int s, int r) { return grid_vertex(N, s, r); }
+
+cuv::MeshInput bumpy_grid() {
+  return grid(N, [](double x, double y) {
+    const double rho2 = ((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5)) / 0.09;
+    return rho2 < 1 ? 0.3 * std::pow(1 - rho2, 3) : 0.0;
+  });
+}
+
+cuv::Constraint chain(cuv::ConstraintType type, std::vector<int> v, bool closed = false) {
+  cuv::Constraint c;
+  c.type = type;
+  c.vertices = std::move(v);
+  c.closed = closed;
+  return c;
+}
+
+cuv::Constraint line(std::vector<int> v) { return chain(cuv::ConstraintType::Line, std::move(v)); }
+
+cuv::Constraint angle(int a, int b, int c_, int d, double degrees) {
+  cuv::Constraint c;
+  c.type = cuv::ConstraintType::Angle;
+  c.edges = {{{a, b}, {c_, d}}};
+  c.degrees = degrees;
+  return c;
+}
+
+// Three angles between a row edge, a column edge and a diagonal edge that
+// cannot all hold (90 + 90 is not 45), `s` and `r` steps up the grid.
+std::vector<cuv::Constraint> conflicting_angles(int s, int r) {
+  const int a = vid(2 + s, 2 + r), b = vid(3 + s, 2 + r), c = vid(8 + s, 2 + r), d = vid(8 + s, 3 + r),
+            e = vid(4 + s, 6 + r), f = vid(5 + s, 7 + r);
+  return {angle(a, b, c, d, 90), angle(c, d, e, f, 90), angle(a, b, e, f, 45)};
+}
+
+cuv::InputError thrown(const cuv::MeshInput& in) {
+  try {
+    cuv::unwrap(in);
+  } catch (const cuv::InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError";
+  return cuv::InputError("");
+}
+
+TEST(FaultsTogether, IndependentAngleConflictsInOneIslandAreNamedAtOnce) {
+  cuv::MeshInput in = bumpy_grid();
+  in.constraints = conflicting_angles(0, 0);
+  for (const cuv::Constraint& c : conflicting_angles(1, 7)) in.constraints.push_back(c);
+  const cuv::InputError e = thrown(in);
+  EXPECT_EQ(std::string(e.what()), "constraints 0, 1, 2 conflict: their angles cannot all hold together");
+  ASSERT_EQ(e.also.size(), 1u);
+  EXPECT_EQ(e.also[0], "constraints 3, 4, 5 conflict: their angles cannot all hold together");
+}
+
+TEST(FaultsTogether, EveryIslandsFaultComesWithTheFirst) {
+  // two copies of the grid side by side: two islands, a conflict in each
+  const cuv::MeshInput one = bumpy_grid();
+  const int n = static_cast<int>(one.vertices.rows()), m = static_cast<int>(one.triangles.rows());
+  cuv::MeshInput in;
+  in.vertices.resize(2 * n, 3);
+  in.triangles.resize(2 * m, 3);
+  in.vertices << one.vertices, one.vertices.rowwise() + Eigen::RowVector3d(2, 0, 0);
+  in.triangles << one.triangles, one.triangles.array() + n;
+  in.constraints = conflicting_angles(0, 0);
+  for (cuv::Constraint c : conflicting_angles(0, 0)) {
+    for (auto& edge : c.edges)
+      for (int& v : edge) v += n;
+    in.constraints.push_back(c);
+  }
+  const cuv::InputError e = thrown(in);
+  EXPECT_EQ(std::string(e.what()), "constraints 0, 1, 2 conflict: their angles cannot all hold together");
+  ASSERT_EQ(e.also.size(), 1u);
+  EXPECT_EQ(e.also[0], "constraints 3, 4, 5 conflict: their angles cannot all hold together");
+}
+
+TEST(FaultsTogether, EveryConstraintThatCannotBeLoweredIsNamed) {
+  cuv::MeshInput in = bumpy_grid();
+  in.constraints = {chain(cuv::ConstraintType::Circle, grid_row(N, 4, 2, 8), true), line(grid_row(N, 6, 2, 8)),
+                    chain(cuv::ConstraintType::Circle, grid_row(N, 10, 2, 8), true)};
+  const cuv::InputError e = thrown(in);
+  EXPECT_EQ(std::string(e.what()).rfind("constraint 0 (circle): vertices ", 0), 0u) << e.what();
+  ASSERT_EQ(e.also.size(), 1u);
+  EXPECT_EQ(e.also[0].rfind("constraint 2 (circle): vertices ", 0), 0u) << e.also[0];
+}
+
+// Six lines that end at one vertex, along its row, its column and its
+// diagonal: every edge there has its rotation fixed, so the faces around
+// it keep their 3D angles, and those only close up in the plane if they
+// sum to 360 degrees.
+std::vector<cuv::Constraint> star_of_lines(int s, int r) {
+  std::vector<int> down_left, up_right;
+  for (int k = 3; k >= 0; --k) down_left.push_back(vid(s - k, r - k));
+  for (int k = 0; k <= 3; ++k) up_right.push_back(vid(s + k, r + k));
+  return {line(grid_row(N, r, s - 3, s)), line(grid_row(N, r, s, s + 3)), line(grid_column(N, s, r - 3, r)),
+          line(grid_column(N, s, r, r + 3)), line(down_left), line(up_right)};
+}
+
+TEST(FaultsTogether, AVertexWhoseEveryEdgeIsFixedNamesTheLinesThere) {
+  cuv::MeshInput in = bumpy_grid();
+  in.constraints = star_of_lines(7, 8);  // on the bump's slope: its angles do not sum to 360
+  const cuv::InputError e = thrown(in);
+  EXPECT_EQ(std::string(e.what()).rfind("constraints 0, 1, 2, 3, 4, 5: every edge at vertex " + std::to_string(vid(7, 8)) +
+                                            " lies on one of them, so the angles around it cannot change: they sum to ",
+                                        0),
+            0u)
+      << e.what();
+  // one of them left free, the others hold
+  in.constraints.pop_back();
+  const cuv::Result r = cuv::unwrap(in);
+  const Eigen::MatrixXd uv = vertex_uv(in, r);
+  for (const cuv::Constraint& c : in.constraints) EXPECT_LT(line_residual(uv, c.vertices), 1e-9);
+  EXPECT_EQ(count_flipped(r), 0);
+}
+
+TEST(FaultsTogether, AFlatVertexWhoseEveryEdgeIsFixedHolds) {
+  cuv::MeshInput in = grid(N);  // flat: the angles at every inner vertex sum to 360
+  in.constraints = star_of_lines(7, 8);
+  const cuv::Result r = cuv::unwrap(in);
+  const Eigen::MatrixXd uv = vertex_uv(in, r);
+  for (const cuv::Constraint& c : in.constraints) EXPECT_LT(line_residual(uv, c.vertices), 1e-9);
+  EXPECT_EQ(count_flipped(r), 0);
+}
+
+// Rows over [u of 3 free vertices, v of them, 2 scales]: rows 0-1 join
+// vertices 0 and 1 (owner 4 and 7), row 2 vertex 2 and scale 1 (owner 5),
+// row 3 scale 0 and vertex 1 (owner 9).
+TEST(FaultsTogether, MissedRowsSplitWhereTheyShareNoUnknown) {
+  Eigen::SparseMatrix<double> C(4, 8);
+  C.insert(0, 0) = 1, C.insert(0, 1) = -1;  // u0 - u1
+  C.insert(1, 4) = 1;                       // v1
+  C.insert(2, 5) = 1, C.insert(2, 7) = -1;  // v2 - scale 1
+  C.insert(3, 6) = 1, C.insert(3, 1) = 1;   // scale 0 + u1
+  C.makeCompressed();
+  const std::vector<int> owner = {4, 7, 5, 9};
+  Eigen::VectorXd r(4);
+  r << 0.5, 1e-9, 0.25, 0.125;
+  const std::vector<cuv::MissedRows> groups = cuv::missed_row_groups(C, r, 1e-6, owner, 3);
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].owners, (std::vector<int>{4, 9}));  // row 1 (owner 7) does not miss
+  EXPECT_EQ(groups[0].worst, 0.5);
+  EXPECT_EQ(groups[1].owners, (std::vector<int>{5}));
+  EXPECT_EQ(groups[1].worst, 0.25);
+}
+
+}  // namespace
+}  // namespace cuv_test
