@@ -242,9 +242,11 @@ def _prepare_object(ob, mesh, settings: Settings, notes: list[str], cuv):
     )
 
 
-# How many constraints of the sharp-edge default one object's unwrap may
-# leave free (each one costs a solve that stops where it fails).
-MAX_LEFT_FREE = 32
+# How many times one object's unwrap may run again after leaving
+# sharp-default constraints free. Each run stops where it fails, but names
+# every fault it found on the way (the error's ``also``): all of them are
+# left free before the next.
+MAX_RUNS_LEAVING_FREE = 16
 
 
 def _solve_prepared(cuv, p: _Prepared, cancel=None, notes: list[str] | None = None):
@@ -287,31 +289,39 @@ def _solve_prepared(cuv, p: _Prepared, cancel=None, notes: list[str] | None = No
 
 
 def _solve_leaving_free(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict, notes: list[str]):
-    """The unwrap with ``cset``; a sharp-default constraint that cannot hold
-    is left free (a note each) and the unwrap runs again without it, up to
-    MAX_LEFT_FREE times. With Smart UV Project's seams and the edges sharper
-    than 30 degrees marked sharp, 9 of 35 CGAL meshes were refused for such
-    chains even after the tag mapping's own splits (tags.py); 1 still is.
-    What the artist marked stays an error.
+    """The unwrap with ``cset``; the sharp-default constraints that cannot
+    hold are left free (a note each) and the unwrap runs again without
+    them, up to MAX_RUNS_LEAVING_FREE times. With Smart UV Project's seams
+    and the edges sharper than 30 degrees marked sharp, 9 of 35 CGAL meshes
+    were refused for such chains even after the tag mapping's own splits
+    (tags.py). What the artist marked stays an error.
 
     :return: (the native result, the constraint set left, the constraints the
        final solve took), or an error Outcome.
     """
     translator = p.translator
     cancelled = getattr(cuv, "Cancelled", None)
-    for left_free in range(MAX_LEFT_FREE + 1):
+    for run in range(MAX_RUNS_LEAVING_FREE + 1):
         try:
             result, constraints = _unwrap(cuv, p, cset, extra)
             break
         except (cuv.InputError, cuv.SolverError) as error:
-            text, selection = translator.translate(str(error))
-            at_fault = None  # (a SolverError is the numerics', never the tags')
+            faults = [str(error)]  # (a SolverError is the numerics', never the tags')
             if isinstance(error, cuv.InputError):
-                at_fault = _default_at_fault(translator, str(error))
-            if at_fault is None or left_free == MAX_LEFT_FREE:
+                faults += list(getattr(error, "also", ()))
+            at_fault = [_default_at_fault(translator, fault) if isinstance(error, cuv.InputError) else None
+                        for fault in faults]
+            held = next((fault for fault, origin in zip(faults, at_fault) if origin is None), None)
+            if held is not None or run == MAX_RUNS_LEAVING_FREE:
+                text, selection = translator.translate(held or faults[0])
                 return _failure(p.ob, text, selection)
-            notes.append(f"{p.ob.name}: left {at_fault.name()} free: {text}")
-            cset = cset.without([next(i for i, o in enumerate(cset.origins) if o is at_fault)])
+            freed = []
+            for fault, origin in zip(faults, at_fault):
+                if any(origin is o for o in freed):
+                    continue
+                freed.append(origin)
+                notes.append(f"{p.ob.name}: left {origin.name()} free: {translator.translate(fault)[0]}")
+            cset = cset.without([i for i, o in enumerate(cset.origins) if any(o is f for f in freed)])
         except Exception as error:
             if cancelled is not None and isinstance(error, cancelled):
                 return Outcome(error="Cancelled", cancelled=True)

@@ -178,6 +178,39 @@ def test_a_sharp_loop_no_circle_can_follow_is_left_free_with_a_note():
     assert outcome.error.startswith(f"Quad: {marked}")
 
 
+def star(s: int, r: int) -> list[list[int]]:
+    """Six arms of two edges from (s, r): along its row, column and diagonal."""
+    return [[vid(s + k * ds, r + k * dr) for k in range(3)]
+            for ds, dr in ((1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (-1, -1))]
+
+
+def test_sharp_vertices_whose_every_edge_is_sharp_give_way_in_one_rerun(monkeypatch):
+    # at (3, 3) and at (7, 6) every edge is sharp: six lines end at each,
+    # every rotation there is fixed, and the bump's angles there do not sum
+    # to 360 degrees. One solve names both vertices; one line of each is left
+    # free, and the second solve holds the other ten.
+    from constrained_uv import native, solve
+
+    arms = star(3, 3) + star(7, 6)
+    positions, triangles = bumpy_grid()
+    ob = triangle_object("Stars", positions, triangles, [pair for arm in arms for pair in pairs(arm)])
+    cuv = native.load()
+    solves = []
+    real_unwrap = cuv.unwrap
+    monkeypatch.setattr(cuv, "unwrap", lambda *a, **k: solves.append(1) or real_unwrap(*a, **k))
+    outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False))
+    assert outcome.ok, outcome.error
+    assert len(solves) == 2
+    freed = [note for note in outcome.notes if "every edge at vertex" in note]
+    assert len(freed) == 2, outcome.notes
+    assert {f"vertex {vid(3, 3)} lies", f"vertex {vid(7, 6)} lies"} == {
+        note.split("every edge at ")[1][: len(f"vertex {vid(3, 3)} lies")] for note in freed}
+    arrays, uv = mesh_arrays(ob.data), loop_uvs(ob.data)
+    assert (uv_signed_areas(arrays, uv) > 0).all()
+    straight = [arm for arm in arms if line_residual(vertex_uvs(arrays, uv, arm)) < TOLERANCE]
+    assert len(straight) >= 10
+
+
 def cgal_object(member: str) -> bpy.types.Object:
     """A triangle mesh of Debian's libcgal-demo, as an object."""
     positions, triangles = read_off_from_tarball(member)
