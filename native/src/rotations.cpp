@@ -109,7 +109,10 @@ std::vector<std::vector<int>> conflicting_constraints(const RotationSystem& sys,
 
 std::string RotationSystem::row_name(Eigen::Index row) const {
   const auto vertices = static_cast<Eigen::Index>(vertex_rows.size());
-  if (row < vertices) return "vertex " + std::to_string(vertex_rows[row]);
+  if (row < vertices) {
+    const int v = vertex_rows[row];
+    return "vertex " + std::to_string(source_vertex ? (*source_vertex)[v] : v);
+  }
   return other_row_names[static_cast<size_t>(row - vertices)];
 }
 

@@ -57,7 +57,8 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
 
   std::map<std::string, double>& profile = out.profile;
   StageTimer detail(profile);
-  const RotationSystem system = build_rotation_system(mesh, frames, prepared.topology, &constraints);
+  RotationSystem system = build_rotation_system(mesh, frames, prepared.topology, &constraints);
+  system.source_vertex = &island.source_vertex;  // (its messages name input vertices)
   detail.lap("step1_build");
   throw_if_cancelled(options);
   // What needs the mesh alone, while step 2's worker orders the vertex

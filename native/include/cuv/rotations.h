@@ -32,6 +32,9 @@ struct RotationSystem {
   std::vector<int> vertex_rows;
   std::vector<std::string> other_row_names;
   std::vector<int> row_owner;  // constraint index, -1 for vertex and hole rows
+  // Island vertex -> input vertex, so that row names are the input's (null:
+  // the island's own numbers).
+  const std::vector<int>* source_vertex = nullptr;
   std::string row_name(Eigen::Index row) const;
 };
 
