@@ -20,6 +20,22 @@ std::vector<int> flipped_faces(const TriMesh& mesh, const MatX2d& uv) {
   return flipped;
 }
 
+std::vector<int> collapsed_faces(const TriMesh& mesh, const LocalFrames& frames, const MatX2d& uv) {
+  double area3d = 0, area2d = 0;
+  for (auto f : mesh.faces()) {
+    area3d += frames.area[f.idx()];
+    area2d += std::abs(signed_uv_area(mesh, uv, f));
+  }
+  std::vector<int> collapsed;
+  if (!(area3d > 0) || !(area2d > 0)) return collapsed;
+  const double scale = area2d / area3d;
+  for (auto f : mesh.faces()) {
+    const double area = signed_uv_area(mesh, uv, f);
+    if (area > 0 && area < kCollapsed * scale * frames.area[f.idx()]) collapsed.push_back(f.idx());
+  }
+  return collapsed;
+}
+
 FaceDistortion face_distortion(const TriMesh& mesh, const LocalFrames& frames, const MatX2d& uv) {
   double area3d = 0, area2d = 0;
   for (auto f : mesh.faces()) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <optional>
 
 #include "cuv/cancel.h"
@@ -9,6 +10,7 @@
 #include "cuv/face_system.h"
 #include "cuv/frames.h"
 #include "cuv/injectivity.h"
+#include "cuv/metrics.h"
 #include "cuv/pin_frame.h"
 #include "cuv/refine_stage.h"
 #include "cuv/rotations.h"
@@ -169,7 +171,14 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   out.distortion = distortion_sums(mesh, frames, uv);
   out.uv = uv * prepared.scale;
   out.iterations = stitched.iterations;
-  out.flipped = std::move(stitched.flipped);
+  // A face squeezed to a sliver is reported with the flipped ones: on
+  // femur six one-edge lines between four vertices held triangles at 1e-11
+  // of their area, which float32 stores as none. (The repair does not
+  // count them: what holds them there is constraints.)
+  const std::vector<int> collapsed = collapsed_faces(mesh, frames, stitched.uv);
+  std::sort(stitched.flipped.begin(), stitched.flipped.end());
+  std::set_union(stitched.flipped.begin(), stitched.flipped.end(), collapsed.begin(), collapsed.end(),
+                 std::back_inserter(out.flipped));
   out.placed = !constraints.pins.empty();
   timer.lap("metrics");
   return out;
