@@ -8,9 +8,10 @@ The tag mapping (each part switchable in the operator's options):
   becomes a ``line``, a closed loop a ``circle`` (or both ``shape`` when the
   operator says so); where no line or circle can follow them, the lines
   split at corners of one triangle, two lines with the same ends make one
-  loop, and loops of three edges stay free (``_sharp_line_corners``,
-  ``_sharp_pairs_as_loops``); those that still cannot hold are left free
-  by the unwrap, with a note (``Origin.from_default``, solve.py);
+  loop, and loops of three edges and lines of one edge (unless aligned to
+  U / V) stay free (``_sharp_line_corners``, ``_sharp_pairs_as_loops``,
+  ``_add_chain``); those that still cannot hold are left free by the
+  unwrap, with a note (``Origin.from_default``, solve.py);
 - the per-edge attribute ``cuv_constraint`` (the Mark Line / Circle / Keep
   Shape / Clear operators) overrides the sharp default edge by edge;
 - each face group (face map in 3.x, boolean face attribute in 4.x+) becomes
@@ -373,6 +374,11 @@ def _add_chain(out, chain_class, side, origin, options) -> None:
                 f"{origin.name()} is a closed loop: a straight line needs two ends", origin
             )
         origin.type = "line"
+        if chain_class == SHARP_AUTO and len(nodes) == 2 and not options.align_to_axes:
+            # (one edge is straight in any map; as a line it would still fix
+            # its direction to step 1's, and on femur six such edges between
+            # four vertices squeezed their triangles to a point)
+            return
         constraint = {"type": "line", "vertices": nodes}
         if axis:
             constraint["axis"] = axis

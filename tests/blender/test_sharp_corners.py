@@ -123,12 +123,13 @@ def polar_band(rings: int = 5, sectors: int = 24):
 
 
 def test_two_sharp_chains_between_the_same_two_vertices_become_one_circle():
-    # ring 2 is sharp, and two sharp spokes leave it outwards at sectors 0
-    # and 12: the ring is two chains between the same two vertices, which as
-    # two lines would lie on each other
+    # ring 2 is sharp, and two sharp spokes of two edges leave it outwards
+    # at sectors 0 and 12: the ring is two chains between the same two
+    # vertices, which as two lines would lie on each other
     sectors = 24
     ring = [2 * sectors + j for j in range(sectors)]
-    spokes = [(ring[0], 3 * sectors), (ring[12], 3 * sectors + 12)]
+    spokes = [(ring[0], 3 * sectors), (3 * sectors, 4 * sectors),
+              (ring[12], 3 * sectors + 12), (3 * sectors + 12, 4 * sectors + 12)]
     positions, triangles = polar_band(sectors=sectors)
     ob = triangle_object("Band", positions, triangles, pairs(ring + ring[:1]) + spokes)
     from constrained_uv import tags
@@ -176,6 +177,17 @@ def test_a_sharp_loop_no_circle_can_follow_is_left_free_with_a_note():
     assert not outcome.ok
     marked = f"marked circle loop of 4 edges through vertex {min(loop)} (circle)"
     assert outcome.error.startswith(f"Quad: {marked}")
+
+
+def test_a_sharp_chain_of_one_edge_is_left_free():
+    # one edge is straight in any map; aligned to U or V it is a line still
+    positions, triangles = bumpy_grid()
+    ob = triangle_object("Edge", positions, triangles, [(vid(4, 4), vid(5, 4)), (vid(2, 7), vid(2, 8))])
+    from constrained_uv import tags
+
+    assert tags.build(*snapshot_and_cut(ob), tags.TagOptions()).constraints == []
+    aligned = tags.build(*snapshot_and_cut(ob), tags.TagOptions(align_to_axes=True))
+    assert [c["type"] for c in aligned.constraints] == ["line", "line"]
 
 
 def star(s: int, r: int) -> list[list[int]]:
