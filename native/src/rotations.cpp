@@ -75,32 +75,49 @@ bool consistent(const RotationSystem& sys, const std::vector<char>& keep, const 
 // gives the culprit k; the earlier constraints whose removal lets k hold are
 // the ones it conflicts with. The scan then goes on without k, so that one
 // failed solve names every such conflict: each group ends with its culprit.
-// Only run on failure: a solve per constraint, a few more per conflict.
+// A prefix that cannot hold stays so as it grows, so each culprit is found
+// by bisection, and once the constraints left can all hold the scan stops.
+// Only run on failure: a solve per earlier constraint for each conflict's
+// group, a few more to find its culprit.
 std::vector<std::vector<int>> conflicting_constraints(const RotationSystem& sys, const std::string& where) {
   std::set<int> owner_set(sys.row_owner.begin(), sys.row_owner.end());
   owner_set.erase(-1);
   const std::vector<int> owners(owner_set.begin(), owner_set.end());
-  auto rows_of = [&](const std::set<int>& chosen) {
+  auto holds = [&](const std::set<int>& chosen) {
     std::vector<char> keep(sys.row_owner.size());
     for (size_t i = 0; i < keep.size(); ++i)
       keep[i] = sys.row_owner[i] < 0 || chosen.count(sys.row_owner[i]);
-    return keep;
+    return consistent(sys, keep, where);
+  };
+  // kept: those before `next` that hold together; the culprits are left out
+  auto with_next = [&](const std::set<int>& kept, size_t next, size_t count) {
+    std::set<int> chosen = kept;
+    chosen.insert(owners.begin() + static_cast<std::ptrdiff_t>(next),
+                  owners.begin() + static_cast<std::ptrdiff_t>(next + count));
+    return chosen;
   };
   std::vector<std::vector<int>> groups;
-  std::set<int> prefix;
-  for (int k : owners) {
-    prefix.insert(k);
-    if (consistent(sys, rows_of(prefix), where)) continue;
+  std::set<int> kept;
+  size_t next = 0;
+  while (next < owners.size() && !holds(with_next(kept, next, owners.size() - next))) {
+    size_t lo = 1, hi = owners.size() - next;  // the fewest of the rest that fail with kept
+    while (lo < hi) {
+      const size_t mid = (lo + hi) / 2;
+      if (holds(with_next(kept, next, mid))) lo = mid + 1;
+      else hi = mid;
+    }
+    const int k = owners[next + lo - 1];
+    kept = with_next(kept, next, lo - 1);
     std::vector<int> culprits;
-    for (int j : prefix) {
-      if (j >= k) break;
-      std::set<int> without = prefix;
+    for (int j : kept) {
+      std::set<int> without = kept;
       without.erase(j);
-      if (consistent(sys, rows_of(without), where)) culprits.push_back(j);
+      without.insert(k);
+      if (holds(without)) culprits.push_back(j);
     }
     culprits.push_back(k);
     groups.push_back(std::move(culprits));
-    prefix.erase(k);
+    next += lo;
   }
   return groups;
 }
