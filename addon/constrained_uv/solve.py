@@ -306,21 +306,16 @@ def _solve_leaving_free(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict
             result, constraints = _unwrap(cuv, p, cset, extra)
             break
         except (cuv.InputError, cuv.SolverError) as error:
-            faults = [str(error)]  # (a SolverError is the numerics', never the tags')
-            if isinstance(error, cuv.InputError):
-                faults += list(getattr(error, "also", ()))
-            at_fault = [_default_at_fault(translator, fault) if isinstance(error, cuv.InputError) else None
-                        for fault in faults]
-            held = next((fault for fault, origin in zip(faults, at_fault) if origin is None), None)
+            faults = _faults(cuv, translator, error)
+            held = next((fault for fault, origin in faults if origin is None), None)
             if held is not None or run == MAX_RUNS_LEAVING_FREE:
-                text, selection = translator.translate(held or faults[0])
+                text, selection = translator.translate(held or faults[0][0])
                 return _failure(p.ob, text, selection)
             freed = []
-            for fault, origin in zip(faults, at_fault):
-                if any(origin is o for o in freed):
-                    continue
-                freed.append(origin)
-                notes.append(f"{p.ob.name}: left {origin.name()} free: {translator.translate(fault)[0]}")
+            for fault, origin in faults:
+                if not any(origin is o for o in freed):
+                    freed.append(origin)
+                    notes.append(f"{p.ob.name}: left {origin.name()} free: {translator.translate(fault)[0]}")
             cset = cset.without([i for i, o in enumerate(cset.origins) if any(o is f for f in freed)])
         except Exception as error:
             if cancelled is not None and isinstance(error, cancelled):
@@ -364,6 +359,15 @@ def _unwrap(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict):
         constraints = tags.second_pass(cset, p.cut, copy_uv, p.positions)
         translator.origins = cset.origins
     return cuv.unwrap(p.positions, p.triangles, p.seams, constraints, p.options, **extra), constraints
+
+
+def _faults(cuv, translator: messages.Translator, error: Exception) -> list[tuple[str, object]]:
+    """Each fault the failed solve found (its message, and the origin of the
+    sharp default's constraint to leave free for it, or None)."""
+    if not isinstance(error, cuv.InputError):
+        return [(str(error), None)]  # (a SolverError is the numerics', never the tags')
+    faults = [str(error)] + list(getattr(error, "also", ()))
+    return [(fault, _default_at_fault(translator, fault)) for fault in faults]
 
 
 def _default_at_fault(translator: messages.Translator, message: str):

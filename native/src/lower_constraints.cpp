@@ -48,10 +48,10 @@ class Lowering {
   std::vector<IslandConstraints> run() {
     const auto& cs = input_.constraints;
     for (size_t i = 0; i < cs.size(); ++i) check_indices(int(i), cs[i]);
-    // Pass 1: every edge with a fixed (zero) extra rotation, so that the
-    // dual paths of pass 2 can avoid them.
     // Each pass names every constraint it cannot take at once (errors.h);
     // a failed one's partial rows do not matter, as nothing is returned.
+    // Pass 1: every edge with a fixed (zero) extra rotation, so that the
+    // dual paths of pass 2 can avoid them.
     sides_.resize(cs.size());
     std::vector<InputError> errors;
     for (size_t i = 0; i < cs.size(); ++i) collect(errors, [&] { fix_edges(int(i), cs[i]); });
@@ -158,7 +158,8 @@ class Lowering {
       std::vector<char> seen(mesh.n_vertices(), 0);
       for (auto e : mesh.edges()) {
         if (fixed[e.idx()] < 0) continue;
-        for (auto v : {mesh.from_vertex_handle(mesh.halfedge_handle(e, 0)), mesh.to_vertex_handle(mesh.halfedge_handle(e, 0))}) {
+        const Halfedge h0 = mesh.halfedge_handle(e, 0);
+        for (auto v : {mesh.from_vertex_handle(h0), mesh.to_vertex_handle(h0)}) {
           if (seen[v.idx()] || mesh.is_boundary(v)) continue;
           seen[v.idx()] = 1;
           std::set<int> owners;

@@ -8,9 +8,8 @@
 
 namespace cuv {
 
-std::vector<MissedRows> missed_row_groups(const Eigen::SparseMatrix<double>& C,
-                                                  const Eigen::VectorXd& r, double threshold,
-                                                  const std::vector<int>& row_owner, int n_free) {
+std::vector<MissedRows> missed_row_groups(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& r,
+                                          double threshold, const std::vector<int>& row_owner, int n_free) {
   const int cols = static_cast<int>(C.cols());
   auto node = [&](int c) { return c < 2 * n_free ? c % n_free : c - n_free; };  // u and v as one
   UnionFind components(std::max(1, cols - n_free));

@@ -173,8 +173,8 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   out.iterations = stitched.iterations;
   // A face squeezed to a sliver is reported with the flipped ones: on
   // femur six one-edge lines between four vertices held triangles at 1e-11
-  // of their area, which float32 stores as none. (The repair does not
-  // count them: what holds them there is constraints.)
+  // of their area, which float32 stores as none. (The repair does not look
+  // for them: constraints hold them there.)
   const std::vector<int> collapsed = collapsed_faces(mesh, frames, stitched.uv);
   std::sort(stitched.flipped.begin(), stitched.flipped.end());
   std::set_union(stitched.flipped.begin(), stitched.flipped.end(), collapsed.begin(), collapsed.end(),

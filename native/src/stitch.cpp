@@ -636,7 +636,8 @@ StitchResult Stitcher::solve_multipliers(double tolerance, bool check) {
   if (check && !(violation < 1e3 * tolerance)) {
     // the edge equations contradict each other (or the pins): name the
     // owners, each independent conflict apart (pins join them all); a group
-    // that misses by no more than is accepted only waits on the others' rows
+    // whose rows miss by no more than step 2 accepts is none: it only
+    // waited on the others
     const Eigen::VectorXd r = C_ * x - d_;
     const double missed = 1e-3 * violation;
     std::vector<MissedRows> groups = missed_row_groups(C_, r, missed, row_owner_, n_free_);

@@ -20,8 +20,7 @@ struct MissedRows {
 // close up). C's columns are [u of n_free vertices, v of the same, scales];
 // a vertex's u and v are one unknown here. Groups come in the order of
 // their owners.
-std::vector<MissedRows> missed_row_groups(const Eigen::SparseMatrix<double>& C,
-                                                  const Eigen::VectorXd& r, double threshold,
-                                                  const std::vector<int>& row_owner, int n_free);
+std::vector<MissedRows> missed_row_groups(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& r,
+                                          double threshold, const std::vector<int>& row_owner, int n_free);
 
 }  // namespace cuv
