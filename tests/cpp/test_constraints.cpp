@@ -6,6 +6,7 @@
 #include <cmath>
 #include <tuple>
 
+#include "constraint_fixtures.h"
 #include "cuv/errors.h"
 #include "geometry_checks.h"
 #include "mesh_fixtures.h"
@@ -17,51 +18,10 @@ namespace {
 constexpr int N = 16;
 int vid(int s, int r) { return grid_vertex(N, s, r); }
 
-// A grid with a smooth bump of compact support: flat near the border.
-cuv::MeshInput bumpy_grid() {
-  return grid(N, [](double x, double y) {
-    const double rho2 = ((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5)) / 0.09;
-    return rho2 < 1 ? 0.3 * std::pow(1 - rho2, 3) : 0.0;
-  });
-}
+cuv::MeshInput bumpy_grid() { return cuv_test::bumpy_grid(N); }
 
 std::vector<int> row_chain(int r, int s0, int s1) { return grid_row(N, r, s0, s1); }
 std::vector<int> hexagon(int s0, int r0, int k) { return grid_hexagon(N, s0, r0, k); }
-
-cuv::Constraint line(std::vector<int> v, char axis = 0) {
-  cuv::Constraint c;
-  c.type = cuv::ConstraintType::Line;
-  c.vertices = std::move(v);
-  c.axis = axis;
-  return c;
-}
-
-cuv::Constraint closed_chain(cuv::ConstraintType type, std::vector<int> v) {
-  cuv::Constraint c;
-  c.type = type;
-  c.vertices = std::move(v);
-  c.closed = true;
-  return c;
-}
-
-cuv::Constraint circle(std::vector<int> v) { return closed_chain(cuv::ConstraintType::Circle, std::move(v)); }
-cuv::Constraint closed_shape(std::vector<int> v) { return closed_chain(cuv::ConstraintType::Shape, std::move(v)); }
-
-cuv::Constraint angle(int a, int b, int c_, int d, double degrees) {
-  cuv::Constraint c;
-  c.type = cuv::ConstraintType::Angle;
-  c.edges = {{{a, b}, {c_, d}}};
-  c.degrees = degrees;
-  return c;
-}
-
-cuv::Constraint pin(int v, double u, double w) {
-  cuv::Constraint c;
-  c.type = cuv::ConstraintType::Pin;
-  c.vertex = v;
-  c.uv = Eigen::Vector2d(u, w);
-  return c;
-}
 
 std::string error_of(const cuv::MeshInput& in) { return unwrap_error(in); }
 

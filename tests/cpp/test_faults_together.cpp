@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "constraint_fixtures.h"
 #include "cuv/errors.h"
 #include "cuv/row_conflicts.h"
 #include "geometry_checks.h"
@@ -18,30 +19,7 @@ namespace {
 constexpr int N = 16;
 int vid(int s, int r) { return grid_vertex(N, s, r); }
 
-cuv::MeshInput bumpy_grid() {
-  return grid(N, [](double x, double y) {
-    const double rho2 = ((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5)) / 0.09;
-    return rho2 < 1 ? 0.3 * std::pow(1 - rho2, 3) : 0.0;
-  });
-}
-
-cuv::Constraint chain(cuv::ConstraintType type, std::vector<int> v, bool closed = false) {
-  cuv::Constraint c;
-  c.type = type;
-  c.vertices = std::move(v);
-  c.closed = closed;
-  return c;
-}
-
-cuv::Constraint line(std::vector<int> v) { return chain(cuv::ConstraintType::Line, std::move(v)); }
-
-cuv::Constraint angle(int a, int b, int c_, int d, double degrees) {
-  cuv::Constraint c;
-  c.type = cuv::ConstraintType::Angle;
-  c.edges = {{{a, b}, {c_, d}}};
-  c.degrees = degrees;
-  return c;
-}
+cuv::MeshInput bumpy_grid() { return cuv_test::bumpy_grid(N); }
 
 // Three angles between a row edge, a column edge and a diagonal edge that
 // cannot all hold (90 + 90 is not 45), `s` and `r` steps up the grid.
@@ -94,8 +72,7 @@ TEST(FaultsTogether, EveryIslandsFaultComesWithTheFirst) {
 
 TEST(FaultsTogether, EveryConstraintThatCannotBeLoweredIsNamed) {
   cuv::MeshInput in = bumpy_grid();
-  in.constraints = {chain(cuv::ConstraintType::Circle, grid_row(N, 4, 2, 8), true), line(grid_row(N, 6, 2, 8)),
-                    chain(cuv::ConstraintType::Circle, grid_row(N, 10, 2, 8), true)};
+  in.constraints = {circle(grid_row(N, 4, 2, 8)), line(grid_row(N, 6, 2, 8)), circle(grid_row(N, 10, 2, 8))};
   const cuv::InputError e = thrown(in);
   EXPECT_EQ(std::string(e.what()).rfind("constraint 0 (circle): vertices ", 0), 0u) << e.what();
   ASSERT_EQ(e.also.size(), 1u);

@@ -1,0 +1,22 @@
+#pragma once
+// Constraints built for the tests, and the bumpy grid they are tried on.
+
+#include <vector>
+
+#include "cuv/unwrap.h"
+
+namespace cuv_test {
+
+// grid(n) lifted by a smooth bump of compact support around its centre:
+// flat near the border, curved (its angle sums off 360 degrees) on the bump.
+cuv::MeshInput bumpy_grid(int n);
+
+cuv::Constraint line(std::vector<int> vertices, char axis = 0);
+cuv::Constraint closed_chain(cuv::ConstraintType type, std::vector<int> vertices);
+cuv::Constraint circle(std::vector<int> vertices);
+cuv::Constraint closed_shape(std::vector<int> vertices);
+// The angle from edge (a, b) to edge (c, d).
+cuv::Constraint angle(int a, int b, int c, int d, double degrees);
+cuv::Constraint pin(int vertex, double u, double v);
+
+}  // namespace cuv_test
