@@ -10,7 +10,7 @@ The tag mapping (each part switchable in the operator's options):
   split at corners of one triangle, two lines with the same ends make one
   loop, and loops of three edges and lines of one edge (unless aligned to
   U / V) stay free (``_sharp_line_corners``, ``_sharp_pairs_as_loops``,
-  ``_add_chain``); those that still cannot hold are left free by the
+  ``_straight_anyway``); those that still cannot hold are left free by the
   unwrap, with a note (``Origin.from_default``, solve.py);
 - the per-edge attribute ``cuv_constraint`` (the Mark Line / Circle / Keep
   Shape / Clear operators) overrides the sharp default edge by edge;
@@ -243,11 +243,22 @@ def build(snapshot, cut: cutting.Cut, options: TagOptions) -> ConstraintSet:
 def _add_chains(out, snapshot, cut, options, in_triangles) -> None:
     pieces = _chain_pieces(snapshot, cut, options, in_triangles)
     for piece in _sharp_pairs_as_loops(pieces, cut, out.notes):
+        if _straight_anyway(piece, options):
+            continue
         vertices = cut.copy_vertex[piece.side.nodes].astype(np.int64)
         edges = np.array(piece.side.edges, dtype=np.int64)
         default = piece.chain_class in (SHARP_AUTO, SHARP_SHAPE)
         origin = Origin(piece.label, "", edges=edges, vertices=vertices, from_default=default)
         _add_chain(out, piece.chain_class, piece.side, origin, options)
+
+
+def _straight_anyway(piece, options: TagOptions) -> bool:
+    """A sharp-default line of one edge, left free unless lines are aligned
+    to U / V: one edge is straight in any map, but as a line it would fix
+    its direction to step 1's (on femur six such edges between four
+    vertices squeezed their triangles to a point; b9_mesh had 4400)."""
+    side = piece.side
+    return piece.chain_class == SHARP_AUTO and not side.closed and len(side.nodes) == 2 and not options.align_to_axes
 
 
 @dataclass
@@ -374,11 +385,6 @@ def _add_chain(out, chain_class, side, origin, options) -> None:
                 f"{origin.name()} is a closed loop: a straight line needs two ends", origin
             )
         origin.type = "line"
-        if chain_class == SHARP_AUTO and len(nodes) == 2 and not options.align_to_axes:
-            # (one edge is straight in any map; as a line it would still fix
-            # its direction to step 1's, and on femur six such edges between
-            # four vertices squeezed their triangles to a point)
-            return
         constraint = {"type": "line", "vertices": nodes}
         if axis:
             constraint["axis"] = axis
