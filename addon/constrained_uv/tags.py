@@ -8,8 +8,8 @@ The tag mapping (each part switchable in the operator's options):
   becomes a ``line``, a closed loop a ``circle`` (or both ``shape`` when the
   operator says so); where no line or circle can follow them, the lines
   split at corners of one triangle, two lines with the same ends make one
-  loop, and loops of three edges and lines of one edge (unless aligned to
-  U / V) stay free (``_sharp_line_corners``, ``_sharp_pairs_as_loops``,
+  loop, and loops of three edges and lines of one edge stay free
+  (``_sharp_line_corners``, ``_sharp_pairs_as_loops``,
   ``_straight_anyway``); those that still cannot hold are left free by the
   unwrap, with a note (``Origin.from_default``, solve.py);
 - the per-edge attribute ``cuv_constraint`` (the Mark Line / Circle / Keep
@@ -243,7 +243,7 @@ def build(snapshot, cut: cutting.Cut, options: TagOptions) -> ConstraintSet:
 def _add_chains(out, snapshot, cut, options, in_triangles) -> None:
     pieces = _chain_pieces(snapshot, cut, options, in_triangles)
     for piece in _sharp_pairs_as_loops(pieces, cut, out.notes):
-        if _straight_anyway(piece, options):
+        if _straight_anyway(piece):
             continue
         vertices = cut.copy_vertex[piece.side.nodes].astype(np.int64)
         edges = np.array(piece.side.edges, dtype=np.int64)
@@ -252,13 +252,14 @@ def _add_chains(out, snapshot, cut, options, in_triangles) -> None:
         _add_chain(out, piece.chain_class, piece.side, origin, options)
 
 
-def _straight_anyway(piece, options: TagOptions) -> bool:
-    """A sharp-default line of one edge, left free unless lines are aligned
-    to U / V: one edge is straight in any map, but as a line it would fix
-    its direction to step 1's (on femur six such edges between four
-    vertices squeezed their triangles to a point; b9_mesh had 4400)."""
+def _straight_anyway(piece) -> bool:
+    """A sharp-default line of one edge, left free: one edge is straight in
+    any map, but as a line it would fix its direction to step 1's (on femur
+    six such edges between four vertices squeezed their triangles to a
+    point; b9_mesh had 4400), and aligned to U / V it would turn its faces
+    (b9_mesh's, aligned, conflicted by the hundred). A marked one stays."""
     side = piece.side
-    return piece.chain_class == SHARP_AUTO and not side.closed and len(side.nodes) == 2 and not options.align_to_axes
+    return piece.chain_class == SHARP_AUTO and not side.closed and len(side.nodes) == 2
 
 
 @dataclass

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -71,19 +72,45 @@ bool consistent(const RotationSystem& sys, const std::vector<char>& keep, const 
   return (A * x - b).cwiseAbs().maxCoeff() < 1e-8;
 }
 
+// At most this many conflicts are named per island and solve: each costs
+// solves of the island's rows, and on b9_mesh with its sharp lines aligned
+// to U / V a scan for all of 4000 took minutes. The add-on solves again.
+constexpr size_t kMostConflicts = 16;
+
+// The constraints (by index) whose rows, with the vertex and hole rows, hold.
+using Holds = std::function<bool(const std::set<int>&)>;
+
+// Junker's QuickXplain: a least subset of `candidates` that cannot hold
+// with `background` (a subset none of whose members can go), in
+// O(m log(n / m)) checks for m of n. `added`: whether the caller grew
+// `background` since it last held.
+std::vector<int> least_conflict(const Holds& holds, const std::set<int>& background, bool added,
+                                const std::vector<int>& candidates) {
+  if (added && !holds(background)) return {};
+  if (candidates.size() == 1) return candidates;
+  const auto half = candidates.begin() + static_cast<std::ptrdiff_t>(candidates.size() / 2);
+  const std::vector<int> first(candidates.begin(), half), second(half, candidates.end());
+  std::set<int> with_first = background;
+  with_first.insert(first.begin(), first.end());
+  std::vector<int> out = least_conflict(holds, with_first, true, second);
+  std::set<int> with_out = background;
+  with_out.insert(out.begin(), out.end());
+  const std::vector<int> from_first = least_conflict(holds, with_out, !out.empty(), first);
+  out.insert(out.begin(), from_first.begin(), from_first.end());
+  return out;
+}
+
 // The smallest prefix of constraints (in index order) that cannot hold
-// gives the culprit k; the earlier constraints whose removal lets k hold are
-// the ones it conflicts with. The scan then goes on without k, so that one
-// failed solve names every such conflict: each group ends with its culprit.
-// A prefix that cannot hold stays so as it grows, so each culprit is found
-// by bisection, and once the constraints left can all hold the scan stops.
-// Only run on failure: a solve per earlier constraint for each conflict's
-// group, a few more to find its culprit.
+// gives the culprit k, found by bisection (a prefix that cannot hold stays
+// so as it grows); a least set of the earlier ones that k cannot hold with
+// (least_conflict) makes its group, which ends with k. The scan then goes
+// on without k, so that one failed solve names every such conflict, up to
+// kMostConflicts, and stops once the rest can all hold.
 std::vector<std::vector<int>> conflicting_constraints(const RotationSystem& sys, const std::string& where) {
   std::set<int> owner_set(sys.row_owner.begin(), sys.row_owner.end());
   owner_set.erase(-1);
   const std::vector<int> owners(owner_set.begin(), owner_set.end());
-  auto holds = [&](const std::set<int>& chosen) {
+  const Holds holds = [&](const std::set<int>& chosen) {
     std::vector<char> keep(sys.row_owner.size());
     for (size_t i = 0; i < keep.size(); ++i)
       keep[i] = sys.row_owner[i] < 0 || chosen.count(sys.row_owner[i]);
@@ -99,7 +126,8 @@ std::vector<std::vector<int>> conflicting_constraints(const RotationSystem& sys,
   std::vector<std::vector<int>> groups;
   std::set<int> kept;
   size_t next = 0;
-  while (next < owners.size() && !holds(with_next(kept, next, owners.size() - next))) {
+  while (next < owners.size() && groups.size() < kMostConflicts &&
+         !holds(with_next(kept, next, owners.size() - next))) {
     size_t lo = 1, hi = owners.size() - next;  // the fewest of the rest that fail with kept
     while (lo < hi) {
       const size_t mid = (lo + hi) / 2;
@@ -108,15 +136,10 @@ std::vector<std::vector<int>> conflicting_constraints(const RotationSystem& sys,
     }
     const int k = owners[next + lo - 1];
     kept = with_next(kept, next, lo - 1);
-    std::vector<int> culprits;
-    for (int j : kept) {
-      std::set<int> without = kept;
-      without.erase(j);
-      without.insert(k);
-      if (holds(without)) culprits.push_back(j);
-    }
-    culprits.push_back(k);
-    groups.push_back(std::move(culprits));
+    std::vector<int> group;
+    if (holds({k})) group = least_conflict(holds, {k}, false, std::vector<int>(kept.begin(), kept.end()));
+    group.push_back(k);
+    groups.push_back(std::move(group));
     next += lo;
   }
   return groups;

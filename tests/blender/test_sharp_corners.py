@@ -180,14 +180,18 @@ def test_a_sharp_loop_no_circle_can_follow_is_left_free_with_a_note():
 
 
 def test_a_sharp_chain_of_one_edge_is_left_free():
-    # one edge is straight in any map; aligned to U or V it is a line still
+    # one edge is straight in any map, aligned to U or V or not; marked, it
+    # is a line still
     positions, triangles = bumpy_grid()
-    ob = triangle_object("Edge", positions, triangles, [(vid(4, 4), vid(5, 4)), (vid(2, 7), vid(2, 8))])
+    edges = [(vid(4, 4), vid(5, 4)), (vid(2, 7), vid(2, 8))]
+    ob = triangle_object("Edge", positions, triangles, edges)
     from constrained_uv import tags
 
     assert tags.build(*snapshot_and_cut(ob), tags.TagOptions()).constraints == []
-    aligned = tags.build(*snapshot_and_cut(ob), tags.TagOptions(align_to_axes=True))
-    assert [c["type"] for c in aligned.constraints] == ["line", "line"]
+    assert tags.build(*snapshot_and_cut(ob), tags.TagOptions(align_to_axes=True)).constraints == []
+    mark(ob, edges[:1], bpy.ops.mesh.cuv_mark_line)
+    marked = tags.build(*snapshot_and_cut(ob), tags.TagOptions())
+    assert [c["type"] for c in marked.constraints] == ["line"]
 
 
 def star(s: int, r: int) -> list[list[int]]:

@@ -49,6 +49,26 @@ TEST(FaultsTogether, IndependentAngleConflictsInOneIslandAreNamedAtOnce) {
   EXPECT_EQ(e.also[0], "constraints 3, 4, 5 conflict: their angles cannot all hold together");
 }
 
+TEST(FaultsTogether, AtMostSixteenConflictsOfAnIslandPerSolve) {
+  // 30 independent trios on a larger grid: each conflict's search costs
+  // solves of the island's rows, so one failed solve names the first 16
+  constexpr int n = 40;
+  auto at = [](int s, int r) { return grid_vertex(n, s, r); };
+  cuv::MeshInput in = grid(n);
+  for (int s = 0; s <= 28; s += 7)
+    for (int r = 0; r <= 30; r += 6) {
+      const int a = at(2 + s, 2 + r), b = at(3 + s, 2 + r), c = at(8 + s, 2 + r), d = at(8 + s, 3 + r),
+                e = at(4 + s, 6 + r), f = at(5 + s, 7 + r);
+      for (const cuv::Constraint& k : {angle(a, b, c, d, 90), angle(c, d, e, f, 90), angle(a, b, e, f, 45)})
+        in.constraints.push_back(k);
+    }
+  ASSERT_EQ(in.constraints.size(), 90u);
+  const cuv::InputError e = thrown(in);
+  EXPECT_EQ(std::string(e.what()), "constraints 0, 1, 2 conflict: their angles cannot all hold together");
+  ASSERT_EQ(e.also.size(), 15u);
+  EXPECT_EQ(e.also.back(), "constraints 45, 46, 47 conflict: their angles cannot all hold together");
+}
+
 TEST(FaultsTogether, EveryIslandsFaultComesWithTheFirst) {
   // two copies of the grid side by side: two islands, a conflict in each
   const cuv::MeshInput one = bumpy_grid();
