@@ -81,7 +81,7 @@ constexpr size_t kMostConflicts = 16;
 using Holds = std::function<bool(const std::set<int>&)>;
 
 // Junker's QuickXplain: a least subset of `candidates` that cannot hold
-// with `background` (a subset none of whose members can go), in
+// with `background` (the constraints the conflict surely includes), in
 // O(m log(n / m)) checks for m of n. `added`: whether the caller grew
 // `background` since it last held.
 std::vector<int> least_conflict(const Holds& holds, const std::set<int>& background, bool added,
