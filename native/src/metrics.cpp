@@ -20,22 +20,6 @@ std::vector<int> flipped_faces(const TriMesh& mesh, const MatX2d& uv) {
   return flipped;
 }
 
-std::vector<int> collapsed_faces(const TriMesh& mesh, const LocalFrames& frames, const MatX2d& uv) {
-  double area3d = 0, area2d = 0;
-  for (auto f : mesh.faces()) {
-    area3d += frames.area[f.idx()];
-    area2d += std::abs(signed_uv_area(mesh, uv, f));
-  }
-  std::vector<int> collapsed;
-  if (!(area3d > 0) || !(area2d > 0)) return collapsed;
-  const double scale = area2d / area3d;
-  for (auto f : mesh.faces()) {
-    const double area = signed_uv_area(mesh, uv, f);
-    if (area > 0 && area < kCollapsed * scale * frames.area[f.idx()]) collapsed.push_back(f.idx());
-  }
-  return collapsed;
-}
-
 FaceDistortion face_distortion(const TriMesh& mesh, const LocalFrames& frames, const MatX2d& uv) {
   double area3d = 0, area2d = 0;
   for (auto f : mesh.faces()) {
@@ -65,11 +49,25 @@ FaceDistortion face_distortion(const TriMesh& mesh, const LocalFrames& frames, c
   return d;
 }
 
+std::vector<int> collapsed_faces(const FaceDistortion& d) {
+  std::vector<int> collapsed;
+  for (size_t f = 0; f < d.sigma_max.size(); ++f)
+    if (d.sigma_max[f] * d.sigma_min[f] < kCollapsed) collapsed.push_back(static_cast<int>(f));
+  return collapsed;
+}
+
+std::vector<int> collapsed_faces(const TriMesh& mesh, const LocalFrames& frames, const MatX2d& uv) {
+  return collapsed_faces(face_distortion(mesh, frames, uv));
+}
+
 DistortionSums distortion_sums(const TriMesh& mesh, const LocalFrames& frames, const MatX2d& uv) {
-  const FaceDistortion d = face_distortion(mesh, frames, uv);
+  return distortion_sums(frames, face_distortion(mesh, frames, uv));
+}
+
+DistortionSums distortion_sums(const LocalFrames& frames, const FaceDistortion& d) {
   DistortionSums s;
-  for (auto f : mesh.faces()) {
-    const double a = frames.area[f.idx()], s1 = d.sigma_max[f.idx()], s2 = d.sigma_min[f.idx()];
+  for (size_t f = 0; f < d.sigma_max.size(); ++f) {
+    const double a = frames.area[f], s1 = d.sigma_max[f], s2 = d.sigma_min[f];
     s.area += a;
     s.conformal += a * (s2 > 0 ? s1 / s2 : 1e300);
     s.isometric += a * ((s1 - 1) * (s1 - 1) + (s2 - 1) * (s2 - 1));

@@ -168,14 +168,15 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   throw_if_cancelled(options);
 
   const MatX2d uv = (pin_frame.scale * stitched.uv).rowwise() + pin_frame.centre.transpose();
-  out.distortion = distortion_sums(mesh, frames, uv);
+  const FaceDistortion jacobians = face_distortion(mesh, frames, uv);  // (for both below)
+  out.distortion = distortion_sums(frames, jacobians);
   out.uv = uv * prepared.scale;
   out.iterations = stitched.iterations;
   // A face squeezed to a sliver is reported with the flipped ones: on
   // femur six one-edge lines between four vertices held triangles at 1e-11
   // of their area, which float32 stores as none. (The repair does not look
   // for them: constraints hold them there.)
-  const std::vector<int> collapsed = collapsed_faces(mesh, frames, stitched.uv);
+  const std::vector<int> collapsed = collapsed_faces(jacobians);
   std::sort(stitched.flipped.begin(), stitched.flipped.end());
   std::set_union(stitched.flipped.begin(), stitched.flipped.end(), collapsed.begin(), collapsed.end(),
                  std::back_inserter(out.flipped));

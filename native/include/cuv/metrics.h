@@ -15,12 +15,6 @@ double signed_uv_area(const TriMesh& mesh, const MatX2d& uv, TriMesh::FaceHandle
 // Faces with signed UV area <= 0.
 std::vector<int> flipped_faces(const TriMesh& mesh, const MatX2d& uv);
 
-// Faces of positive UV area that the map has all but collapsed: under
-// kCollapsed of their 3D area, at the map's mean scale. Float32 stores
-// them as zero area, or flipped.
-constexpr double kCollapsed = 1e-8;
-std::vector<int> collapsed_faces(const TriMesh& mesh, const LocalFrames& frames, const MatX2d& uv);
-
 // Per-face singular values of the Jacobian local frame -> UV, after scaling
 // the UVs so that the total UV area equals the total 3D area.
 struct FaceDistortion {
@@ -40,5 +34,13 @@ struct DistortionSums {
   Distortion mean() const;
 };
 DistortionSums distortion_sums(const TriMesh& mesh, const LocalFrames& frames, const MatX2d& uv);
+DistortionSums distortion_sums(const LocalFrames& frames, const FaceDistortion& d);
+
+// Faces that the map has all but collapsed: a Jacobian determinant (at the
+// map's mean scale, face_distortion) under kCollapsed. Float32 stores them
+// as zero area, or flipped; flipped faces may be among them.
+constexpr double kCollapsed = 1e-8;
+std::vector<int> collapsed_faces(const FaceDistortion& d);
+std::vector<int> collapsed_faces(const TriMesh& mesh, const LocalFrames& frames, const MatX2d& uv);
 
 }  // namespace cuv
