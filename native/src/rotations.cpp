@@ -2,15 +2,14 @@
 
 #include <chrono>
 #include <cmath>
-#include <functional>
 #include <map>
 #include <optional>
-#include <set>
 
 #include "cuv/errors.h"
 #include "cuv/fan_walk.h"
 #include "cuv/linalg/sparse_cholesky.h"
 #include "cuv/linalg/sparse_qr.h"
+#include "cuv/rotation_conflicts.h"
 #include "cuv/timer.h"
 
 namespace cuv {
@@ -59,92 +58,6 @@ std::optional<InputError> fixed_row_error(const AngleRow& c, double miss) {
                    std::to_string(std::abs(miss) * deg) + " degrees); refine the mesh or relax it");
 }
 
-// Whether the rows of A w = b kept by `keep` can all hold.
-bool consistent(const RotationSystem& sys, const std::vector<char>& keep, const std::string& where) {
-  std::vector<Eigen::Triplet<double>> select;
-  for (size_t i = 0; i < keep.size(); ++i)
-    if (keep[i]) select.emplace_back(static_cast<int>(select.size()), static_cast<int>(i), 1.0);
-  Eigen::SparseMatrix<double> S(static_cast<Eigen::Index>(select.size()), sys.A.rows());
-  S.setFromTriplets(select.begin(), select.end());
-  const Eigen::SparseMatrix<double> A = S * sys.A;
-  const Eigen::VectorXd b = S * sys.b;
-  const Eigen::VectorXd x = min_norm_solve(A, b, "conflict diagnosis of " + where);
-  return (A * x - b).cwiseAbs().maxCoeff() < 1e-8;
-}
-
-// At most this many conflicts are named per island and solve: each costs
-// solves of the island's rows, and on b9_mesh with its sharp lines aligned
-// to U / V a scan for all of 4000 took minutes. The add-on solves again.
-constexpr size_t kMostConflicts = 16;
-
-// The constraints (by index) whose rows, with the vertex and hole rows, hold.
-using Holds = std::function<bool(const std::set<int>&)>;
-
-// Junker's QuickXplain: a least subset of `candidates` that cannot hold
-// with `background` (the constraints the conflict surely includes), in
-// O(m log(n / m)) checks for m of n. `added`: whether the caller grew
-// `background` since it last held.
-std::vector<int> least_conflict(const Holds& holds, const std::set<int>& background, bool added,
-                                const std::vector<int>& candidates) {
-  if (added && !holds(background)) return {};
-  if (candidates.size() == 1) return candidates;
-  const auto half = candidates.begin() + static_cast<std::ptrdiff_t>(candidates.size() / 2);
-  const std::vector<int> first(candidates.begin(), half), second(half, candidates.end());
-  std::set<int> with_first = background;
-  with_first.insert(first.begin(), first.end());
-  std::vector<int> out = least_conflict(holds, with_first, true, second);
-  std::set<int> with_out = background;
-  with_out.insert(out.begin(), out.end());
-  const std::vector<int> from_first = least_conflict(holds, with_out, !out.empty(), first);
-  out.insert(out.begin(), from_first.begin(), from_first.end());
-  return out;
-}
-
-// The smallest prefix of constraints (in index order) that cannot hold
-// gives the culprit k, found by bisection (a prefix that cannot hold stays
-// so as it grows); a least set of the earlier ones that k cannot hold with
-// (least_conflict) makes its group, which ends with k. The scan then goes
-// on without k, so that one failed solve names every such conflict, up to
-// kMostConflicts, and stops once the rest can all hold.
-std::vector<std::vector<int>> conflicting_constraints(const RotationSystem& sys, const std::string& where) {
-  std::set<int> owner_set(sys.row_owner.begin(), sys.row_owner.end());
-  owner_set.erase(-1);
-  const std::vector<int> owners(owner_set.begin(), owner_set.end());
-  const Holds holds = [&](const std::set<int>& chosen) {
-    std::vector<char> keep(sys.row_owner.size());
-    for (size_t i = 0; i < keep.size(); ++i)
-      keep[i] = sys.row_owner[i] < 0 || chosen.count(sys.row_owner[i]);
-    return consistent(sys, keep, where);
-  };
-  // kept: those before `next` that hold together; the culprits are left out
-  auto with_next = [&](const std::set<int>& kept, size_t next, size_t count) {
-    std::set<int> chosen = kept;
-    chosen.insert(owners.begin() + static_cast<std::ptrdiff_t>(next),
-                  owners.begin() + static_cast<std::ptrdiff_t>(next + count));
-    return chosen;
-  };
-  std::vector<std::vector<int>> groups;
-  std::set<int> kept;
-  size_t next = 0;
-  while (next < owners.size() && groups.size() < kMostConflicts &&
-         !holds(with_next(kept, next, owners.size() - next))) {
-    size_t lo = 1, hi = owners.size() - next;  // the fewest of the rest that fail with kept
-    while (lo < hi) {
-      const size_t mid = (lo + hi) / 2;
-      if (holds(with_next(kept, next, mid))) lo = mid + 1;
-      else hi = mid;
-    }
-    const int k = owners[next + lo - 1];
-    kept = with_next(kept, next, lo - 1);
-    std::vector<int> group;
-    if (holds({k})) group = least_conflict(holds, {k}, false, std::vector<int>(kept.begin(), kept.end()));
-    group.push_back(k);
-    groups.push_back(std::move(group));
-    next += lo;
-  }
-  return groups;
-}
-
 }  // namespace
 
 std::string RotationSystem::row_name(Eigen::Index row) const {
@@ -164,6 +77,7 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
                                      const Topology& topology,
                                      const IslandConstraints* constraints) {
   RotationSystem sys;
+  sys.mesh = &mesh;
   sys.unknown_of_edge.assign(mesh.n_edges(), -1);
   int n_unknowns = 0;
   for (auto e : mesh.edges())
@@ -187,10 +101,9 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
     sys.row_owner.push_back(-1);
   }
 
-  std::vector<Row> rows;
+  std::vector<Row> rows, replaced;
   for (size_t l = 0; l < topology.loops.size(); ++l) {
     if (static_cast<int>(l) == topology.outer_loop) continue;
-    if (constraints && constraints->hole_replaced[l]) continue;
     Row row;
     double angle_sum = 0;
     for (Halfedge hb : topology.loops[l]) {
@@ -201,6 +114,10 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
     }
     const double n = static_cast<double>(topology.loops[l].size());
     row.rhs = (n + 2) * M_PI - angle_sum;  // sum (pi - theta_v) = -2 pi
+    if (constraints && constraints->hole_replaced[l]) {
+      replaced.push_back(std::move(row));
+      continue;
+    }
     rows.push_back(std::move(row));
     sys.other_row_names.push_back("hole " + std::to_string(l));
     sys.row_owner.push_back(-1);
@@ -232,6 +149,11 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
   sys.A.resize(static_cast<Eigen::Index>(rhs.size()), n_unknowns);
   sys.A.setFromTriplets(triplets.begin(), triplets.end());
   sys.A.prune(0.0);  // terms that cancelled (a path crossing an edge both ways)
+  triplets.clear();
+  for (size_t r = 0; r < replaced.size(); ++r)
+    for (const auto& [col, c] : replaced[r].coeff) triplets.emplace_back(static_cast<int>(r), col, c);
+  sys.free_holes.resize(static_cast<Eigen::Index>(replaced.size()), n_unknowns);
+  sys.free_holes.setFromTriplets(triplets.begin(), triplets.end());
   return sys;
 }
 

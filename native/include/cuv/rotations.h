@@ -35,6 +35,13 @@ struct RotationSystem {
   // Island vertex -> input vertex, so that row names are the input's (null:
   // the island's own numbers).
   const std::vector<int>* source_vertex = nullptr;
+  // The rows of the holes whose row a constraint replaced, without their
+  // right-hand sides: the turns around them that no vertex or hole row
+  // fixes, for the conflict diagnosis (rotation_conflicts.h).
+  Eigen::SparseMatrix<double> free_holes;
+  // The island's mesh, for the conflict diagnosis (rotation_conflicts.h;
+  // null: it checks the rows as they are).
+  const TriMesh* mesh = nullptr;
   std::string row_name(Eigen::Index row) const;
 };
 
