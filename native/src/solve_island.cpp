@@ -51,7 +51,8 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   const LocalFrames& frames = prepared.frames;
   const std::string where = describe_island(island);
   const IslandContext* outer = current_island();
-  const IslandContext context{&options, where, outer ? outer->base_bytes : 0.0, outer ? outer->threads : 1};
+  IslandContext context{&options, where, outer ? outer->base_bytes : 0.0, outer ? outer->threads : 1};
+  context.map_unwanted = outer ? outer->map_unwanted : nullptr;
   const IslandScope scope(context);  // cancel polls and the memory limit inside the stages
 
   std::optional<IslandConstraints> framed;  // the pins in their frame (PinFrame), outliving step2
@@ -131,21 +132,36 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   const size_t early_few = static_cast<size_t>(kEarlyFewFlips * static_cast<double>(mesh.n_faces()));
   const bool early = stitcher.has_rows() && options.refine;
   InjectivityOutcome stitched = reweighting.run(early ? kEarlyFewFlips : kFewFlips);
+  // Once another island has failed, the unwrap returns no map: what only
+  // mends this one is skipped, or stops (Abandoned) where it has begun.
+  // (Its rows were checked: re-weighting polishes before it returns.)
+  if (map_unwanted()) return out;
+  IslandContext mending = context;
+  mending.abandon = context.map_unwanted;
+  auto mend = [&](RepairScope scope) -> std::optional<StageReport> {
+    const IslandScope mending_scope(mending);
+    try {
+      return refine_stage(mesh, frames, prepared.topology, theta, held, options, stitched.uv, stitched.flipped,
+                          scope, shapes);
+    } catch (const Abandoned&) {
+      return std::nullopt;
+    }
+  };
   std::optional<StageReport> repaired;
   int early_iterations = 0;
   if (early && stitched.flipped.size() > few && stitched.flipped.size() <= early_few &&
       stitched.iterations < options.max_iterations) {
     timer.lap("step2");
     // (on failure the local scope leaves stitched's map and flips as they were)
-    const StageReport local = refine_stage(mesh, frames, prepared.topology, theta, held, options,
-                                           stitched.uv, stitched.flipped, RepairScope::local, shapes);
+    const std::optional<StageReport> local = mend(RepairScope::local);
+    if (!local) return out;
     timer.lap("refine");
     if (stitched.flipped.empty()) {
       repaired = local;
     } else {
       // (even with no further iteration the full stage is no repeat: it
       // grows the clusters the early try gives up on, StuckCluster)
-      early_iterations = local.refine_iterations;
+      early_iterations = local->refine_iterations;
       stitched = reweighting.run(kFewFlips);
     }
   }
@@ -159,8 +175,8 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   timer.lap("step2");
   throw_if_cancelled(options);
   if (!repaired) {
-    repaired = refine_stage(mesh, frames, prepared.topology, theta, held, options, stitched.uv,
-                            stitched.flipped, RepairScope::local_then_whole_island, shapes);
+    repaired = mend(RepairScope::local_then_whole_island);
+    if (!repaired) return out;
     repaired->refine_iterations += early_iterations;
   }
   out.stage = *repaired;

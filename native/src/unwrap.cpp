@@ -118,13 +118,20 @@ Result unwrap(const MeshInput& input, const Options& options) {
     // One island at a time still factorises two matrices at once where it
     // can (step 2 beside step 1, repair clusters): half the threads each.
     const BlasThreads blas(threads > 1 ? 1 : std::max(1, threads_available(options.threads) / 2));
+    std::atomic<bool> failed{false};
     parallel_for_cancellable(order, options, [&](int i) {
       // Each factorisation's memory check counts the set-up's on top.
       // With one island at a time, its own stages (the local repair) may use the threads.
-      const IslandContext context{&options, describe_island(islands[i]), setup_bytes,
-                                  threads > 1 ? 1 : threads_available(options.threads)};
+      IslandContext context{&options, describe_island(islands[i]), setup_bytes,
+                            threads > 1 ? 1 : threads_available(options.threads)};
+      context.map_unwanted = &failed;
       const IslandScope scope(context);
-      solutions[i] = solve_island(islands[i], prepared[i], lowered[i], options);
+      try {
+        solutions[i] = solve_island(islands[i], prepared[i], lowered[i], options);
+      } catch (const InputError&) {
+        failed = true;  // the others then only look for their own faults
+        throw;
+      }
       if (options.control) ++options.control->islands_done;
     });
     throw_if_cancelled(options);

@@ -90,6 +90,49 @@ TEST(FaultsTogether, EveryIslandsFaultComesWithTheFirst) {
   EXPECT_EQ(e.also[0], "constraints 3, 4, 5 conflict: their angles cannot all hold together");
 }
 
+// Once an island has failed the unwrap returns no map, so the others skip
+// what only mends theirs (solve_island.cpp); their own faults are still
+// found. One thread: the larger island, with its conflict in step 1, is
+// solved first; then the smaller one, whose pins pull its two lines apart,
+// is refused in step 2.
+TEST(FaultsTogether, AnIslandSolvedAfterAnotherFailedStillNamesItsStepTwoFaults) {
+  constexpr int g = 12;
+  cuv::MeshInput second = grid(g);
+  const std::vector<int> across = grid_row(g, g / 2, 2, g - 2), up = grid_column(g, g / 2, g / 2 + 2, g - 2);
+  second.constraints = {line(across), line(up), pin(across.front(), 0.125, 0.5), pin(across.back(), 0.875, 0.5),
+                        pin(up.front(), 0.5, 0.625), pin(up.back(), 0.6, 0.875)};
+  const std::string alone = thrown(second).what();
+  ASSERT_NE(alone.find("cannot all hold in the plane with the pins (constraints 2, 3, 4, 5)"), std::string::npos) << alone;
+
+  const cuv::MeshInput first = bumpy_grid();
+  const int n = static_cast<int>(first.vertices.rows());
+  cuv::MeshInput in;
+  in.vertices.resize(n + second.vertices.rows(), 3);
+  in.triangles.resize(first.triangles.rows() + second.triangles.rows(), 3);
+  in.vertices << first.vertices, second.vertices.rowwise() + Eigen::RowVector3d(2, 0, 0);
+  in.triangles << first.triangles, second.triangles.array() + n;
+  in.constraints = conflicting_angles(0, 0);
+  for (cuv::Constraint c : second.constraints) {
+    for (int& v : c.vertices) v += n;
+    if (c.type == cuv::ConstraintType::Pin) c.vertex += n;
+    in.constraints.push_back(c);
+  }
+  cuv::Options one_thread;
+  one_thread.threads = 1;
+  try {
+    cuv::unwrap(in, one_thread);
+    ADD_FAILURE() << "no InputError";
+  } catch (const cuv::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "constraints 0, 1, 2 conflict: their angles cannot all hold together");
+    ASSERT_EQ(e.also.size(), 1u);
+    // the same fault, its constraints numbered 3 on
+    std::string renumbered = alone;
+    for (const auto& [from, to] : {std::pair{"constraints 1 ", "constraints 4 "}, {"2, 3, 4, 5", "5, 6, 7, 8"}})
+      if (renumbered.find(from) != std::string::npos) renumbered.replace(renumbered.find(from), std::string(from).size(), to);
+    EXPECT_EQ(e.also[0], renumbered);
+  }
+}
+
 TEST(FaultsTogether, EveryConstraintThatCannotBeLoweredIsNamed) {
   cuv::MeshInput in = bumpy_grid();
   in.constraints = {circle(grid_row(N, 4, 2, 8)), line(grid_row(N, 6, 2, 8)), circle(grid_row(N, 10, 2, 8))};

@@ -41,9 +41,14 @@ struct IslandContext {
   std::string island;  // describe_island(): "island 0 (1000 faces, e.g. face 0)"
   double base_bytes = 0;  // held by the rest of the solve meanwhile (the set-up estimate)
   int threads = 1;        // threads the island's own stages may use (1 while islands run side by side)
-  // Set when work run ahead on a spare thread is no longer wanted
-  // (local_repair.cpp): poll_cancel() then throws Abandoned.
+  // Set when the work is no longer wanted: poll_cancel() then throws
+  // Abandoned (work run ahead on a spare thread, local_repair.cpp; an
+  // island's mending once another island has failed, solve_island.cpp).
   const std::atomic<bool>* abandon = nullptr;
+  // Set once another island's solve has failed with an InputError: the
+  // unwrap then returns no map, only the faults. The island's stages past
+  // step 2 (which finds its own faults) only mend its map, so it skips them.
+  const std::atomic<bool>* map_unwanted = nullptr;
 };
 
 // Thrown by poll_cancel() on a thread whose work was abandoned; caught by
@@ -79,6 +84,13 @@ inline void poll_cancel() {
   if (c != nullptr && c->options != nullptr) throw_if_cancelled(*c->options);
   if (c != nullptr && c->abandon != nullptr && c->abandon->load(std::memory_order_relaxed))
     throw Abandoned("abandoned");
+}
+
+// Whether the island solved on this thread may skip what only mends its
+// map (IslandContext::map_unwanted).
+inline bool map_unwanted() {
+  const IslandContext* c = current_island();
+  return c != nullptr && c->map_unwanted != nullptr && c->map_unwanted->load(std::memory_order_relaxed);
 }
 
 // "3.1 GB", "12.0 MB", "512 kB".
