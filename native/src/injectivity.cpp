@@ -98,7 +98,7 @@ const InjectivityOutcome& Reweighting::run(double few_fraction) {
   };
   auto go_on = [&] {
     return (!out_.flipped.empty() || !bad_.empty()) && out_.iterations < options_.max_iterations &&
-           !leave_to_repair() && !map_unwanted();
+           !leave_to_repair();
   };
   // Every solve is a draft (stitch.h), the first one included (from no
   // multipliers an exact solve took 4-5 multiplier solves, a draft 1: the
