@@ -32,35 +32,38 @@ bool consistent(const OwnedRows& rows, const std::set<int>& chosen, const std::s
   return (A * x - b).cwiseAbs().maxCoeff() < 1e-8;
 }
 
-// One solution w0 of the vertex and hole rows (A0 w = b0), and for each
-// hole whose row was replaced (H) a turn around it alone (A0 w = 0, H w =
-// that hole's unit), by the normal equations of [A0; H]; none when those
-// rows are dependent or a solution misses.
-struct BaseSolutions {
-  Eigen::VectorXd w0;
-  Eigen::MatrixXd around_holes;  // unknowns x holes
-};
-std::optional<BaseSolutions> base_solutions(const Eigen::SparseMatrix<double>& A0, const Eigen::VectorXd& b0,
-                                            const Eigen::SparseMatrix<double>& H, const std::string& where) {
-  const Eigen::Index rows = A0.rows() + H.rows();
-  if (rows == 0) return BaseSolutions{Eigen::VectorXd::Zero(A0.cols()), Eigen::MatrixXd(A0.cols(), 0)};
-  if (rows > A0.cols()) return std::nullopt;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(rows, 1 + H.rows());
-  rhs.col(0).head(A0.rows()) = b0;
-  rhs.bottomRightCorner(H.rows(), H.rows()).setIdentity();
-  Eigen::SparseMatrix<double> stacked(rows, A0.cols());
+// One solution of the vertex and hole rows (A0 w = b0), by the normal
+// equations; none when those rows are dependent or it misses.
+std::optional<Eigen::VectorXd> base_solution(const Eigen::SparseMatrix<double>& A0, const Eigen::VectorXd& b0,
+                                             const std::string& where) {
+  if (A0.rows() == 0) return Eigen::VectorXd::Zero(A0.cols());
+  if (A0.rows() > A0.cols()) return std::nullopt;
+  SparseCholesky normal("conflict diagnosis of " + where, SparseCholesky::Kind::NormalEquations);
+  if (!normal.try_factorize(A0) || !(normal.rcond() > 1e-14)) return std::nullopt;
+  Eigen::VectorXd w = A0.transpose() * normal.solve(b0);
+  w += A0.transpose() * normal.solve(b0 - A0 * w);  // one step of refinement
+  if (!((A0 * w - b0).cwiseAbs().maxCoeff() < 1e-10 * (1 + b0.cwiseAbs().maxCoeff()))) return std::nullopt;
+  return w;
+}
+
+// The island's rows with the rows of the holes that a closed chain took
+// (RotationSystem::replaced_holes) among the vertex and hole rows.
+OwnedRows diagnosed_rows(const RotationSystem& sys) {
+  const Eigen::Index n = sys.A.rows(), holes = sys.replaced_holes.rows();
+  OwnedRows out;
+  out.A.resize(n + holes, sys.A.cols());
   std::vector<Eigen::Triplet<double>> terms;
-  for (const auto* part : {&A0, &H})
+  terms.reserve(static_cast<size_t>(sys.A.nonZeros() + sys.replaced_holes.nonZeros()));
+  for (const auto* part : {&sys.A, &sys.replaced_holes})
     for (int k = 0; k < part->outerSize(); ++k)
       for (Eigen::SparseMatrix<double>::InnerIterator it(*part, k); it; ++it)
-        terms.emplace_back(static_cast<int>(it.row() + (part == &H ? A0.rows() : 0)), k, it.value());
-  stacked.setFromTriplets(terms.begin(), terms.end());
-  SparseCholesky normal("conflict diagnosis of " + where, SparseCholesky::Kind::NormalEquations);
-  if (!normal.try_factorize(stacked) || !(normal.rcond() > 1e-14)) return std::nullopt;
-  Eigen::MatrixXd w = stacked.transpose() * normal.solve(rhs);
-  w += stacked.transpose() * normal.solve(rhs - stacked * w);  // one step of refinement
-  if (!((stacked * w - rhs).cwiseAbs().maxCoeff() < 1e-10 * (1 + rhs.cwiseAbs().maxCoeff()))) return std::nullopt;
-  return BaseSolutions{w.col(0), w.rightCols(H.rows())};
+        terms.emplace_back(static_cast<int>(it.row() + (part == &sys.A ? 0 : n)), k, it.value());
+  out.A.setFromTriplets(terms.begin(), terms.end());
+  out.b.resize(n + holes);
+  out.b << sys.b, sys.replaced_holes_rhs;
+  out.owner = sys.row_owner;
+  out.owner.resize(static_cast<size_t>(n + holes), -1);
+  return out;
 }
 
 // A's columns that hold a term, in order (the turns no row reaches need
@@ -141,9 +144,9 @@ std::vector<std::vector<int>> scan(const Holds& holds, const std::vector<int>& o
 std::optional<OwnedRows> constraint_rows_on_turns(const RotationSystem& sys, const std::string& where) {
   if (!sys.mesh) return std::nullopt;
   const TriMesh& mesh = *sys.mesh;
-  std::vector<char> is_base(sys.row_owner.size());
-  for (size_t i = 0; i < is_base.size(); ++i) is_base[i] = sys.row_owner[i] < 0;
-  const OwnedRows all{sys.A, sys.b, sys.row_owner};
+  const OwnedRows all = diagnosed_rows(sys);
+  std::vector<char> is_base(all.owner.size()), is_constraint(all.owner.size());
+  for (size_t i = 0; i < is_base.size(); ++i) is_constraint[i] = !(is_base[i] = all.owner[i] < 0);
   const auto [A0, b0] = picked(all, is_base);
 
   UnionFind joined(static_cast<int>(mesh.n_faces()));
@@ -154,8 +157,7 @@ std::optional<OwnedRows> constraint_rows_on_turns(const RotationSystem& sys, con
   int clusters = 0;
   for (int f = 0; f < static_cast<int>(mesh.n_faces()); ++f)
     if (cluster[joined.find(f)] < 0) cluster[joined.find(f)] = clusters++;
-  const auto holes = static_cast<int>(sys.free_holes.rows());
-  if (A0.cols() - A0.rows() != clusters - 1 + holes) return std::nullopt;
+  if (A0.cols() - A0.rows() != clusters - 1) return std::nullopt;
 
   std::vector<Eigen::Triplet<double>> terms;
   for (auto e : mesh.edges()) {
@@ -171,35 +173,24 @@ std::optional<OwnedRows> constraint_rows_on_turns(const RotationSystem& sys, con
     for (Eigen::SparseMatrix<double>::InnerIterator it(closes, k); it; ++it)
       if (std::abs(it.value()) > 1e-9) return std::nullopt;
 
-  const std::optional<BaseSolutions> base = base_solutions(A0, b0, sys.free_holes, where);
-  if (!base) return std::nullopt;
-  std::vector<char> is_constraint(is_base.size());
-  for (size_t i = 0; i < is_base.size(); ++i) is_constraint[i] = !is_base[i];
+  const std::optional<Eigen::VectorXd> w0 = base_solution(A0, b0, where);
+  if (!w0) return std::nullopt;
   const auto [C, c] = picked(all, is_constraint);
   OwnedRows out;
   out.A = C * D;
   out.A.prune(0.0);  // the crossings inside a path cancel
-  if (holes > 0) {  // and a column for each hole's own turn
-    const Eigen::MatrixXd around = C * base->around_holes;
-    out.A.conservativeResize(out.A.rows(), clusters + holes);
-    for (int h = 0; h < holes; ++h)
-      for (Eigen::Index r = 0; r < around.rows(); ++r)
-        if (around(r, h) != 0) out.A.insert(r, clusters + h) = around(r, h);
-    out.A.makeCompressed();
-  }
-  out.b = c - C * base->w0;
   out.A = without_empty_columns(out.A);
-  for (int owner : sys.row_owner)
+  out.b = c - C * *w0;
+  for (int owner : all.owner)
     if (owner >= 0) out.owner.push_back(owner);
   return out;
 }
-
 
 std::vector<std::vector<int>> conflicting_constraints(const RotationSystem& sys, const std::string& where) {
   std::set<int> owners(sys.row_owner.begin(), sys.row_owner.end());
   owners.erase(-1);
   const std::optional<OwnedRows> reduced = constraint_rows_on_turns(sys, where);
-  const OwnedRows island{sys.A, sys.b, sys.row_owner};
+  const OwnedRows island = diagnosed_rows(sys);
   const OwnedRows& rows = reduced ? *reduced : island;
   return scan([&](const std::set<int>& chosen) { return consistent(rows, chosen, where); },
               std::vector<int>(owners.begin(), owners.end()));

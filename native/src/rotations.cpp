@@ -150,10 +150,14 @@ RotationSystem build_rotation_system(const TriMesh& mesh, const LocalFrames& fra
   sys.A.setFromTriplets(triplets.begin(), triplets.end());
   sys.A.prune(0.0);  // terms that cancelled (a path crossing an edge both ways)
   triplets.clear();
-  for (size_t r = 0; r < replaced.size(); ++r)
+  sys.replaced_holes_rhs.resize(static_cast<Eigen::Index>(replaced.size()));
+  for (size_t r = 0; r < replaced.size(); ++r) {
     for (const auto& [col, c] : replaced[r].coeff) triplets.emplace_back(static_cast<int>(r), col, c);
-  sys.free_holes.resize(static_cast<Eigen::Index>(replaced.size()), n_unknowns);
-  sys.free_holes.setFromTriplets(triplets.begin(), triplets.end());
+    sys.replaced_holes_rhs(static_cast<Eigen::Index>(r)) = replaced[r].rhs;
+  }
+  sys.replaced_holes.resize(static_cast<Eigen::Index>(replaced.size()), n_unknowns);
+  sys.replaced_holes.setFromTriplets(triplets.begin(), triplets.end());
+  sys.replaced_holes.prune(0.0);
   return sys;
 }
 

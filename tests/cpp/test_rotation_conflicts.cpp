@@ -12,6 +12,7 @@
 #include "cuv/rotation_conflicts.h"
 #include "cuv/rotations.h"
 #include "cuv/solve_island.h"
+#include "geometry_checks.h"
 #include "mesh_fixtures.h"
 
 namespace cuv_test {
@@ -87,7 +88,14 @@ TEST(RotationConflicts, TheTurnsGiveTheGroupsThatTheIslandsRowsGive) {
   EXPECT_EQ(groups, groups_from_the_island_rows(sys));
 }
 
-TEST(RotationConflicts, AHoleWhoseRowACircleTookKeepsItsOwnTurn) {
+// A circle around a hole takes the hole's row (its own rows imply it).
+// Without the circle the hole's row holds again: the groups are what the
+// solve without their culprits finds, and that solve holds. (The check
+// without the row let the hole turn freely, named the circle with the
+// trio, and the solve without the trio's culprit failed again; on lion,
+// with its sharp edges as seams and its lines along U / V, the add-on ran
+// ten times, one circle fewer each time.)
+TEST(RotationConflicts, WithoutTheCircleThatTookItsRowAHoleKeepsThatRow) {
   constexpr int sectors = 24;
   cuv::MeshInput in = spherical_band(5, sectors);
   for (int i = 0; i < in.vertices.rows(); ++i) in.vertices.row(i) *= 1 + 0.05 * std::sin(7.0 * i);
@@ -101,15 +109,15 @@ TEST(RotationConflicts, AHoleWhoseRowACircleTookKeepsItsOwnTurn) {
   in.constraints.push_back(angle(at(0, 0), at(0, 1), at(0, 12), at(0, 13), 90));
   const Lowered l = lowered(in);
   const cuv::RotationSystem sys = l.system();
-  ASSERT_EQ(sys.free_holes.rows(), 1);
+  ASSERT_EQ(sys.replaced_holes.rows(), 1);
   ASSERT_TRUE(cuv::constraint_rows_on_turns(sys, "test"));
-  // Without the circle the hole turns freely, and the trio's angle of 45
-  // (its path round the other side of the hole) holds: the circle is in.
   const auto groups = cuv::conflicting_constraints(sys, "test");
-  ASSERT_EQ(groups.size(), 2u);
-  EXPECT_EQ(groups[0], (std::vector<int>{0, 1, 2, 3}));
-  EXPECT_EQ(groups[1], (std::vector<int>{0, 4}));  // the rim's angle of 90 where the circle turns 180
+  EXPECT_EQ(groups, (std::vector<std::vector<int>>{{1, 2, 3}, {0, 4}}));
   EXPECT_EQ(groups, groups_from_the_island_rows(sys));
+
+  in.constraints.erase(in.constraints.begin() + 3, in.constraints.end());  // the culprits 3 and 4 left out
+  const cuv::Result r = cuv::unwrap(in);
+  EXPECT_LT(circle_residual(vertex_uv(in, r), hole), 1e-9);
 }
 
 }  // namespace

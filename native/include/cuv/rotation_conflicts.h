@@ -1,7 +1,9 @@
 #pragma once
 // Which constraints' step 1 rows cannot hold together, for the error of a
 // failed step 1 (solve_rotations): groups of constraint indices, each a
-// least set that cannot hold with the vertex and hole rows.
+// least set that cannot hold with the vertex and hole rows. A closed chain
+// around a hole replaces the hole's row (its own rows imply it); a set
+// without it is checked with that row, as the solve without it would be.
 
 #include <optional>
 #include <string>
@@ -27,18 +29,19 @@ struct OwnedRows {
 };
 
 // The constraints' rows on the rotations that keep every vertex and hole
-// row: w = w0 + D t + W s. w0 is one solution of those rows; t a turn per
-// face (one per cluster of faces that fixed edges, w = 0, join), D t the
-// difference of the turns across each edge, t(face(h1)) - t(face(h0));
-// W s the turns around the holes whose row a constraint replaced. Those
-// are all the solutions when the vertex and hole rows are independent and
-// leave no more freedom than that (no loop of fixed edges), which is
-// checked. Rows C w = c then hold iff (C D) t + (C W) s = c - C w0 does: a
-// row of a path's crossings becomes the difference of the turns at its two
-// ends, so each check is a QR of a few terms per constraint row instead of
-// the whole island's rows. None otherwise or without sys.mesh; the
-// diagnosis then checks the island's rows themselves. The rows come in
-// sys's order; x is t, then s.
+// row, the holes that a closed chain took among them (so that the check of
+// a set without that chain is the solve's without it): w = w0 + D t. w0 is
+// one solution of those rows; t a turn per face (one per cluster of faces
+// that fixed edges, w = 0, join) and D t the difference of the turns
+// across each edge, t(face(h1)) - t(face(h0)). Those are all the
+// solutions when the vertex and hole rows are independent and leave no
+// more freedom than that (no loop of fixed edges), which is checked. Rows
+// C w = c then hold iff (C D) t = c - C w0 does: a row of a path's
+// crossings becomes the difference of the turns at its two ends, so each
+// check is a QR of a few terms per constraint row instead of the whole
+// island's rows. None otherwise or without sys.mesh; the diagnosis then
+// checks the island's rows themselves. The rows come in sys's order; the
+// columns are the turns that they reach.
 std::optional<OwnedRows> constraint_rows_on_turns(const RotationSystem& sys, const std::string& where);
 
 // Each group ends with its culprit: the first constraint (in index order)

@@ -35,10 +35,11 @@ struct RotationSystem {
   // Island vertex -> input vertex, so that row names are the input's (null:
   // the island's own numbers).
   const std::vector<int>* source_vertex = nullptr;
-  // The rows of the holes whose row a constraint replaced, without their
-  // right-hand sides: the turns around them that no vertex or hole row
-  // fixes, for the conflict diagnosis (rotation_conflicts.h).
-  Eigen::SparseMatrix<double> free_holes;
+  // The rows of the holes whose row a closed chain's rows replaced (they
+  // imply it), for the conflict diagnosis (rotation_conflicts.h): without
+  // that constraint the hole's row holds again.
+  Eigen::SparseMatrix<double> replaced_holes;
+  Eigen::VectorXd replaced_holes_rhs;
   // The island's mesh, for the conflict diagnosis (rotation_conflicts.h;
   // null: it checks the rows as they are).
   const TriMesh* mesh = nullptr;
