@@ -268,7 +268,7 @@ def _solve_prepared(cuv, p: _Prepared, cancel=None, notes: list[str] | None = No
     solved = _solve_leaving_free(cuv, p, p.cset, extra, notes)
     if isinstance(solved, Outcome):
         return solved
-    result, cset, constraints = solved
+    result, cset = solved
     freed, faces = _defaults_in_flipped_islands(p, cset, result)
     if freed:
         notes_again: list[str] = []
@@ -283,8 +283,7 @@ def _solve_prepared(cuv, p: _Prepared, cancel=None, notes: list[str] | None = No
                 f"without them {len(again[0]['flipped_faces'])}"
             )
             notes.extend(notes_again)
-            result, cset, constraints = again
-    cset.constraints = constraints  # (as the final solve took them: axes chosen, angles' senses)
+            result, cset = again
     return _Solved(p.ob, p.snapshot, p.cut, cset, result, time.perf_counter() - start)
 
 
@@ -296,14 +295,21 @@ def _solve_leaving_free(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict
     were refused for such chains even after the tag mapping's own splits
     (tags.py). What the artist marked stays an error.
 
-    :return: (the native result, the constraint set left, the constraints the
-       final solve took), or an error Outcome.
+    :return: (the native result, the constraint set that it took), or an
+       error Outcome.
     """
     translator = p.translator
     cancelled = getattr(cuv, "Cancelled", None)
     for run in range(MAX_RUNS_LEAVING_FREE + 1):
         try:
-            result, constraints = _unwrap(cuv, p, cset, extra)
+            # Chosen once: the runs after a failure keep the axes and senses
+            # that the solver found the rest can hold with (on lion, with
+            # its sharp edges as seams and lines along U / V, each run's
+            # own first solve chose axes that named one more conflict: 10
+            # runs of two solves each).
+            cset = _decided(cuv, p, cset, extra)
+            translator.origins = cset.origins
+            result = cuv.unwrap(p.positions, p.triangles, p.seams, cset.constraints, p.options, **extra)
             break
         except (cuv.InputError, cuv.SolverError) as error:
             faults = _faults(cuv, translator, error)
@@ -321,7 +327,7 @@ def _solve_leaving_free(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict
             if cancelled is not None and isinstance(error, cancelled):
                 return Outcome(error="Cancelled", cancelled=True)
             raise
-    return result, cset, constraints
+    return result, cset
 
 
 def _defaults_in_flipped_islands(p: _Prepared, cset: tags.ConstraintSet, result: dict):
@@ -342,23 +348,20 @@ def _defaults_in_flipped_islands(p: _Prepared, cset: tags.ConstraintSet, result:
     return freed, faces + (", ..." if len(islands) > 3 else "")
 
 
-def _unwrap(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict):
-    """One unwrap of ``p`` with ``cset`` (two when its axes and angles
-    need a first pass): the native result and the constraints it took."""
-    translator = p.translator
-    translator.origins = cset.origins
-    constraints = cset.constraints
-    if cset.needs_first_pass:
-        angles = {index for index, _ in cset.angles}
-        kept = [i for i in range(len(cset.constraints)) if i not in angles]
-        translator.origins = [cset.origins[i] for i in kept]
-        first = [cset.constraints[i] for i in kept]
-        result = cuv.unwrap(p.positions, p.triangles, p.seams, first, p.options, **extra)
-        copy_uv = np.zeros((len(p.positions), 2))
-        copy_uv[p.cut.copy_of_corner] = np.asarray(result["uv"]).reshape(-1, 2)
-        constraints = tags.second_pass(cset, p.cut, copy_uv, p.positions)
-        translator.origins = cset.origins
-    return cuv.unwrap(p.positions, p.triangles, p.seams, constraints, p.options, **extra), constraints
+def _decided(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict) -> tags.ConstraintSet:
+    """``cset`` with its lines' axes and its angles' senses chosen from a
+    first solve without them (``tags.second_pass``), or ``cset`` itself
+    when it has none to choose."""
+    if not cset.needs_first_pass:
+        return cset
+    angles = {index for index, _ in cset.angles}
+    kept = [i for i in range(len(cset.constraints)) if i not in angles]
+    p.translator.origins = [cset.origins[i] for i in kept]
+    first = [cset.constraints[i] for i in kept]
+    result = cuv.unwrap(p.positions, p.triangles, p.seams, first, p.options, **extra)
+    copy_uv = np.zeros((len(p.positions), 2))
+    copy_uv[p.cut.copy_of_corner] = np.asarray(result["uv"]).reshape(-1, 2)
+    return tags.decided(cset, tags.second_pass(cset, p.cut, copy_uv, p.positions))
 
 
 def _faults(cuv, translator: messages.Translator, error: Exception) -> list[tuple[str, object]]:

@@ -534,6 +534,17 @@ def _circular_distance(a: float, b: float) -> float:
     return abs((a - b + 180.0) % 360.0 - 180.0)
 
 
+def decided(cset: ConstraintSet, constraints: list[dict]) -> ConstraintSet:
+    """``cset`` with ``second_pass``'s choices: its ``constraints``, and no
+    axis or sense left to choose."""
+    return ConstraintSet(
+        constraints=constraints,
+        origins=list(cset.origins),
+        notes=list(cset.notes),
+        island_scale=dict(cset.island_scale),
+    )
+
+
 def second_pass(
     cset: ConstraintSet, cut: cutting.Cut, copy_uv: np.ndarray, positions
 ) -> list[dict]:

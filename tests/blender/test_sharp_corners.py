@@ -255,6 +255,49 @@ def test_sharp_chains_that_keep_faces_flipped_are_left_free():
     assert outcome.objects[0].constraints and all(c.satisfied for c in outcome.objects[0].constraints)
 
 
+def test_after_a_conflict_the_next_run_keeps_the_axes_the_lines_took(monkeypatch):
+    # CGAL's u, its sharp edges as seams, lines along U / V: the axes come
+    # from a first solve without them, and two of them conflict. The run
+    # after leaves the culprit free and keeps the other lines' axes, for
+    # which the solver found that the rest hold: no first solve again (each
+    # run's own first solve chose axes anew, and on lion each named one
+    # more conflict).
+    from constrained_uv import native, solve
+
+    ob = cgal_object("data/meshes/u.off")
+    edit_faces(ob)
+    bpy.ops.mesh.select_mode(type="EDGE")
+    bpy.ops.mesh.select_all(action="DESELECT")
+    bpy.ops.mesh.edges_select_sharp(sharpness=math.radians(30))
+    bpy.ops.mesh.mark_sharp()
+    bpy.ops.mesh.mark_seam()
+    object_mode()
+    cuv = native.load()
+    solves = []  # (the constraints, whether the solve held)
+    real_unwrap = cuv.unwrap
+
+    def watched(*args, **kwargs):
+        try:
+            result = real_unwrap(*args, **kwargs)
+        except cuv.InputError:
+            solves.append((args[3], False))
+            raise
+        solves.append((args[3], True))
+        return result
+
+    monkeypatch.setattr(cuv, "unwrap", watched)
+    outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False, align_to_axes=True))
+    assert outcome.ok, outcome.error
+    failed = [k for k, (constraints, held) in enumerate(solves) if not held and any("axis" in c for c in constraints)]
+    assert failed, "no conflict with the axes: the test no longer tries what it is for"
+    conflict, after = solves[failed[0]][0], solves[failed[0] + 1][0]
+    axes = {tuple(c["vertices"]): c["axis"] for c in conflict if "axis" in c}
+    assert all("axis" in c for c in after if c["type"] == "line")  # no first solve
+    assert all(axes[tuple(c["vertices"])] == c["axis"] for c in after if c["type"] == "line")
+    assert (uv_signed_areas(mesh_arrays(ob.data), loop_uvs(ob.data)) > 0).all()
+    assert outcome.objects[0].constraints and all(c.satisfied for c in outcome.objects[0].constraints)
+
+
 def test_a_sharp_seam_that_ends_in_the_surface_is_a_line_on_each_bank():
     # a slit up column 5 from the border to (5, 6), marked sharp and as a
     # seam: in the cut mesh one side runs up one bank and down the other,
