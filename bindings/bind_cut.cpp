@@ -1,11 +1,14 @@
 #include "bind_cut.h"
 
+#include <algorithm>
+#include <array>
 #include <string>
 #include <vector>
 
 #include <pybind11/numpy.h>
 
 #include "cuv/corner_cut.h"
+#include "cuv/edge_chains.h"
 #include "cuv/edge_table.h"
 #include "cuv/errors.h"
 
@@ -45,9 +48,61 @@ py::array_t<T> to_array(const std::vector<T>& values) {
   return out;
 }
 
+// A 1-D integer array as int64 values (`what` names it in the error).
+std::vector<int64_t> integers(const py::object& obj, const char* what) {
+  py::array raw = py::array::ensure(obj);
+  if (!raw || raw.ndim() != 1 || (raw.size() > 0 && raw.dtype().kind() != 'i' && raw.dtype().kind() != 'u'))
+    throw cuv::InputError(std::string(what) + " must be a 1-D integer array");
+  const auto arr = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(raw);
+  return std::vector<int64_t>(arr.data(), arr.data() + arr.size());
+}
+
 }  // namespace
 
 void bind_cut(py::module_& m) {
+  m.def(
+      "split_chains",
+      [](const py::object& pairs_obj, const py::object& kinds_obj, const py::object& bounds_obj) {
+        py::array raw = py::array::ensure(pairs_obj);
+        if (!raw || (raw.size() > 0 && ((raw.dtype().kind() != 'i' && raw.dtype().kind() != 'u') ||
+                                        raw.ndim() != 2 || raw.shape(1) != 2)))
+          throw cuv::InputError("pairs must be an integer array of shape (k, 2)");
+        const auto arr = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(raw);
+        std::vector<std::array<int64_t, 2>> pairs(static_cast<size_t>(raw.size() / 2));
+        for (size_t i = 0; i < pairs.size(); ++i) pairs[i] = {arr.data()[2 * i], arr.data()[2 * i + 1]};
+        const std::vector<int64_t> kinds = kinds_obj.is_none() ? std::vector<int64_t>() : integers(kinds_obj, "kinds");
+        std::vector<int64_t> bounds = bounds_obj.is_none() ? std::vector<int64_t>{0, static_cast<int64_t>(pairs.size())}
+                                                           : integers(bounds_obj, "bounds");
+        if (!kinds.empty() && kinds.size() != pairs.size())
+          throw cuv::InputError("kinds must have one class per pair");
+        if (bounds.empty() || bounds.front() != 0 || bounds.back() != static_cast<int64_t>(pairs.size()) ||
+            !std::is_sorted(bounds.begin(), bounds.end()))
+          throw cuv::InputError("bounds must rise from 0 to the number of pairs");
+        cuv::EdgeChains chains;
+        {
+          py::gil_scoped_release release;
+          chains = cuv::split_chains(pairs, kinds, bounds);
+        }
+        py::dict out;
+        out["nodes"] = to_array(chains.nodes);
+        out["node_start"] = to_array(chains.node_start);
+        out["edges"] = to_array(chains.edges);
+        out["edge_start"] = to_array(chains.edge_start);
+        py::array_t<bool> closed(static_cast<py::ssize_t>(chains.closed.size()));
+        std::copy(chains.closed.begin(), chains.closed.end(), closed.mutable_data());
+        out["closed"] = closed;
+        out["kind"] = to_array(chains.kind);
+        out["group_start"] = to_array(chains.group_start);
+        return out;
+      },
+      py::arg("pairs"), py::arg("kinds") = py::none(), py::arg("bounds") = py::none(),
+      "The maximal chains of the graph of edges pairs (k, 2): they end at vertices of degree\n"
+      "other than 2 and where the class kinds (k,) changes; what is left are loops. Each group\n"
+      "of edges [bounds[g], bounds[g + 1]) is split on its own. Returns a dict of arrays:\n"
+      "chain c's 'nodes' [node_start[c], node_start[c + 1]) and edge ids 'edges' [edge_start[c],\n"
+      "edge_start[c + 1]), 'closed', 'kind' per chain, and group g's chains [group_start[g],\n"
+      "group_start[g + 1]). The order is cut.split_chains' in the add-on.");
+
   m.def(
       "cut_corners",
       [](const py::object& triangles, long n_vertices, const py::object& seams) {

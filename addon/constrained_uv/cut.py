@@ -16,6 +16,7 @@ Corners are numbered ``3 * t + k`` (corner ``k`` of triangle ``t``); side
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -71,6 +72,7 @@ class Cut:
     side_order: np.ndarray  # sides sorted by key (for copy_edges)
     sorted_side_key: np.ndarray  # side_key[side_order]
     border_copy: np.ndarray  # (c,) bool: the copy ends a side no other side is joined to
+    chain_walk: object = None  # ``cuv_native.split_chains`` (None: split_chains' own walk)
 
     @property
     def n_islands(self) -> int:
@@ -111,7 +113,9 @@ def edge_keys(vertex_pairs: np.ndarray, n_vertices: int) -> np.ndarray:
     return pairs.min(axis=1) * n_vertices + pairs.max(axis=1)
 
 
-def cut_along_seams(tri_vertices: np.ndarray, n_vertices: int, seam_pairs: np.ndarray, corner_cut) -> Cut:
+def cut_along_seams(
+    tri_vertices: np.ndarray, n_vertices: int, seam_pairs: np.ndarray, corner_cut, chain_walk=None
+) -> Cut:
     """Split vertices into copies along seams; islands = components.
 
     Triangle sides shared by two triangles join the triangles' corners at
@@ -124,6 +128,7 @@ def cut_along_seams(tri_vertices: np.ndarray, n_vertices: int, seam_pairs: np.nd
     :arg corner_cut: ``cuv_native.cut_corners``, which glues the corners (an
        edge table and a union-find in linear time: numpy's sort of the sides
        and two union-finds took 0.07 s of a 75k-face unwrap, this 0.02 s).
+    :arg chain_walk: ``cuv_native.split_chains``, kept for ``split_chain_groups``.
     """
     tri = np.asarray(tri_vertices, dtype=np.int64).reshape(-1, 3)
     m = len(tri)
@@ -170,6 +175,7 @@ def cut_along_seams(tri_vertices: np.ndarray, n_vertices: int, seam_pairs: np.nd
         side_order=order,
         sorted_side_key=key[order],
         border_copy=border_copy,
+        chain_walk=chain_walk,
     )
 
 
@@ -241,6 +247,34 @@ def split_chains(pairs: np.ndarray, kinds: np.ndarray | None = None) -> list[Cha
     return chains
 
 
+def split_chain_groups(pairs, bounds, kinds=None, walk=None) -> list[list[Chain]]:
+    """``split_chains`` of each group of edges ``pairs[bounds[g]:bounds[g + 1]]``
+    on its own, edge ids counted from the group's first. ``walk``:
+    ``cuv_native.split_chains``, the same walk in C++ (in Python it took
+    0.1-0.2 s of each unwrap on meshes with 1000-5000 sharp chains: cheese,
+    b9_mesh, femur); None: the walk here.
+    """
+    bounds = [int(b) for b in bounds]
+    if walk is None:
+        return [
+            split_chains(pairs[lo:hi], None if kinds is None else kinds[lo:hi])
+            for lo, hi in zip(bounds, bounds[1:])
+        ]
+    found = walk(np.asarray(pairs, dtype=np.int64).reshape(-1, 2),
+                 None if kinds is None else np.asarray(kinds, dtype=np.int64), np.asarray(bounds, dtype=np.int64))
+    nodes, node_start = found["nodes"].tolist(), found["node_start"].tolist()
+    edges, edge_start = found["edges"].tolist(), found["edge_start"].tolist()
+    closed, kind, group_start = found["closed"].tolist(), found["kind"].tolist(), found["group_start"].tolist()
+    out = []
+    for g, lo in enumerate(bounds[:-1]):
+        out.append([
+            Chain(nodes[node_start[c]:node_start[c + 1]], [e - lo for e in edges[edge_start[c]:edge_start[c + 1]]],
+                  closed[c], kind[c])
+            for c in range(group_start[g], group_start[g + 1])
+        ])
+    return out
+
+
 def chain_sides_of(cut: Cut, chains: list[np.ndarray]) -> list[list[Chain]]:
     """The sides of Blender-level chains in the cut mesh.
 
@@ -263,17 +297,36 @@ def chain_sides_of(cut: Cut, chains: list[np.ndarray]) -> list[list[Chain]]:
     pairs, owners = cut.copy_edges_of(keys)  # by key, so by chain
     first_key = np.cumsum(lengths) - lengths
     bounds = np.searchsorted(owners, np.r_[first_key, len(keys)])
-    out = []
-    for c, start in enumerate(first_key.tolist()):
-        lo, hi = bounds[c], bounds[c + 1]
-        if lo == hi:
-            out.append([])
-            continue
-        sides = split_chains(pairs[lo:hi])
-        local = (owners[lo:hi] - start).tolist()  # rows of this chain's vertex_pairs
+    out = split_chain_groups(pairs, bounds, walk=cut.chain_walk)
+    for c, (start, sides) in enumerate(zip(first_key.tolist(), out)):
+        local = (owners[bounds[c]:bounds[c + 1]] - start).tolist()  # rows of this chain's vertex_pairs
         for side in sides:
             side.edges = [local[e] for e in side.edges]
-        out.append(sides)
+    return out
+
+
+def _node_triples(sides: list[Chain]):
+    """Each side's nodes with their neighbours, all sides in one go (one
+    numpy set-up per side cost cheese's 1800 sides 0.03 s): the (t, 3)
+    triples (previous, node, next), and the side and node position of each.
+    Every inner node of an open side, every node of a closed one
+    (cyclically); sides of fewer than 3 nodes have none."""
+    lengths = np.array([len(s.nodes) for s in sides], dtype=np.int64)
+    closed = np.array([s.closed for s in sides], dtype=bool)
+    flat = np.fromiter(itertools.chain.from_iterable(s.nodes for s in sides), dtype=np.int64, count=int(lengths.sum()))
+    start = np.cumsum(lengths) - lengths
+    count = np.where(lengths >= 3, np.where(closed, lengths, lengths - 2), 0)
+    side = np.repeat(np.arange(len(sides)), count)
+    position = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count) + (~closed[side])
+    at, n = start[side], lengths[side]
+    triples = np.column_stack([flat[at + (position - 1) % n], flat[at + position], flat[at + (position + 1) % n]])
+    return triples, side, position, closed
+
+
+def _per_side(n_sides: int, side: np.ndarray, position: np.ndarray) -> list[list[int]]:
+    out: list[list[int]] = [[] for _ in range(n_sides)]
+    for s, p in zip(side.tolist(), position.tolist()):
+        out[s].append(p)
     return out
 
 
@@ -288,37 +341,27 @@ def single_triangle_nodes(cut: Cut, sides: list[Chain]) -> list[list[int]]:
     180 degrees a straight line needs (the solver's "inside the single
     triangle" error), and a circle must take that angle there.
     """
-    nodes = [np.asarray(s.nodes, dtype=np.int64) for s in sides]
-    triples = []
-    for side, n in zip(sides, nodes):
-        if side.closed and len(n) >= 3:
-            triples.append(np.column_stack([np.roll(n, 1), n, np.roll(n, -1)]))
-        elif len(n) >= 3:
-            triples.append(np.column_stack([n[:-2], n[1:-1], n[2:]]))
-        else:
-            triples.append(np.zeros((0, 3), dtype=np.int64))
-    if not any(len(t) for t in triples):
+    triples, side, position, _ = _node_triples(sides)
+    if len(triples) == 0:
         return [[] for _ in sides]
     on_side = np.zeros(len(cut.copy_vertex), dtype=bool)
-    for n in nodes:
-        on_side[n] = True
+    on_side[triples.reshape(-1)] = True  # (every node of a side with a triple)
     t = cut.triangles
     candidates = np.sort(t[on_side[t[:, 0]] & on_side[t[:, 1]] & on_side[t[:, 2]]], axis=1)
     known = set(map(tuple, candidates.tolist()))
-    out = []
-    for side, inner in zip(sides, triples):
-        first = 0 if side.closed else 1
-        keys = map(tuple, np.sort(inner, axis=1).tolist())
-        out.append([k + first for k, key in enumerate(keys) if key in known])
-    return out
+    hit = np.fromiter((key in known for key in map(tuple, np.sort(triples, axis=1).tolist())), dtype=bool,
+                      count=len(triples))
+    return _per_side(len(sides), side[hit], position[hit])
 
 
-def turning_back_nodes(cut: Cut, side: Chain) -> list[int]:
-    """The inner node positions of an open side where it turns back along
-    the same Blender edge: the tip of a seam that ends inside the surface,
-    which the side runs up on one bank and down on the other."""
-    vertex = cut.copy_vertex[np.asarray(side.nodes, dtype=np.int64)]
-    return (np.flatnonzero(vertex[:-2] == vertex[2:]) + 1).tolist()
+def turning_back_nodes(cut: Cut, sides: list[Chain]) -> list[list[int]]:
+    """Per side, the inner node positions of an open side where it turns
+    back along the same Blender edge: the tip of a seam that ends inside the
+    surface, which the side runs up on one bank and down on the other."""
+    triples, side, position, closed = _node_triples(sides)
+    vertex = cut.copy_vertex
+    hit = ~closed[side] & (vertex[triples[:, 0]] == vertex[triples[:, 2]])
+    return _per_side(len(sides), side[hit], position[hit])
 
 
 def split_at(side: Chain, positions: list[int]) -> list[Chain]:

@@ -219,7 +219,11 @@ def _prepare_object(ob, mesh, settings: Settings, notes: list[str], cuv):
         notes.append(f"{ob.name}: object has non-uniform scale; unwrapped its unscaled mesh")
     n_vertices = len(snapshot.positions)
     cut = cutting.cut_along_seams(
-        snapshot.tri_vertices, n_vertices, snapshot.edge_vertices[snapshot.edge_seam], cuv.cut_corners
+        snapshot.tri_vertices,
+        n_vertices,
+        snapshot.edge_vertices[snapshot.edge_seam],
+        cuv.cut_corners,
+        cuv.split_chains,
     )
     try:
         cset = tags.build(snapshot, cut, settings.tag_options())

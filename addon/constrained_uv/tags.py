@@ -177,18 +177,20 @@ def edge_classes(snapshot, options: TagOptions) -> np.ndarray:
     return classes
 
 
-def blender_chains(snapshot, options: TagOptions, keep=None):
+def blender_chains(snapshot, options: TagOptions, keep=None, walk=None):
     """Tagged chains of Blender edges, split at branch vertices and class changes.
 
     :arg keep: None (every tagged edge), or a function from (k,) tagged edge
        ids to the (k,) bool mask of those to consider.
+    :arg walk: ``cuv_native.split_chains`` or None (``cut.split_chain_groups``).
     """
     classes = edge_classes(snapshot, options)
     edges = np.flatnonzero(classes > 0)
     if keep is not None:
         edges = edges[keep(edges)]
     chains = []
-    for chain in cutting.split_chains(snapshot.edge_vertices[edges], classes[edges]):
+    (split,) = cutting.split_chain_groups(snapshot.edge_vertices[edges], [0, len(edges)], classes[edges], walk)
+    for chain in split:
         chains.append(
             ChainInfo(
                 vertices=chain.nodes,
@@ -274,7 +276,7 @@ class _Piece:
 
 def _chain_pieces(snapshot, cut, options, in_triangles) -> list[_Piece]:
     """Every side of every tagged chain, sharp lines split at their corners."""
-    chains = blender_chains(snapshot, options, in_triangles)
+    chains = blender_chains(snapshot, options, in_triangles, cut.chain_walk)
     all_sides = cutting.chain_sides_of(cut, [snapshot.edge_vertices[c.edges] for c in chains])
     corners = _sharp_line_corners(cut, chains, all_sides)
     out = []
@@ -362,9 +364,10 @@ def _sharp_line_corners(cut, chains, all_sides) -> dict[tuple[int, int], list[in
     ]
     sides = [all_sides[c][number] for c, number in wanted]
     found = cutting.single_triangle_nodes(cut, sides)
+    tips = cutting.turning_back_nodes(cut, sides)
     corners = {}
-    for key, side, positions in zip(wanted, sides, found):
-        positions = sorted(set(positions) | set(cutting.turning_back_nodes(cut, side)))
+    for key, positions, turning in zip(wanted, found, tips):
+        positions = sorted(set(positions) | set(turning))
         if positions:
             corners[key] = positions
     return corners

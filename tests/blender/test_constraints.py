@@ -146,6 +146,7 @@ def snapshot_and_cut(ob):
         len(snapshot.positions),
         snapshot.edge_vertices[snapshot.edge_seam],
         native.load().cut_corners,
+        native.load().split_chains,
     )
     return snapshot, cutting
 
@@ -184,6 +185,25 @@ def test_chains_split_at_branches_and_at_class_changes():
             ((10, 11), (9,), False, 2),
         ]
     )
+
+
+def test_the_native_walk_splits_chains_as_the_one_in_python():
+    # random multigraphs (loops of one edge, repeated edges, branches, class
+    # changes), split in groups: cuv_native.split_chains, which the add-on
+    # walks with, against cut.split_chains
+    from constrained_uv import cut, native
+
+    walk = native.load().split_chains
+    rng = np.random.default_rng(7)
+    for trial in range(60):
+        n, k = int(rng.integers(2, 30)), int(rng.integers(1, 80))
+        pairs, kinds = rng.integers(0, n, size=(k, 2)), rng.integers(0, 3, size=k)
+        bounds = np.unique(np.r_[0, rng.integers(0, k + 1, size=3), k])
+        as_python = cut.split_chain_groups(pairs, bounds, kinds)
+        as_native = cut.split_chain_groups(pairs, bounds, kinds, walk)
+        assert [[(c.nodes, c.edges, c.closed, c.kind) for c in g] for g in as_native] == [
+            [(c.nodes, c.edges, c.closed, c.kind) for c in g] for g in as_python
+        ], trial
 
 
 def test_chain_sides_of_many_chains_are_each_chains_own():
