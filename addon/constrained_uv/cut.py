@@ -250,9 +250,9 @@ def split_chains(pairs: np.ndarray, kinds: np.ndarray | None = None) -> list[Cha
 def split_chain_groups(pairs, bounds, kinds=None, walk=None) -> list[list[Chain]]:
     """``split_chains`` of each group of edges ``pairs[bounds[g]:bounds[g + 1]]``
     on its own, edge ids counted from the group's first. ``walk``:
-    ``cuv_native.split_chains``, the same walk in C++ (in Python it took
-    0.1-0.2 s of each unwrap on meshes with 1000-5000 sharp chains: cheese,
-    b9_mesh, femur); None: the walk here.
+    ``cuv_native.split_chains``, the same walk in C++, or None: the walk
+    here. (With it and ``_node_triples``, ``tags.build`` of cheese's 1898
+    sharp constraints took 0.12-0.15 s, against 0.19-0.21 s.)
     """
     bounds = [int(b) for b in bounds]
     if walk is None:
@@ -324,6 +324,7 @@ def _node_triples(sides: list[Chain]):
 
 
 def _per_side(n_sides: int, side: np.ndarray, position: np.ndarray) -> list[list[int]]:
+    """The positions, as a list for each of ``n_sides`` sides."""
     out: list[list[int]] = [[] for _ in range(n_sides)]
     for s, p in zip(side.tolist(), position.tolist()):
         out[s].append(p)

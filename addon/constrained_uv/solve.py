@@ -307,10 +307,8 @@ def _solve_leaving_free(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict
     for run in range(MAX_RUNS_LEAVING_FREE + 1):
         try:
             # Chosen once: the runs after a failure keep the axes and senses
-            # that the solver found the rest can hold with (on lion, with
-            # its sharp edges as seams and lines along U / V, each run's
-            # own first solve chose axes that named one more conflict: 10
-            # runs of two solves each).
+            # with which the solver found that the rest can hold. A first
+            # solve of each run may choose others, and cost a solve a run.
             cset = _decided(cuv, p, cset, extra)
             translator.origins = cset.origins
             result = cuv.unwrap(p.positions, p.triangles, p.seams, cset.constraints, p.options, **extra)

@@ -260,8 +260,7 @@ def test_after_a_conflict_the_next_run_keeps_the_axes_the_lines_took(monkeypatch
     # from a first solve without them, and two of them conflict. The run
     # after leaves the culprit free and keeps the other lines' axes, for
     # which the solver found that the rest hold: no first solve again (each
-    # run's own first solve chose axes anew, and on lion each named one
-    # more conflict).
+    # run's own first solve may choose others, and costs a solve a run).
     from constrained_uv import native, solve
 
     ob = cgal_object("data/meshes/u.off")

@@ -1,8 +1,9 @@
 #pragma once
 // Maximal chains of a graph given by its edges' vertex pairs, for the
-// add-on's tag mapping: its sharp chains, and their sides in the cut mesh.
-// A walk in Python took 0.1-0.2 s of each unwrap on meshes with 1000-5000
-// sharp chains (cheese, b9_mesh, femur).
+// add-on's tag mapping: its sharp chains, and their sides in the cut mesh
+// (cut.py walks them in Python where this module is not at hand). On
+// meshes with 1000-5000 sharp chains (cheese, b9_mesh, femur) the tag
+// mapping took 0.1-0.3 s, a third of it less with this.
 
 #include <array>
 #include <cstdint>
