@@ -48,6 +48,14 @@ py::array_t<T> to_array(const std::vector<T>& values) {
   return out;
 }
 
+// Flags (0 / 1 bytes) as a bool array.
+template <typename Byte>
+py::array_t<bool> to_bool_array(const std::vector<Byte>& flags) {
+  py::array_t<bool> out(static_cast<py::ssize_t>(flags.size()));
+  std::copy(flags.begin(), flags.end(), out.mutable_data());
+  return out;
+}
+
 // A 1-D integer array as int64 values (`what` names it in the error).
 std::vector<int64_t> integers(const py::object& obj, const char* what) {
   py::array raw = py::array::ensure(obj);
@@ -88,9 +96,7 @@ void bind_cut(py::module_& m) {
         out["node_start"] = to_array(chains.node_start);
         out["edges"] = to_array(chains.edges);
         out["edge_start"] = to_array(chains.edge_start);
-        py::array_t<bool> closed(static_cast<py::ssize_t>(chains.closed.size()));
-        std::copy(chains.closed.begin(), chains.closed.end(), closed.mutable_data());
-        out["closed"] = closed;
+        out["closed"] = to_bool_array(chains.closed);
         out["kind"] = to_array(chains.kind);
         out["group_start"] = to_array(chains.group_start);
         return out;
@@ -119,9 +125,7 @@ void bind_cut(py::module_& m) {
         out["copy_of_corner"] = to_array(cut.copy_of_corner);
         out["island_of_triangle"] = to_array(cut.island_of_triangle);
         out["side_order"] = to_array(cut.side_order);
-        py::array_t<bool> joined(static_cast<py::ssize_t>(cut.joined_side.size()));
-        std::copy(cut.joined_side.begin(), cut.joined_side.end(), joined.mutable_data());
-        out["joined_side"] = joined;
+        out["joined_side"] = to_bool_array(cut.joined_side);
         return out;
       },
       py::arg("triangles"), py::arg("n_vertices"), py::arg("seams"),

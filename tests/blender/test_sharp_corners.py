@@ -233,12 +233,9 @@ def cgal_object(member: str) -> bpy.types.Object:
     return triangle_object(os.path.basename(member), positions.tolist(), triangles.tolist(), [])
 
 
-def test_sharp_chains_that_keep_faces_flipped_are_left_free():
-    # CGAL's joint, its edges sharper than 30 degrees marked sharp and as
-    # seams: with the lines they make, one island kept 34 triangles flipped
-    from constrained_uv import solve
-
-    ob = cgal_object("data/meshes/joint.off")
+def cgal_object_sharp_seams(member: str) -> bpy.types.Object:
+    """``cgal_object``, its edges sharper than 30 degrees marked sharp and as seams."""
+    ob = cgal_object(member)
     edit_faces(ob)
     bpy.ops.mesh.select_mode(type="EDGE")
     bpy.ops.mesh.select_all(action="DESELECT")
@@ -246,6 +243,15 @@ def test_sharp_chains_that_keep_faces_flipped_are_left_free():
     bpy.ops.mesh.mark_sharp()
     bpy.ops.mesh.mark_seam()
     object_mode()
+    return ob
+
+
+def test_sharp_chains_that_keep_faces_flipped_are_left_free():
+    # CGAL's joint, its edges sharper than 30 degrees marked sharp and as
+    # seams: with the lines they make, one island kept 34 triangles flipped
+    from constrained_uv import solve
+
+    ob = cgal_object_sharp_seams("data/meshes/joint.off")
     outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False))
     assert outcome.ok, outcome.error
     assert (uv_signed_areas(mesh_arrays(ob.data), loop_uvs(ob.data)) > 0).all()
@@ -263,14 +269,7 @@ def test_after_a_conflict_the_next_run_keeps_the_axes_the_lines_took(monkeypatch
     # run's own first solve may choose others, and costs a solve a run).
     from constrained_uv import native, solve
 
-    ob = cgal_object("data/meshes/u.off")
-    edit_faces(ob)
-    bpy.ops.mesh.select_mode(type="EDGE")
-    bpy.ops.mesh.select_all(action="DESELECT")
-    bpy.ops.mesh.edges_select_sharp(sharpness=math.radians(30))
-    bpy.ops.mesh.mark_sharp()
-    bpy.ops.mesh.mark_seam()
-    object_mode()
+    ob = cgal_object_sharp_seams("data/meshes/u.off")
     cuv = native.load()
     solves = []  # (the constraints, whether the solve held)
     real_unwrap = cuv.unwrap
