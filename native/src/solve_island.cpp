@@ -134,8 +134,8 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   InjectivityOutcome stitched = reweighting.run(early ? kEarlyFewFlips : kFewFlips);
   // Once another island has failed, the unwrap returns no map: what only
   // mends this one is skipped, or stops (Abandoned) where it has begun.
-  // Re-weighting runs on: its polish checks the rows, and after the first
-  // draft that check found conflicts on cheese that were none (its
+  // Re-weighting runs on: its polish checks the rows, and with re-weighting
+  // cut short that check found conflicts on cheese that were none (its
   // multipliers not yet settled), where the rows hold after re-weighting.
   if (map_unwanted()) return out;
   IslandContext mending = context;
