@@ -139,12 +139,10 @@ std::vector<std::vector<int>> scan(const Holds& holds, const std::vector<int>& o
   return groups;
 }
 
-}  // namespace
-
-std::optional<OwnedRows> constraint_rows_on_turns(const RotationSystem& sys, const std::string& where) {
+// constraint_rows_on_turns, from `all` = diagnosed_rows(sys).
+std::optional<OwnedRows> rows_on_turns(const RotationSystem& sys, const OwnedRows& all, const std::string& where) {
   if (!sys.mesh) return std::nullopt;
   const TriMesh& mesh = *sys.mesh;
-  const OwnedRows all = diagnosed_rows(sys);
   std::vector<char> is_base(all.owner.size()), is_constraint(all.owner.size());
   for (size_t i = 0; i < is_base.size(); ++i) is_constraint[i] = !(is_base[i] = all.owner[i] < 0);
   const auto [A0, b0] = picked(all, is_base);
@@ -186,11 +184,17 @@ std::optional<OwnedRows> constraint_rows_on_turns(const RotationSystem& sys, con
   return out;
 }
 
+}  // namespace
+
+std::optional<OwnedRows> constraint_rows_on_turns(const RotationSystem& sys, const std::string& where) {
+  return rows_on_turns(sys, diagnosed_rows(sys), where);
+}
+
 std::vector<std::vector<int>> conflicting_constraints(const RotationSystem& sys, const std::string& where) {
   std::set<int> owners(sys.row_owner.begin(), sys.row_owner.end());
   owners.erase(-1);
-  const std::optional<OwnedRows> reduced = constraint_rows_on_turns(sys, where);
   const OwnedRows island = diagnosed_rows(sys);
+  const std::optional<OwnedRows> reduced = rows_on_turns(sys, island, where);
   const OwnedRows& rows = reduced ? *reduced : island;
   return scan([&](const std::set<int>& chosen) { return consistent(rows, chosen, where); },
               std::vector<int>(owners.begin(), owners.end()));

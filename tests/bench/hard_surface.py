@@ -25,7 +25,6 @@ import time
 
 import bmesh
 import bpy
-import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -83,17 +82,9 @@ def prepare(name, habit):
 
 
 def stored_flips(ob):
-    """Faces whose stored UV triangles have no positive area."""
+    """The stored UVs' flipped faces (``blender_side.quality``)."""
     bpy.ops.object.mode_set(mode="OBJECT")
-    me = ob.data
-    me.calc_loop_triangles()
-    loops = np.zeros(3 * len(me.loop_triangles), dtype=np.int64)
-    me.loop_triangles.foreach_get("loops", loops)
-    uv = np.zeros(2 * len(me.loops))
-    me.uv_layers.active.data.foreach_get("uv", uv)
-    t = uv.reshape(-1, 2)[loops].reshape(-1, 3, 2)
-    e1, e2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
-    flipped = int(((e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]) <= 0).sum())
+    flipped = blender_side.quality(ob)["flipped"]
     blender_side.enter_edit(ob)
     return flipped
 

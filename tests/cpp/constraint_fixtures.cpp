@@ -53,4 +53,27 @@ cuv::Constraint pin(int vertex, double u, double v) {
   return c;
 }
 
+std::vector<cuv::Constraint> conflicting_angles(int a, int b, int c, int d, int e, int f) {
+  return {angle(a, b, c, d, 90), angle(c, d, e, f, 90), angle(a, b, e, f, 45)};
+}
+
+cuv::MeshInput side_by_side(const cuv::MeshInput& first, const cuv::MeshInput& second) {
+  const int n = static_cast<int>(first.vertices.rows()), m = static_cast<int>(first.triangles.rows());
+  cuv::MeshInput out;
+  out.vertices.resize(n + second.vertices.rows(), 3);
+  out.triangles.resize(m + second.triangles.rows(), 3);
+  out.vertices << first.vertices, second.vertices.rowwise() + Eigen::RowVector3d(2, 0, 0);
+  out.triangles << first.triangles, second.triangles.array() + n;
+  out.constraints = first.constraints;
+  for (cuv::Constraint c : second.constraints) {
+    for (int& v : c.vertices) v += n;
+    for (int& f : c.faces) f += m;
+    for (auto& edge : c.edges)
+      for (int& v : edge) v += n;
+    if (c.vertex >= 0) c.vertex += n;
+    out.constraints.push_back(c);
+  }
+  return out;
+}
+
 }  // namespace cuv_test

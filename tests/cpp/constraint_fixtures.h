@@ -18,5 +18,12 @@ cuv::Constraint closed_shape(std::vector<int> vertices);
 // The angle from edge (a, b) to edge (c, d).
 cuv::Constraint angle(int a, int b, int c, int d, double degrees);
 cuv::Constraint pin(int vertex, double u, double v);
+// Three angles between edges (a, b), (c, d) and (e, f) that cannot all hold:
+// 90 and 90 degrees, and 45 from the first to the third.
+std::vector<cuv::Constraint> conflicting_angles(int a, int b, int c, int d, int e, int f);
+
+// `first` and `second` side by side (second moved 2 along x): two islands,
+// second's vertices, faces and constraints numbered after first's.
+cuv::MeshInput side_by_side(const cuv::MeshInput& first, const cuv::MeshInput& second);
 
 }  // namespace cuv_test

@@ -24,9 +24,8 @@ cuv::MeshInput bumpy_grid() { return cuv_test::bumpy_grid(N); }
 // Three angles between a row edge, a column edge and a diagonal edge that
 // cannot all hold (90 + 90 is not 45), `s` and `r` steps up the grid.
 std::vector<cuv::Constraint> conflicting_angles(int s, int r) {
-  const int a = vid(2 + s, 2 + r), b = vid(3 + s, 2 + r), c = vid(8 + s, 2 + r), d = vid(8 + s, 3 + r),
-            e = vid(4 + s, 6 + r), f = vid(5 + s, 7 + r);
-  return {angle(a, b, c, d, 90), angle(c, d, e, f, 90), angle(a, b, e, f, 45)};
+  return cuv_test::conflicting_angles(vid(2 + s, 2 + r), vid(3 + s, 2 + r), vid(8 + s, 2 + r), vid(8 + s, 3 + r),
+                                      vid(4 + s, 6 + r), vid(5 + s, 7 + r));
 }
 
 cuv::InputError thrown(const cuv::MeshInput& in) {
@@ -56,12 +55,10 @@ TEST(FaultsTogether, AtMostSixteenConflictsOfAnIslandPerSolve) {
   auto at = [](int s, int r) { return grid_vertex(n, s, r); };
   cuv::MeshInput in = grid(n);
   for (int s = 0; s <= 28; s += 7)
-    for (int r = 0; r <= 30; r += 6) {
-      const int a = at(2 + s, 2 + r), b = at(3 + s, 2 + r), c = at(8 + s, 2 + r), d = at(8 + s, 3 + r),
-                e = at(4 + s, 6 + r), f = at(5 + s, 7 + r);
-      for (const cuv::Constraint& k : {angle(a, b, c, d, 90), angle(c, d, e, f, 90), angle(a, b, e, f, 45)})
+    for (int r = 0; r <= 30; r += 6)
+      for (const cuv::Constraint& k : cuv_test::conflicting_angles(at(2 + s, 2 + r), at(3 + s, 2 + r), at(8 + s, 2 + r),
+                                                                   at(8 + s, 3 + r), at(4 + s, 6 + r), at(5 + s, 7 + r)))
         in.constraints.push_back(k);
-    }
   ASSERT_EQ(in.constraints.size(), 90u);
   const cuv::InputError e = thrown(in);
   EXPECT_EQ(std::string(e.what()), "constraints 0, 1, 2 conflict: their angles cannot all hold together");
@@ -71,20 +68,9 @@ TEST(FaultsTogether, AtMostSixteenConflictsOfAnIslandPerSolve) {
 
 TEST(FaultsTogether, EveryIslandsFaultComesWithTheFirst) {
   // two copies of the grid side by side: two islands, a conflict in each
-  const cuv::MeshInput one = bumpy_grid();
-  const int n = static_cast<int>(one.vertices.rows()), m = static_cast<int>(one.triangles.rows());
-  cuv::MeshInput in;
-  in.vertices.resize(2 * n, 3);
-  in.triangles.resize(2 * m, 3);
-  in.vertices << one.vertices, one.vertices.rowwise() + Eigen::RowVector3d(2, 0, 0);
-  in.triangles << one.triangles, one.triangles.array() + n;
-  in.constraints = conflicting_angles(0, 0);
-  for (cuv::Constraint c : conflicting_angles(0, 0)) {
-    for (auto& edge : c.edges)
-      for (int& v : edge) v += n;
-    in.constraints.push_back(c);
-  }
-  const cuv::InputError e = thrown(in);
+  cuv::MeshInput one = bumpy_grid();
+  one.constraints = conflicting_angles(0, 0);
+  const cuv::InputError e = thrown(side_by_side(one, one));
   EXPECT_EQ(std::string(e.what()), "constraints 0, 1, 2 conflict: their angles cannot all hold together");
   ASSERT_EQ(e.also.size(), 1u);
   EXPECT_EQ(e.also[0], "constraints 3, 4, 5 conflict: their angles cannot all hold together");
@@ -104,19 +90,9 @@ TEST(FaultsTogether, AnIslandSolvedAfterAnotherFailedStillNamesItsStepTwoFaults)
   const std::string alone = thrown(second).what();
   ASSERT_NE(alone.find("cannot all hold in the plane with the pins (constraints 2, 3, 4, 5)"), std::string::npos) << alone;
 
-  const cuv::MeshInput first = bumpy_grid();
-  const int n = static_cast<int>(first.vertices.rows());
-  cuv::MeshInput in;
-  in.vertices.resize(n + second.vertices.rows(), 3);
-  in.triangles.resize(first.triangles.rows() + second.triangles.rows(), 3);
-  in.vertices << first.vertices, second.vertices.rowwise() + Eigen::RowVector3d(2, 0, 0);
-  in.triangles << first.triangles, second.triangles.array() + n;
-  in.constraints = conflicting_angles(0, 0);
-  for (cuv::Constraint c : second.constraints) {
-    for (int& v : c.vertices) v += n;
-    if (c.type == cuv::ConstraintType::Pin) c.vertex += n;
-    in.constraints.push_back(c);
-  }
+  cuv::MeshInput first = bumpy_grid();
+  first.constraints = conflicting_angles(0, 0);
+  const cuv::MeshInput in = side_by_side(first, second);
   cuv::Options one_thread;
   one_thread.threads = 1;
   try {

@@ -43,16 +43,11 @@ std::vector<std::vector<int>> groups_from_the_island_rows(cuv::RotationSystem sy
   return cuv::conflicting_constraints(sys, "test");
 }
 
-// Three angles between three edges that cannot all hold: 90 + 90 is not 45.
-std::vector<cuv::Constraint> trio(int a, int b, int c, int d, int e, int f) {
-  return {angle(a, b, c, d, 90), angle(c, d, e, f, 90), angle(a, b, e, f, 45)};
-}
-
 TEST(RotationConflicts, APathsRowIsTheDifferenceOfTheTurnsAtItsEnds) {
   constexpr int n = 16;
   auto at = [](int s, int r) { return grid_vertex(n, s, r); };
   cuv::MeshInput in = bumpy_grid(n);
-  in.constraints = trio(at(2, 2), at(3, 2), at(8, 2), at(8, 3), at(4, 6), at(5, 7));
+  in.constraints = conflicting_angles(at(2, 2), at(3, 2), at(8, 2), at(8, 3), at(4, 6), at(5, 7));
   in.constraints.push_back(line(grid_row(n, 12, 2, 13)));
   const Lowered l = lowered(in);
   const cuv::RotationSystem sys = l.system();
@@ -75,10 +70,10 @@ TEST(RotationConflicts, TheTurnsGiveTheGroupsThatTheIslandsRowsGive) {
   auto at = [](int s, int r) { return grid_vertex(n, s, r); };
   cuv::MeshInput in = bumpy_grid(n);
   in.constraints = {line(grid_row(n, 1, 1, 6))};  // holds
-  for (const cuv::Constraint& c : trio(at(2, 3), at(3, 3), at(8, 3), at(8, 4), at(4, 7), at(5, 8)))
+  for (const cuv::Constraint& c : conflicting_angles(at(2, 3), at(3, 3), at(8, 3), at(8, 4), at(4, 7), at(5, 8)))
     in.constraints.push_back(c);
   in.constraints.push_back(line(grid_column(n, 12, 2, 9)));  // holds
-  for (const cuv::Constraint& c : trio(at(3, 10), at(4, 10), at(9, 10), at(9, 11), at(5, 13), at(6, 14)))
+  for (const cuv::Constraint& c : conflicting_angles(at(3, 10), at(4, 10), at(9, 10), at(9, 11), at(5, 13), at(6, 14)))
     in.constraints.push_back(c);
   const Lowered l = lowered(in);  // (sys.mesh points into it)
   const cuv::RotationSystem sys = l.system();
@@ -103,7 +98,7 @@ TEST(RotationConflicts, WithoutTheCircleThatTookItsRowAHoleKeepsThatRow) {
   for (int s = 0; s < sectors; ++s) hole.push_back(s);
   auto at = [](int ring, int s) { return ring * sectors + s; };
   in.constraints = {circle(hole)};
-  for (const cuv::Constraint& c : trio(at(2, 0), at(2, 1), at(2, 8), at(3, 8), at(3, 14), at(3, 15)))
+  for (const cuv::Constraint& c : conflicting_angles(at(2, 0), at(2, 1), at(2, 8), at(3, 8), at(3, 14), at(3, 15)))
     in.constraints.push_back(c);
   // an angle between two rim edges that the circle turns by 180 degrees
   in.constraints.push_back(angle(at(0, 0), at(0, 1), at(0, 12), at(0, 13), 90));
