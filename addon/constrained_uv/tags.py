@@ -557,6 +557,12 @@ def second_pass(
       line takes the axis nearest to its direction, the others the axis
       nearest to theirs relative to it (when lines with a fixed axis or two
       pins fix the island's rotation, each takes its absolute nearest).
+    - Every line along an axis also takes the sense it ran in (``sense``,
+      the same relative to that longest line): without one the solver
+      takes each line's turn onto its axis modulo 180 degrees, the nearest
+      along a path of faces, and a line that curves in 3D (an arc of
+      cheese's holes) was laid back along a parallel one, crushing the
+      faces between them.
     - Angles: lines have no direction, so "90 degrees" may be +90 or -90
       and "parallel" 0 or 180: each takes the sense nearest to the first
       solve, but never one whose edges leave a vertex they share in one
@@ -596,10 +602,15 @@ def second_pass(
             reference = phi - 90.0 * round(phi / 90.0)  # its tilt off the nearest axis
         for index in lines:
             d = direction(constraints[index]["vertices"])
-            phi = math.degrees(math.atan2(d[1], d[0])) - reference
-            constraints[index]["axis"] = (
-                "u" if abs(math.cos(math.radians(phi))) >= abs(math.sin(math.radians(phi))) else "v"
-            )
+            phi = math.radians(math.degrees(math.atan2(d[1], d[0])) - reference)
+            along_u, along_v = math.cos(phi), math.sin(phi)
+            axis = "u" if abs(along_u) >= abs(along_v) else "v"
+            constraints[index]["axis"] = axis
+            constraints[index]["sense"] = 1 if (along_u if axis == "u" else along_v) >= 0 else -1
+    for c in constraints:  # (the marked U / V lines: the way the first solve ran them)
+        if c["type"] == "line" and "axis" in c and "sense" not in c:
+            d = direction(c["vertices"])
+            c["sense"] = 1 if d[0 if c["axis"] == "u" else 1] >= 0 else -1
 
     for index, degrees in cset.angles:
         (a, b), (c, d) = constraints[index]["edges"]

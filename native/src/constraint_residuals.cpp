@@ -28,10 +28,10 @@ double line_residual(const Points& P) {
   return (X * svd.matrixV().col(1)).cwiseAbs().maxCoeff() / length;
 }
 
-double axis_residual(const Points& P, char axis) {
+double axis_residual(const Points& P, char axis, int sense) {
   const Eigen::Vector2d d = P.back() - P.front();
-  const double angle = std::atan2(d.y(), d.x()), want = axis == 'u' ? 0.0 : M_PI / 2;
-  return std::abs(std::remainder(angle - want, M_PI));
+  const double angle = std::atan2(d.y(), d.x());
+  return std::abs(std::remainder(angle - axis_angle(axis, sense), axis_period(sense)));
 }
 
 double circle_residual(const Points& P) {
@@ -118,7 +118,7 @@ std::vector<ConstraintReport> measure_constraints(const MeshInput& in,
         for (const ChainSide& s : sides()) {
           const Points P = side_points(islands[s.island], uv[s.island], s, false);
           r = std::max(r, line_residual(P));
-          if (c.axis) r = std::max(r, axis_residual(P, c.axis));
+          if (c.axis) r = std::max(r, axis_residual(P, c.axis, c.sense));
         }
         break;
       case ConstraintType::Circle:

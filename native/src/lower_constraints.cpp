@@ -285,17 +285,22 @@ class Lowering {
       add_chain_rows(ci, side, false, std::vector<double>(c.vertices.size(), M_PI));
       EdgeGroup g{side.halfedges, std::vector<double>(side.halfedges.size(), 1.0), true, ci};
       add_group(side.island, std::move(g));
-      if (c.axis) add_axis(ci, side.island, side.halfedges.front(), c.axis);
+      if (c.axis) add_axis(ci, side.island, side.halfedges.front(), c.axis, c.sense);
     }
   }
 
-  void add_axis(int ci, int island, Halfedge h, char axis) {
+  // Without a sense on both lines, the row holds modulo pi and takes the
+  // nearest turn along a path of faces: a line that curves in 3D (an arc
+  // of cheese's holes) may then run back along a parallel one, crushing
+  // the strip of faces between them.
+  void add_axis(int ci, int island, Halfedge h, char axis, int sense) {
     auto& axes = out_[island].axes;
     if (!axes.empty()) {  // relative to the first axis edge: parallel or perpendicular
-      const double target = axes.front().axis == axis ? 0.0 : M_PI / 2;
-      add_path_row(ci, island, axes.front().halfedge, h, target, M_PI);
+      const AxisEdge& first = axes.front();
+      const double target = axis_angle(axis, sense) - axis_angle(first.axis, first.sense);
+      add_path_row(ci, island, first.halfedge, h, target, first.sense && sense ? 2 * M_PI : M_PI);
     }
-    axes.push_back({h, axis, ci});
+    axes.push_back({h, axis, sense, ci});
   }
 
   std::vector<double> edge_lengths(int island, const std::vector<Halfedge>& hs) const {

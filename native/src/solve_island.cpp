@@ -37,8 +37,7 @@ void rotate_all(std::vector<double>& theta, double angle) {
 void align_to_axis(const TriMesh& mesh, const LocalFrames& frames, const AxisEdge& axis,
                    std::vector<double>& theta) {
   const double now = uv_direction(mesh, frames, theta, axis.halfedge);
-  const double want = axis.axis == 'u' ? 0.0 : M_PI / 2;
-  rotate_all(theta, std::remainder(want - now, M_PI));
+  rotate_all(theta, std::remainder(axis_angle(axis.axis, axis.sense) - now, axis_period(axis.sense)));
 }
 
 }  // namespace
@@ -116,7 +115,10 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
     Stitcher free(mesh, frames, theta, &constraints, false);
     const StitchResult r = free.solve(std::vector<double>(mesh.n_faces(), 1.0),
                                       free.initial_scale_weights());
-    const PinTurn turn = pinned ? PinTurn::none : constraints.axes.empty() ? PinTurn::free : PinTurn::half;
+    // (a line along an axis holds the turn modulo pi, one with a sense outright)
+    PinTurn turn = PinTurn::free;
+    if (pinned || (!constraints.axes.empty() && constraints.axes.front().sense)) turn = PinTurn::none;
+    else if (!constraints.axes.empty()) turn = PinTurn::half;
     pin_frame = fit_pins(r.uv, constraints.pins, turn);
     rotate_all(theta, pin_frame.angle);
     framed.emplace(in_pin_frame(constraints, pin_frame));

@@ -503,6 +503,10 @@ def main():
        "constraint 0: \"degrees\" must be a finite number")
     cc("BC-m6", "axis that is not u or v", [{"type": "line", "vertices": row(3, 1, 5), "axis": "w"}],
        "constraint 0: \"axis\" must be \"u\" or \"v\"")
+    cc("BC-m6b", "a sense without an axis", [{"type": "line", "vertices": row(3, 1, 5), "sense": 1}],
+       "constraint 0: \"sense\" needs an \"axis\"")
+    cc("BC-m6c", "a sense that is not 1 or -1", [{"type": "line", "vertices": row(3, 1, 5), "axis": "u", "sense": 0}],
+       "constraint 0: \"sense\" must be 1 or -1")
     cc("BC-m7", "missing key", [{"type": "pin", "vertex": 3}], "constraint 0: missing \"uv\"")
     cc("BC-m8", "a constraint that is not an object", [[1, 2, 3]],
        "constraint 0: must be an object with a \"type\"")

@@ -51,6 +51,8 @@ SKIPPED = {
     "BC-m4": "a malformed constraint dict (a fractional vertex): the tags cannot express it",
     "BC-m5": "a malformed constraint dict (degrees as a string): the property is a float",
     "BC-m6": "a malformed constraint dict (axis 'w'): the mark is U, V or free",
+    "BC-m6b": "a malformed constraint dict (a sense without an axis): the add-on sets senses only on axis lines",
+    "BC-m6c": "a malformed constraint dict (sense 0): the add-on sets 1 or -1",
     "BC-m7": "a malformed constraint dict (a pin without uv): a pinned UV always has a place",
     "BC-m8": "a malformed constraint dict (a bare list): the tags cannot express it",
     "BC-03a": "a line through vertex 999 of 289: a mark is on an existing edge",

@@ -296,6 +296,42 @@ def test_after_a_conflict_the_next_run_keeps_the_axes_the_lines_took(monkeypatch
     assert outcome.objects[0].constraints and all(c.satisfied for c in outcome.objects[0].constraints)
 
 
+def test_lines_along_axes_run_the_way_they_ran_without_axes(monkeypatch):
+    # CGAL's u, its sharp edges as seams, lines along U / V. The solver
+    # took each line's turn onto its axis modulo 180 degrees, the nearest
+    # along a path of faces: two islands then kept 2 triangles flipped, and
+    # their 4 sharp chains were left free beside the 2 that conflict. Each
+    # line now runs the way it ran in the first solve (its "sense").
+    from constrained_uv import native, solve
+
+    ob = cgal_object_sharp_seams("data/meshes/u.off")
+    cuv = native.load()
+    solves = []  # (the triangles, the constraints, the result) of each solve that held
+    real_unwrap = cuv.unwrap
+
+    def watched(*args, **kwargs):
+        result = real_unwrap(*args, **kwargs)
+        solves.append((args[1], args[3], result))
+        return result
+
+    monkeypatch.setattr(cuv, "unwrap", watched)
+    outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False, align_to_axes=True))
+    assert outcome.ok, outcome.error
+    assert (uv_signed_areas(mesh_arrays(ob.data), loop_uvs(ob.data)) > 0).all()
+    first_lines = [c for c in solves[0][1] if c["type"] == "line"]
+    triangles, constraints, result = solves[-1]
+    lines = [c for c in constraints if c["type"] == "line"]
+    assert len(lines) == len(first_lines) - 2, outcome.notes  # the two conflicts' culprits alone left free
+    copy_uv = np.zeros((int(np.max(triangles)) + 1, 2))
+    copy_uv[np.asarray(triangles).reshape(-1)] = np.asarray(result["uv"]).reshape(-1, 2)
+    for c in lines:
+        points = copy_uv[c["vertices"]]
+        chord = points[-1] - points[0]
+        along = chord[0 if c["axis"] == "u" else 1] * c["sense"]
+        assert line_residual(points) < TOLERANCE
+        assert along > (1 - 1e-9) * np.linalg.norm(chord), c
+
+
 def test_a_sharp_seam_that_ends_in_the_surface_is_a_line_on_each_bank():
     # a slit up column 5 from the border to (5, 6), marked sharp and as a
     # seam: in the cut mesh one side runs up one bank and down the other,

@@ -53,6 +53,63 @@ TEST(Constraints, AxisLinesPointAlongUAndV) {
   EXPECT_EQ(count_flipped(r), 0);
 }
 
+cuv::Constraint sensed(cuv::Constraint c, int sense) {
+  c.sense = sense;
+  return c;
+}
+
+// UV direction of a chain, first vertex to last.
+Eigen::Vector2d chord(const Eigen::MatrixXd& uv, const std::vector<int>& chain) {
+  return (uv.row(chain.back()) - uv.row(chain.front())).transpose().normalized();
+}
+
+TEST(Constraints, AnAxisLineWithASenseRunsThatWayAlongTheAxis) {
+  cuv::MeshInput in = bumpy_grid();
+  const auto across = row_chain(N / 2, 1, N - 1);
+  for (int sense : {1, -1}) {
+    in.constraints = {sensed(line(across, 'u'), sense)};
+    const cuv::Result r = cuv::unwrap(in);
+    const Eigen::MatrixXd uv = vertex_uv(in, r);
+    EXPECT_LT((chord(uv, across) - Eigen::Vector2d(sense, 0)).norm(), 1e-9) << sense;
+    EXPECT_LT(line_residual(uv, across), 1e-9) << sense;
+    EXPECT_EQ(count_flipped(r), 0) << sense;
+    EXPECT_LT(r.constraints.at(0).residual, 1e-9) << sense;
+  }
+}
+
+// Length of a chain in 3D (uv: nullptr) or in UV.
+double chain_length(const cuv::MeshInput& in, const std::vector<int>& chain, const Eigen::MatrixXd* uv = nullptr) {
+  double l = 0;
+  for (size_t k = 1; k < chain.size(); ++k)
+    l += uv ? (uv->row(chain[k]) - uv->row(chain[k - 1])).norm()
+            : (in.vertices.row(chain[k]) - in.vertices.row(chain[k - 1])).norm();
+  return l;
+}
+
+// A second line along u whose first edge comes down and forward (287
+// degrees off the first line: its first vertex moved right) before the
+// rest runs parallel to it. Modulo pi, the nearest turn of that first edge
+// onto the axis is the wrong way: the line is laid back along the first,
+// and the faces between them are squeezed to keep from flipping (both
+// lines at half their length). The senses say which way each runs.
+TEST(Constraints, SensesKeepTwoParallelLinesRunningTheSameWay) {
+  cuv::MeshInput in = grid(N);
+  const auto below = row_chain(2, 1, N - 1);
+  std::vector<int> above = {vid(3, 9)};
+  in.vertices(vid(3, 9), 0) += 0.3 / N;
+  for (int s = 3; s <= N - 2; ++s) above.push_back(vid(s, 8));
+  in.constraints = {line(below, 'u'), line(above, 'u')};
+  const Eigen::MatrixXd modulo_pi = vertex_uv(in, cuv::unwrap(in));
+  ASSERT_LT(chord(modulo_pi, below).dot(chord(modulo_pi, above)), 0);  // laid back along it without senses
+  in.constraints = {sensed(line(below, 'u'), 1), sensed(line(above, 'u'), 1)};
+  const cuv::Result r = cuv::unwrap(in);
+  const Eigen::MatrixXd uv = vertex_uv(in, r);
+  EXPECT_LT((chord(uv, below) - Eigen::Vector2d(1, 0)).norm(), 1e-9);
+  EXPECT_LT((chord(uv, above) - Eigen::Vector2d(1, 0)).norm(), 1e-9);
+  EXPECT_EQ(count_flipped(r), 0);
+  for (const auto& chain : {below, above}) EXPECT_GT(chain_length(in, chain, &uv) / chain_length(in, chain), 0.8);
+}
+
 TEST(Constraints, HexagonLoopBecomesACircle) {
   cuv::MeshInput in = bumpy_grid();
   const auto loop = hexagon(5, 5, 3);  // around the bump's top

@@ -57,6 +57,7 @@ struct PinTarget {
 struct AxisEdge {
   TriMesh::HalfedgeHandle halfedge;
   char axis = 'u';
+  int sense = 0;  // Constraint::sense
   int owner = -1;
 };
 

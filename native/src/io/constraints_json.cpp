@@ -59,12 +59,18 @@ Constraint parse_one(const json& item, int index) {
   Constraint c;
   if (t == "line") {
     c.type = ConstraintType::Line;
-    r.only_keys({"vertices", "axis"});
+    r.only_keys({"vertices", "axis", "sense"});
     c.vertices = r.indices("vertices");
     if (item.contains("axis")) {
       const json& a = item["axis"];
       if (!a.is_string() || (a != "u" && a != "v")) r.fail("\"axis\" must be \"u\" or \"v\"");
       c.axis = a.get<std::string>()[0];
+    }
+    if (item.contains("sense")) {
+      const json& s = item["sense"];
+      if (!c.axis) r.fail("\"sense\" needs an \"axis\"");
+      if (!s.is_number_integer() || (s != 1 && s != -1)) r.fail("\"sense\" must be 1 or -1");
+      c.sense = s.get<int>();
     }
   } else if (t == "circle") {
     c.type = ConstraintType::Circle;
