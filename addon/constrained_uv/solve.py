@@ -259,8 +259,10 @@ def _solve_prepared(cuv, p: _Prepared, cancel=None, notes: list[str] | None = No
     The sharp-edge default's constraints (not the marks) give way, each
     with a note, where they cannot hold (``_solve_leaving_free``) and where
     an island keeps flipped faces with them: edges are marked sharp for
-    shading as often as for the UVs. Such an island's sharp chains are then
-    left free if the unwrap without them flips fewer faces.
+    shading as often as for the UVs. Where an island keeps flipped faces,
+    its lines are first taken off the axes Align to Axes gave them, then
+    its sharp chains are left free, each if the unwrap without flips fewer
+    faces (``_GIVING_WAY``).
 
     :arg cancel: a ``cuv_native.CancelToken`` or None.
     :arg notes: receives what was left free.
@@ -273,19 +275,18 @@ def _solve_prepared(cuv, p: _Prepared, cancel=None, notes: list[str] | None = No
     if isinstance(solved, Outcome):
         return solved
     result, cset = solved
-    freed, faces = _defaults_in_flipped_islands(p, cset, result)
-    if freed:
+    for give_way in _GIVING_WAY:
+        way = give_way(p, cset, result)
+        if way is None:
+            continue
+        changed, what = way
         notes_again: list[str] = []
-        again = _solve_leaving_free(cuv, p, cset.without(freed), extra, notes_again)
+        again = _solve_leaving_free(cuv, p, changed, extra, notes_again)
         if isinstance(again, Outcome) and again.cancelled:
             return again
         before = len(result["flipped_faces"])
         if not isinstance(again, Outcome) and len(again[0]["flipped_faces"]) < before:
-            notes.append(
-                f"{p.ob.name}: left the {len(freed)} sharp chain(s) of the island(s) around "
-                f"{faces} free: with them {before} triangles stayed flipped, "
-                f"without them {len(again[0]['flipped_faces'])}"
-            )
+            notes.append(f"{p.ob.name}: {what(before, len(again[0]['flipped_faces']))}")
             notes.extend(notes_again)
             result, cset = again
     return _Solved(p.ob, p.snapshot, p.cut, cset, result, time.perf_counter() - start)
@@ -332,22 +333,83 @@ def _solve_leaving_free(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict
     return result, cset
 
 
-def _defaults_in_flipped_islands(p: _Prepared, cset: tags.ConstraintSet, result: dict):
-    """The sharp-default constraints (indices into ``cset``) in islands that
-    kept flipped faces, and those islands named by a face each."""
+def _flipped_islands(p: _Prepared, result: dict):
+    """The islands that kept flipped faces (cut island numbers), and a text
+    naming them by a face each ("" when there are none)."""
     flipped = np.asarray(result["flipped_faces"], dtype=np.int64)
     if len(flipped) == 0:
-        return [], ""
-    islands = np.unique(p.cut.island_of_triangle[flipped])
+        return np.zeros(0, dtype=np.int64), ""
+    island_of_flipped = p.cut.island_of_triangle[flipped]
+    islands = np.unique(island_of_flipped)
+    first = [int(flipped[island_of_flipped == island][0]) for island in islands[:3].tolist()]
+    faces = p.translator.faces_text(first, messages.Selection()) or "their faces"
+    return islands, faces + (", ..." if len(islands) > 3 else "")
+
+
+def _in_islands(p: _Prepared, cset: tags.ConstraintSet, indices, islands) -> list[int]:
+    return [i for i in indices if p.cut.island_of_copy[cset.constraints[i]["vertices"][0]] in islands]
+
+
+def _lines_off_axes(p: _Prepared, cset: tags.ConstraintSet, result: dict):
+    """The set with the lines that Align to Axes turned onto U / V in the
+    islands that kept flipped faces straight but along no axis, and the
+    note that says so; or None. Each line takes the axis nearest to its
+    direction in a first solve, which no check holds to the island's
+    shape: a hole's wall (an annulus) whose rims' lines all took V can have
+    no map without flipped faces."""
+    islands, faces = _flipped_islands(p, result)
+    lines = _in_islands(p, cset, cset.aligned, islands)
+    if not lines:
+        return None
+    return cset.off_axes(lines), lambda before, after: (
+        f"left the {len(lines)} line(s) of the island(s) around {faces} off U / V: "
+        f"along them {before} triangles stayed flipped, off them {after}"
+    )
+
+
+def _sharp_chains_free(p: _Prepared, cset: tags.ConstraintSet, result: dict):
+    """The set without the sharp-default constraints of the islands that
+    kept flipped faces, and the note that says so; or None."""
+    islands, faces = _flipped_islands(p, result)
+    defaults = [i for i, origin in enumerate(cset.origins) if origin.from_default]
+    freed = _in_islands(p, cset, defaults, islands)
+    if not freed:
+        return None
+    return cset.without(freed), lambda before, after: (
+        f"left the {len(freed)} sharp chain(s) of the island(s) around {faces} free: "
+        f"with them {before} triangles stayed flipped, without them {after}"
+    )
+
+
+def _sharp_chains_near_flips_free(p: _Prepared, cset: tags.ConstraintSet, result: dict):
+    """The set without the sharp-default constraints that pass through the
+    faces around the flipped ones (those sharing a vertex with them), and
+    the note that says so; or None. Where a few triangles stay flipped
+    between lines (femur: 1 of an island's 345 chains' faces), leaving the
+    whole island's chains free loses every line for them."""
+    flipped = np.asarray(result["flipped_faces"], dtype=np.int64)
+    if len(flipped) == 0:
+        return None
+    triangles = p.triangles
+    near = np.zeros(len(p.positions), dtype=bool)
+    near[triangles[flipped]] = True
+    near[triangles[near[triangles].any(axis=1)]] = True
     freed = [
         i
         for i, (c, origin) in enumerate(zip(cset.constraints, cset.origins))
-        if origin.from_default and p.cut.island_of_copy[c["vertices"][0]] in islands
+        if origin.from_default and near[c["vertices"]].any()
     ]
-    island_of_flipped = p.cut.island_of_triangle[flipped]
-    first = [int(flipped[island_of_flipped == island][0]) for island in islands[:3].tolist()]
-    faces = p.translator.faces_text(first, messages.Selection()) or "their faces"
-    return freed, faces + (", ..." if len(islands) > 3 else "")
+    if not freed:
+        return None
+    _, faces = _flipped_islands(p, result)
+    return cset.without(freed), lambda before, after: (
+        f"left the {len(freed)} sharp chain(s) about the flipped triangles around {faces} free: "
+        f"with them {before} triangles stayed flipped, without them {after}"
+    )
+
+
+# What gives way, in turn, where islands keep flipped faces.
+_GIVING_WAY = (_lines_off_axes, _sharp_chains_near_flips_free, _sharp_chains_free)
 
 
 def _decided(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict) -> tags.ConstraintSet:

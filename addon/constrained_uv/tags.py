@@ -124,6 +124,7 @@ class ConstraintSet:
     origins: list[Origin] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
     free_axis_lines: list[int] = field(default_factory=list)  # lines whose axis pass 1 picks
+    aligned: list[int] = field(default_factory=list)  # lines whose axis pass 1 picked (decided)
     angles: list[tuple[int, float]] = field(default_factory=list)  # (constraint, degrees)
     island_scale: dict[int, float] = field(default_factory=dict)  # pinned island -> UV scale
 
@@ -146,7 +147,26 @@ class ConstraintSet:
             origins=[self.origins[i] for i in kept],
             notes=list(self.notes),
             free_axis_lines=[int(number[i]) for i in self.free_axis_lines if i not in gone],
+            aligned=[int(number[i]) for i in self.aligned if i not in gone],
             angles=[(int(number[i]), d) for i, d in self.angles if i not in gone],
+            island_scale=dict(self.island_scale),
+        )
+
+
+    def off_axes(self, indices) -> ConstraintSet:
+        """This set with those of the aligned lines at ``indices`` straight
+        but along no axis, as in the first pass."""
+        off = set(indices) & set(self.aligned)
+        return ConstraintSet(
+            constraints=[
+                {k: v for k, v in c.items() if k not in ("axis", "sense")} if i in off else c
+                for i, c in enumerate(self.constraints)
+            ],
+            origins=list(self.origins),
+            notes=list(self.notes),
+            free_axis_lines=list(self.free_axis_lines),
+            aligned=[i for i in self.aligned if i not in off],
+            angles=list(self.angles),
             island_scale=dict(self.island_scale),
         )
 
@@ -544,6 +564,7 @@ def decided(cset: ConstraintSet, constraints: list[dict]) -> ConstraintSet:
         constraints=constraints,
         origins=list(cset.origins),
         notes=list(cset.notes),
+        aligned=list(cset.free_axis_lines),
         island_scale=dict(cset.island_scale),
     )
 

@@ -255,10 +255,33 @@ def test_sharp_chains_that_keep_faces_flipped_are_left_free():
     outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False))
     assert outcome.ok, outcome.error
     assert (uv_signed_areas(mesh_arrays(ob.data), loop_uvs(ob.data)) > 0).all()
-    freed = [note for note in outcome.notes if "sharp chain(s) of the island(s) around" in note]
+    freed = [note for note in outcome.notes if "sharp chain(s) about the flipped triangles" in note]
     assert len(freed) == 1 and freed[0].endswith("without them 0"), outcome.notes
     # and every constraint left holds
     assert outcome.objects[0].constraints and all(c.satisfied for c in outcome.objects[0].constraints)
+
+
+def test_only_the_sharp_chains_about_the_flipped_faces_are_left_free(monkeypatch):
+    # CGAL's femur, its sharp edges as seams: one island of hundreds of
+    # sharp chains kept 2 triangles flipped, and all its chains were left
+    # free for them. Now those through the faces about them.
+    from constrained_uv import solve
+
+    ob = cgal_object_sharp_seams("data/meshes/femur.off")
+    solves = watch_solves(monkeypatch)
+    outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False))
+    assert outcome.ok, outcome.error
+    assert (uv_signed_areas(mesh_arrays(ob.data), loop_uvs(ob.data)) > 0).all()
+    flipping = [k for k, (_, _, result) in enumerate(solves) if len(result["flipped_faces"])]
+    assert flipping, "no island kept flipped faces: the test no longer tries what it is for"
+    triangles, constraints, result = solves[flipping[0]]
+    island_of_copy = np.zeros(int(np.max(triangles)) + 1, dtype=np.int64)
+    island_of_copy[np.asarray(triangles)] = np.asarray(result["island_of_face"])[:, None]
+    flipped_islands = set(np.asarray(result["island_of_face"])[result["flipped_faces"]].tolist())
+    in_them = [c for c in constraints if island_of_copy[c["vertices"][0]] in flipped_islands]
+    freed = len(constraints) - len(solves[flipping[0] + 1][1])
+    assert 0 < freed and 20 * freed < len(in_them), (freed, len(in_them))
+    assert all(c.satisfied for c in outcome.objects[0].constraints)
 
 
 def test_after_a_conflict_the_next_run_keeps_the_axes_the_lines_took(monkeypatch):
@@ -296,17 +319,12 @@ def test_after_a_conflict_the_next_run_keeps_the_axes_the_lines_took(monkeypatch
     assert outcome.objects[0].constraints and all(c.satisfied for c in outcome.objects[0].constraints)
 
 
-def test_lines_along_axes_run_the_way_they_ran_without_axes(monkeypatch):
-    # CGAL's u, its sharp edges as seams, lines along U / V. The solver
-    # took each line's turn onto its axis modulo 180 degrees, the nearest
-    # along a path of faces: two islands then kept 2 triangles flipped, and
-    # their 4 sharp chains were left free beside the 2 that conflict. Each
-    # line now runs the way it ran in the first solve (its "sense").
-    from constrained_uv import native, solve
+def watch_solves(monkeypatch) -> list:
+    """(the triangles, the constraints, the result) of each solve that holds, from now on."""
+    from constrained_uv import native
 
-    ob = cgal_object_sharp_seams("data/meshes/u.off")
     cuv = native.load()
-    solves = []  # (the triangles, the constraints, the result) of each solve that held
+    solves = []
     real_unwrap = cuv.unwrap
 
     def watched(*args, **kwargs):
@@ -315,21 +333,64 @@ def test_lines_along_axes_run_the_way_they_ran_without_axes(monkeypatch):
         return result
 
     monkeypatch.setattr(cuv, "unwrap", watched)
+    return solves
+
+
+def assert_lines_hold(triangles, constraints, result):
+    """Every line straight in the solve's UVs, and one along an axis running
+    along it the way its sense says."""
+    copy_uv = np.zeros((int(np.max(triangles)) + 1, 2))
+    copy_uv[np.asarray(triangles).reshape(-1)] = np.asarray(result["uv"]).reshape(-1, 2)
+    for c in constraints:
+        if c["type"] != "line":
+            continue
+        points = copy_uv[c["vertices"]]
+        assert line_residual(points) < TOLERANCE
+        if "axis" in c:
+            chord = points[-1] - points[0]
+            along = chord[0 if c["axis"] == "u" else 1] * c["sense"]
+            assert along > (1 - 1e-9) * np.linalg.norm(chord), c
+
+
+def test_lines_along_axes_run_the_way_they_ran_without_axes(monkeypatch):
+    # CGAL's u, its sharp edges as seams, lines along U / V. The solver
+    # took each line's turn onto its axis modulo 180 degrees, the nearest
+    # along a path of faces: two islands then kept 2 triangles flipped, and
+    # their 4 sharp chains were left free beside the 2 that conflict. Each
+    # line now runs the way it ran in the first solve (its "sense").
+    from constrained_uv import solve
+
+    ob = cgal_object_sharp_seams("data/meshes/u.off")
+    solves = watch_solves(monkeypatch)
     outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False, align_to_axes=True))
     assert outcome.ok, outcome.error
     assert (uv_signed_areas(mesh_arrays(ob.data), loop_uvs(ob.data)) > 0).all()
     first_lines = [c for c in solves[0][1] if c["type"] == "line"]
-    triangles, constraints, result = solves[-1]
-    lines = [c for c in constraints if c["type"] == "line"]
+    lines = [c for c in solves[-1][1] if c["type"] == "line"]
     assert len(lines) == len(first_lines) - 2, outcome.notes  # the two conflicts' culprits alone left free
-    copy_uv = np.zeros((int(np.max(triangles)) + 1, 2))
-    copy_uv[np.asarray(triangles).reshape(-1)] = np.asarray(result["uv"]).reshape(-1, 2)
-    for c in lines:
-        points = copy_uv[c["vertices"]]
-        chord = points[-1] - points[0]
-        along = chord[0 if c["axis"] == "u" else 1] * c["sense"]
-        assert line_residual(points) < TOLERANCE
-        assert along > (1 - 1e-9) * np.linalg.norm(chord), c
+    assert all("axis" in c for c in lines)
+    assert_lines_hold(*solves[-1])
+
+
+def test_lines_that_keep_faces_flipped_along_axes_are_taken_off_them(monkeypatch):
+    # CGAL's anchor, its sharp edges as seams, lines along U / V: one
+    # island's 2 lines, each on the axis nearest to it, kept 72 triangles
+    # flipped (the axes were chosen line by line). Off the axes, straight,
+    # they flip none; before, the island's sharp chains were left free.
+    from constrained_uv import solve
+
+    ob = cgal_object_sharp_seams("data/meshes/anchor.off")
+    solves = watch_solves(monkeypatch)
+    outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False, align_to_axes=True))
+    assert outcome.ok, outcome.error
+    assert (uv_signed_areas(mesh_arrays(ob.data), loop_uvs(ob.data)) > 0).all()
+    off = [note for note in outcome.notes if "off U / V" in note]
+    assert len(off) == 1 and off[0].endswith("off them 0"), outcome.notes
+    assert not [note for note in outcome.notes if "stayed flipped" in note and "off U / V" not in note]
+    lines = [c for c in solves[-1][1] if c["type"] == "line"]
+    assert len([c for c in lines if "axis" not in c]) == 2
+    assert len(lines) == len([c for c in solves[0][1] if c["type"] == "line"])  # none left free
+    assert_lines_hold(*solves[-1])
 
 
 def test_a_sharp_seam_that_ends_in_the_surface_is_a_line_on_each_bank():
