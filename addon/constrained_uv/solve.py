@@ -354,9 +354,9 @@ def _lines_off_axes(p: _Prepared, cset: tags.ConstraintSet, result: dict):
     """The set with the lines that Align to Axes turned onto U / V in the
     islands that kept flipped faces straight but along no axis, and the
     note that says so; or None. Each line takes the axis nearest to its
-    direction in a first solve, which no check holds to the island's
-    shape: a hole's wall (an annulus) whose rims' lines all took V can have
-    no map without flipped faces."""
+    direction in a first solve, and nothing checks those choices against
+    the island's shape: a hole's wall (an annulus, on cheese) whose rims'
+    lines all took V has no map without flipped faces."""
     islands, faces = _flipped_islands(p, result)
     lines = _in_islands(p, cset, cset.aligned, islands)
     if not lines:
@@ -385,8 +385,9 @@ def _sharp_chains_near_flips_free(p: _Prepared, cset: tags.ConstraintSet, result
     """The set without the sharp-default constraints that pass through the
     faces around the flipped ones (those sharing a vertex with them), and
     the note that says so; or None. Where a few triangles stay flipped
-    between lines (femur: 1 of an island's 345 chains' faces), leaving the
-    whole island's chains free loses every line for them."""
+    between lines, leaving the whole island's chains free loses every line
+    for them (femur with its sharp edges as seams: 385 chains for 2
+    triangles, which leaving 1 chain free unflips)."""
     flipped = np.asarray(result["flipped_faces"], dtype=np.int64)
     if len(flipped) == 0:
         return None

@@ -152,7 +152,6 @@ class ConstraintSet:
             island_scale=dict(self.island_scale),
         )
 
-
     def off_axes(self, indices) -> ConstraintSet:
         """This set with those of the aligned lines at ``indices`` straight
         but along no axis, as in the first pass."""
