@@ -260,9 +260,10 @@ def _solve_prepared(cuv, p: _Prepared, cancel=None, notes: list[str] | None = No
     with a note, where they cannot hold (``_solve_leaving_free``) and where
     an island keeps flipped faces with them: edges are marked sharp for
     shading as often as for the UVs. Where an island keeps flipped faces,
-    its lines are first taken off the axes Align to Axes gave them, then
-    its sharp chains are left free, each if the unwrap without flips fewer
-    faces (``_GIVING_WAY``).
+    the lines through the faces about the flipped ones, then all the
+    island's, come off the axes Align to Axes gave them; then its sharp
+    chains are left free the same way, each step kept if the unwrap after
+    it flips fewer faces (``_GIVING_WAY``).
 
     :arg cancel: a ``cuv_native.CancelToken`` or None.
     :arg notes: receives what was left free.
@@ -381,25 +382,40 @@ def _sharp_chains_free(p: _Prepared, cset: tags.ConstraintSet, result: dict):
     )
 
 
-def _sharp_chains_near_flips_free(p: _Prepared, cset: tags.ConstraintSet, result: dict):
-    """The set without the sharp-default constraints that pass through the
-    faces around the flipped ones (those sharing a vertex with them), and
-    the note that says so; or None. Where a few triangles stay flipped
-    between lines, leaving the whole island's chains free loses every line
-    for them (femur with its sharp edges as seams: 385 chains for 2
-    triangles, which leaving 1 chain free unflips)."""
+def _near_flips(p: _Prepared, cset: tags.ConstraintSet, result: dict, indices) -> list[int]:
+    """Of the constraints at ``indices``, those through the faces around the
+    flipped ones (those sharing a vertex with them)."""
     flipped = np.asarray(result["flipped_faces"], dtype=np.int64)
-    if len(flipped) == 0:
-        return None
     triangles = p.triangles
     near = np.zeros(len(p.positions), dtype=bool)
     near[triangles[flipped]] = True
     near[triangles[near[triangles].any(axis=1)]] = True
-    freed = [
-        i
-        for i, (c, origin) in enumerate(zip(cset.constraints, cset.origins))
-        if origin.from_default and near[c["vertices"]].any()
-    ]
+    return [i for i in indices if near[cset.constraints[i]["vertices"]].any()]
+
+
+def _lines_near_flips_off_axes(p: _Prepared, cset: tags.ConstraintSet, result: dict):
+    """The set with the lines that Align to Axes turned onto U / V through
+    the faces about the flipped ones straight but along no axis, and the
+    note that says so; or None. (b9_mesh with its sharp edges as seams:
+    6 lines unflip what the islands' 209 did.)"""
+    lines = _near_flips(p, cset, result, cset.aligned)
+    if not lines:
+        return None
+    _, faces = _flipped_islands(p, result)
+    return cset.off_axes(lines), lambda before, after: (
+        f"left the {len(lines)} line(s) about the flipped triangles around {faces} off U / V: "
+        f"along them {before} triangles stayed flipped, off them {after}"
+    )
+
+
+def _sharp_chains_near_flips_free(p: _Prepared, cset: tags.ConstraintSet, result: dict):
+    """The set without the sharp-default constraints through the faces
+    about the flipped ones, and the note that says so; or None. Where a few
+    triangles stay flipped between lines, leaving the whole island's chains
+    free loses every line for them (femur with its sharp edges as seams:
+    385 chains for 2 triangles, which leaving 1 chain free unflips)."""
+    defaults = [i for i, origin in enumerate(cset.origins) if origin.from_default]
+    freed = _near_flips(p, cset, result, defaults)
     if not freed:
         return None
     _, faces = _flipped_islands(p, result)
@@ -410,7 +426,7 @@ def _sharp_chains_near_flips_free(p: _Prepared, cset: tags.ConstraintSet, result
 
 
 # What gives way, in turn, where islands keep flipped faces.
-_GIVING_WAY = (_lines_off_axes, _sharp_chains_near_flips_free, _sharp_chains_free)
+_GIVING_WAY = (_lines_near_flips_off_axes, _lines_off_axes, _sharp_chains_near_flips_free, _sharp_chains_free)
 
 
 def _decided(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict) -> tags.ConstraintSet:
