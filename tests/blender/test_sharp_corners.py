@@ -246,6 +246,53 @@ def cgal_object_sharp_seams(member: str) -> bpy.types.Object:
     return ob
 
 
+def watch_solves(monkeypatch) -> list:
+    """(the triangles, the constraints, the result) of each solve that holds, from now on."""
+    from constrained_uv import native
+
+    cuv = native.load()
+    solves = []
+    real_unwrap = cuv.unwrap
+
+    def watched(*args, **kwargs):
+        result = real_unwrap(*args, **kwargs)
+        solves.append((args[1], args[3], result))
+        return result
+
+    monkeypatch.setattr(cuv, "unwrap", watched)
+    return solves
+
+
+def unwrap_watched(monkeypatch, member: str, **settings):
+    """``cgal_object_sharp_seams(member)`` unwrapped by the add-on, each of
+    its solves watched (``watch_solves``), its stored UVs checked flip-free:
+    (the outcome, the solves)."""
+    from constrained_uv import solve
+
+    ob = cgal_object_sharp_seams(member)
+    solves = watch_solves(monkeypatch)
+    outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False, **settings))
+    assert outcome.ok, outcome.error
+    assert (uv_signed_areas(mesh_arrays(ob.data), loop_uvs(ob.data)) > 0).all()
+    return outcome, solves
+
+
+def assert_lines_hold(triangles, constraints, result):
+    """Every line straight in the solve's UVs, and one along an axis running
+    along it the way its sense says."""
+    copy_uv = np.zeros((int(np.max(triangles)) + 1, 2))
+    copy_uv[np.asarray(triangles).reshape(-1)] = np.asarray(result["uv"]).reshape(-1, 2)
+    for c in constraints:
+        if c["type"] != "line":
+            continue
+        points = copy_uv[c["vertices"]]
+        assert line_residual(points) < TOLERANCE
+        if "axis" in c:
+            chord = points[-1] - points[0]
+            along = chord[0 if c["axis"] == "u" else 1] * c["sense"]
+            assert along > (1 - 1e-9) * np.linalg.norm(chord), c
+
+
 def test_sharp_chains_that_keep_faces_flipped_are_left_free():
     # CGAL's joint, its edges sharper than 30 degrees marked sharp and as
     # seams: with the lines they make, one island kept 34 triangles flipped
@@ -265,13 +312,7 @@ def test_only_the_sharp_chains_about_the_flipped_faces_are_left_free(monkeypatch
     # CGAL's femur, its sharp edges as seams: one island of hundreds of
     # sharp chains kept 2 triangles flipped, and all its chains were left
     # free for them. Now those through the faces about them.
-    from constrained_uv import solve
-
-    ob = cgal_object_sharp_seams("data/meshes/femur.off")
-    solves = watch_solves(monkeypatch)
-    outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False))
-    assert outcome.ok, outcome.error
-    assert (uv_signed_areas(mesh_arrays(ob.data), loop_uvs(ob.data)) > 0).all()
+    outcome, solves = unwrap_watched(monkeypatch, "data/meshes/femur.off")
     flipping = [k for k, (_, _, result) in enumerate(solves) if len(result["flipped_faces"])]
     assert flipping, "no island kept flipped faces: the test no longer tries what it is for"
     triangles, constraints, result = solves[flipping[0]]
@@ -319,52 +360,13 @@ def test_after_a_conflict_the_next_run_keeps_the_axes_the_lines_took(monkeypatch
     assert outcome.objects[0].constraints and all(c.satisfied for c in outcome.objects[0].constraints)
 
 
-def watch_solves(monkeypatch) -> list:
-    """(the triangles, the constraints, the result) of each solve that holds, from now on."""
-    from constrained_uv import native
-
-    cuv = native.load()
-    solves = []
-    real_unwrap = cuv.unwrap
-
-    def watched(*args, **kwargs):
-        result = real_unwrap(*args, **kwargs)
-        solves.append((args[1], args[3], result))
-        return result
-
-    monkeypatch.setattr(cuv, "unwrap", watched)
-    return solves
-
-
-def assert_lines_hold(triangles, constraints, result):
-    """Every line straight in the solve's UVs, and one along an axis running
-    along it the way its sense says."""
-    copy_uv = np.zeros((int(np.max(triangles)) + 1, 2))
-    copy_uv[np.asarray(triangles).reshape(-1)] = np.asarray(result["uv"]).reshape(-1, 2)
-    for c in constraints:
-        if c["type"] != "line":
-            continue
-        points = copy_uv[c["vertices"]]
-        assert line_residual(points) < TOLERANCE
-        if "axis" in c:
-            chord = points[-1] - points[0]
-            along = chord[0 if c["axis"] == "u" else 1] * c["sense"]
-            assert along > (1 - 1e-9) * np.linalg.norm(chord), c
-
-
 def test_lines_along_axes_run_the_way_they_ran_without_axes(monkeypatch):
     # CGAL's u, its sharp edges as seams, lines along U / V. The solver
     # took each line's turn onto its axis modulo 180 degrees, the nearest
     # along a path of faces: two islands then kept 2 triangles flipped, and
     # their 4 sharp chains were left free beside the 2 that conflict. Each
     # line now runs the way it ran in the first solve (its "sense").
-    from constrained_uv import solve
-
-    ob = cgal_object_sharp_seams("data/meshes/u.off")
-    solves = watch_solves(monkeypatch)
-    outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False, align_to_axes=True))
-    assert outcome.ok, outcome.error
-    assert (uv_signed_areas(mesh_arrays(ob.data), loop_uvs(ob.data)) > 0).all()
+    outcome, solves = unwrap_watched(monkeypatch, "data/meshes/u.off", align_to_axes=True)
     first_lines = [c for c in solves[0][1] if c["type"] == "line"]
     lines = [c for c in solves[-1][1] if c["type"] == "line"]
     assert len(lines) == len(first_lines) - 2, outcome.notes  # the two conflicts' culprits alone left free
@@ -377,13 +379,7 @@ def test_lines_that_keep_faces_flipped_along_axes_are_taken_off_them(monkeypatch
     # island's 2 lines, each on the axis nearest to it, kept 72 triangles
     # flipped (the axes were chosen line by line). Off the axes, straight,
     # they flip none; before, the island's sharp chains were left free.
-    from constrained_uv import solve
-
-    ob = cgal_object_sharp_seams("data/meshes/anchor.off")
-    solves = watch_solves(monkeypatch)
-    outcome = solve.unwrap_meshes([ob], solve.Settings(only_selected=False, align_to_axes=True))
-    assert outcome.ok, outcome.error
-    assert (uv_signed_areas(mesh_arrays(ob.data), loop_uvs(ob.data)) > 0).all()
+    outcome, solves = unwrap_watched(monkeypatch, "data/meshes/anchor.off", align_to_axes=True)
     off = [note for note in outcome.notes if "off U / V" in note]
     assert len(off) == 1 and off[0].endswith("off them 0"), outcome.notes
     assert not [note for note in outcome.notes if "stayed flipped" in note and "off U / V" not in note]
