@@ -355,25 +355,28 @@ TEST(Constraints, TwoPinsScaleAndTurnTheWholeMap) {
 }
 
 // With an axis fixing the turn (modulo pi), two pins along it still fix
-// the scale, and which way the map runs along the axis.
+// the scale, and which way the map runs along the axis. With a sense the
+// axis fixes the turn outright: the pins fix the scale alone.
 TEST(Constraints, PinsAlongAnAxisScaleTheMap) {
-  cuv::MeshInput in = bumpy_grid();
-  const auto across = row_chain(N / 2, 1, N - 1);
-  in.constraints = {line(across, 'u')};
-  const cuv::Result unpinned = cuv::unwrap(in);
-  const Eigen::MatrixXd free = vertex_uv(in, unpinned);
-  const double border = std::abs(free(vid(N, 0), 0) - free(vid(0, 0), 0));  // along u
-  in.constraints.push_back(pin(vid(0, 0), 1, 2));
-  in.constraints.push_back(pin(vid(N, 0), 4, 2));
-  const cuv::Result r = cuv::unwrap(in);
-  const Eigen::MatrixXd uv = vertex_uv(in, r);
-  EXPECT_LT((uv.row(vid(0, 0)) - Eigen::RowVector2d(1, 2)).norm(), 1e-12);
-  EXPECT_LT((uv.row(vid(N, 0)) - Eigen::RowVector2d(4, 2)).norm(), 1e-12);
-  EXPECT_LT(line_residual(uv, across), 1e-9);
-  EXPECT_LT(std::abs(uv(across.back(), 1) - uv(across.front(), 1)), 1e-9);  // along u
-  EXPECT_EQ(count_flipped(r), 0);
-  const double scale = 3 / border;
-  EXPECT_NEAR(uv_area(r) / (scale * scale * uv_area(unpinned)), 1.0, 0.02);
+  for (int sense : {0, 1}) {
+    cuv::MeshInput in = bumpy_grid();
+    const auto across = row_chain(N / 2, 1, N - 1);
+    in.constraints = {sensed(line(across, 'u'), sense)};
+    const cuv::Result unpinned = cuv::unwrap(in);
+    const Eigen::MatrixXd free = vertex_uv(in, unpinned);
+    const double border = std::abs(free(vid(N, 0), 0) - free(vid(0, 0), 0));  // along u
+    in.constraints.push_back(pin(vid(0, 0), 1, 2));
+    in.constraints.push_back(pin(vid(N, 0), 4, 2));
+    const cuv::Result r = cuv::unwrap(in);
+    const Eigen::MatrixXd uv = vertex_uv(in, r);
+    EXPECT_LT((uv.row(vid(0, 0)) - Eigen::RowVector2d(1, 2)).norm(), 1e-12) << sense;
+    EXPECT_LT((uv.row(vid(N, 0)) - Eigen::RowVector2d(4, 2)).norm(), 1e-12) << sense;
+    EXPECT_LT(line_residual(uv, across), 1e-9) << sense;
+    EXPECT_LT(std::abs(uv(across.back(), 1) - uv(across.front(), 1)), 1e-9) << sense;  // along u
+    EXPECT_EQ(count_flipped(r), 0) << sense;
+    const double scale = 3 / border;
+    EXPECT_NEAR(uv_area(r) / (scale * scale * uv_area(unpinned)), 1.0, 0.02) << sense;
+  }
 }
 
 // The grid's faces in the quads of rows r0..r1-1 and columns s0..s1-1, as a region.
