@@ -85,7 +85,8 @@ class UV_OT_constrained_unwrap(bpy.types.Operator):
     )
     align_to_axes: BoolProperty(
         name="Align Lines to U/V",
-        description="Straight lines without an axis of their own run along the nearest of U and V",
+        description="Straight lines without an axis of their own run along the nearest of U and V, "
+        "the way they run without it (where faces stay flipped, lines come off U/V, with a warning)",
         default=False,
     )
     use_pins: BoolProperty(
