@@ -86,9 +86,9 @@ double chain_length(const cuv::MeshInput& in, const std::vector<int>& chain, con
   return l;
 }
 
-// A second line along u whose first edge comes down and forward (287
-// degrees off the first line: its first vertex moved right) before the
-// rest runs parallel to it. Modulo pi, the nearest turn of that first edge
+// A second line along u whose first edge comes down and back (253 degrees
+// off the first line: its first vertex moved right) before the rest runs
+// parallel to it. Modulo pi, the nearest turn of that first edge
 // onto the axis is the wrong way: the line is laid back along the first,
 // and the faces between them are squeezed to keep from flipping (both
 // lines at half their length). The senses say which way each runs.
