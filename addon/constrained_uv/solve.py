@@ -351,37 +351,6 @@ def _in_islands(p: _Prepared, cset: tags.ConstraintSet, indices, islands) -> lis
     return [i for i in indices if p.cut.island_of_copy[cset.constraints[i]["vertices"][0]] in islands]
 
 
-def _lines_off_axes(p: _Prepared, cset: tags.ConstraintSet, result: dict):
-    """The set with the lines that Align to Axes turned onto U / V in the
-    islands that kept flipped faces straight but along no axis, and the
-    note that says so; or None. Each line takes the axis nearest to its
-    direction in a first solve, and nothing checks those choices against
-    the island's shape: a hole's wall (an annulus, on cheese) whose rims'
-    lines all took V has no map without flipped faces."""
-    islands, faces = _flipped_islands(p, result)
-    lines = _in_islands(p, cset, cset.aligned, islands)
-    if not lines:
-        return None
-    return cset.off_axes(lines), lambda before, after: (
-        f"left the {len(lines)} line(s) of the island(s) around {faces} off U / V: "
-        f"along them {before} triangles stayed flipped, off them {after}"
-    )
-
-
-def _sharp_chains_free(p: _Prepared, cset: tags.ConstraintSet, result: dict):
-    """The set without the sharp-default constraints of the islands that
-    kept flipped faces, and the note that says so; or None."""
-    islands, faces = _flipped_islands(p, result)
-    defaults = [i for i, origin in enumerate(cset.origins) if origin.from_default]
-    freed = _in_islands(p, cset, defaults, islands)
-    if not freed:
-        return None
-    return cset.without(freed), lambda before, after: (
-        f"left the {len(freed)} sharp chain(s) of the island(s) around {faces} free: "
-        f"with them {before} triangles stayed flipped, without them {after}"
-    )
-
-
 def _near_flips(p: _Prepared, cset: tags.ConstraintSet, result: dict, indices) -> list[int]:
     """Of the constraints at ``indices``, those through the faces around the
     flipped ones (those sharing a vertex with them)."""
@@ -393,40 +362,49 @@ def _near_flips(p: _Prepared, cset: tags.ConstraintSet, result: dict, indices) -
     return [i for i in indices if near[cset.constraints[i]["vertices"]].any()]
 
 
-def _lines_near_flips_off_axes(p: _Prepared, cset: tags.ConstraintSet, result: dict):
-    """The set with the lines that Align to Axes turned onto U / V through
-    the faces about the flipped ones straight but along no axis, and the
-    note that says so; or None. (b9_mesh with its sharp edges as seams:
-    6 lines unflip what the islands' 209 did.)"""
-    lines = _near_flips(p, cset, result, cset.aligned)
-    if not lines:
-        return None
-    _, faces = _flipped_islands(p, result)
-    return cset.off_axes(lines), lambda before, after: (
-        f"left the {len(lines)} line(s) about the flipped triangles around {faces} off U / V: "
-        f"along them {before} triangles stayed flipped, off them {after}"
-    )
+def _giving_way(lines: bool, near: bool):
+    """One step of what gives way where islands keep flipped faces: a
+    function of (p, cset, result) to the changed set and the note that says
+    so (a function of the flipped faces before and after), or None.
 
+    :arg lines: the lines that Align to Axes turned onto U / V come off the
+       axes, straight (a hole's wall on cheese, an annulus whose rims' lines
+       all took V, has no map without flipped faces: the axes are chosen
+       line by line); else the sharp-default constraints are left free.
+    :arg near: only those through the faces about the flipped ones; else
+       all of the islands' (b9_mesh with its sharp edges as seams: 6 lines
+       unflip what the islands' 209 did; femur: 1 chain what 385 did).
+    """
 
-def _sharp_chains_near_flips_free(p: _Prepared, cset: tags.ConstraintSet, result: dict):
-    """The set without the sharp-default constraints through the faces
-    about the flipped ones, and the note that says so; or None. Where a few
-    triangles stay flipped between lines, leaving the whole island's chains
-    free loses every line for them (femur with its sharp edges as seams:
-    385 chains for 2 triangles, which leaving 1 chain free unflips)."""
-    defaults = [i for i, origin in enumerate(cset.origins) if origin.from_default]
-    freed = _near_flips(p, cset, result, defaults)
-    if not freed:
-        return None
-    _, faces = _flipped_islands(p, result)
-    return cset.without(freed), lambda before, after: (
-        f"left the {len(freed)} sharp chain(s) about the flipped triangles around {faces} free: "
-        f"with them {before} triangles stayed flipped, without them {after}"
-    )
+    def step(p: _Prepared, cset: tags.ConstraintSet, result: dict):
+        islands, faces = _flipped_islands(p, result)
+        if not len(islands):
+            return None
+        pool = cset.aligned if lines else [i for i, o in enumerate(cset.origins) if o.from_default]
+        picked = _near_flips(p, cset, result, pool) if near else _in_islands(p, cset, pool, islands)
+        if not picked:
+            return None
+        where = f"about the flipped triangles around {faces}" if near else f"of the island(s) around {faces}"
+        if lines:
+            return cset.off_axes(picked), lambda before, after: (
+                f"left the {len(picked)} line(s) {where} off U / V: "
+                f"along them {before} triangles stayed flipped, off them {after}"
+            )
+        return cset.without(picked), lambda before, after: (
+            f"left the {len(picked)} sharp chain(s) {where} free: "
+            f"with them {before} triangles stayed flipped, without them {after}"
+        )
+
+    return step
 
 
 # What gives way, in turn, where islands keep flipped faces.
-_GIVING_WAY = (_lines_near_flips_off_axes, _lines_off_axes, _sharp_chains_near_flips_free, _sharp_chains_free)
+_GIVING_WAY = (
+    _giving_way(lines=True, near=True),
+    _giving_way(lines=True, near=False),
+    _giving_way(lines=False, near=True),
+    _giving_way(lines=False, near=False),
+)
 
 
 def _decided(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict) -> tags.ConstraintSet:

@@ -298,7 +298,7 @@ class Lowering {
     if (!axes.empty()) {  // relative to the first axis edge: parallel or perpendicular
       const AxisEdge& first = axes.front();
       const double target = axis_angle(axis, sense) - axis_angle(first.axis, first.sense);
-      add_path_row(ci, island, first.halfedge, h, target, first.sense && sense ? 2 * M_PI : M_PI);
+      add_path_row(ci, island, first.halfedge, h, target, axis_period(first.sense && sense));
     }
     axes.push_back({h, axis, sense, ci});
   }
