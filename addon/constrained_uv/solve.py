@@ -417,7 +417,13 @@ def _decided(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict) -> tags.C
     kept = [i for i in range(len(cset.constraints)) if i not in angles]
     p.translator.origins = [cset.origins[i] for i in kept]
     first = [cset.constraints[i] for i in kept]
-    result = cuv.unwrap(p.positions, p.triangles, p.seams, first, p.options, **extra)
+    # Only its lines' directions are read: the local repair of its flipped
+    # faces stays, the whole-island untangling (the last resort, a fifth of
+    # a second to seconds where it fails) does not run. On the 105 runs of
+    # the hard-surface sweep with lines along U / V nothing kept or left
+    # free changed, and 31.2 -> 25.1 s (femur 4.6 -> 3.0 s).
+    first_options = dict(p.options, untangle_iterations=0)
+    result = cuv.unwrap(p.positions, p.triangles, p.seams, first, first_options, **extra)
     copy_uv = np.zeros((len(p.positions), 2))
     copy_uv[p.cut.copy_of_corner] = np.asarray(result["uv"]).reshape(-1, 2)
     return tags.decided(cset, tags.second_pass(cset, p.cut, copy_uv, p.positions))

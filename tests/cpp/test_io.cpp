@@ -295,7 +295,8 @@ TEST(IoCaseFile, ReadsSeamsConstraintsAndOptions) {
       "good.json",
       R"({"seams": [[12, 13], [13, 40]],
           "constraints": [{"type": "line", "vertices": [5, 6, 9]}, {"type": "pin", "vertex": 7, "uv": [0.25, 0.5]}],
-          "options": {"max_iterations": 7, "flip_weight_increment": 2.5, "threads": 1}})");
+          "options": {"max_iterations": 7, "flip_weight_increment": 2.5, "threads": 1,
+                      "untangle_iterations": 0}})");
   const cuv::CaseFile c = cuv::read_case_file(path);
   ASSERT_EQ(c.seams.rows(), 2);
   EXPECT_EQ(c.seams.row(1), Eigen::RowVector2i(13, 40));
@@ -305,6 +306,7 @@ TEST(IoCaseFile, ReadsSeamsConstraintsAndOptions) {
   EXPECT_EQ(c.options.max_iterations, 7);
   EXPECT_EQ(c.options.flip_weight_increment, 2.5);
   EXPECT_EQ(c.options.threads, 1);
+  EXPECT_EQ(c.options.untangle_iterations, 0);
 
   const cuv::CaseFile empty = cuv::read_case_file(write_text("empty.json", "{}"));
   EXPECT_EQ(empty.seams.rows(), 0);
@@ -331,11 +333,12 @@ TEST(IoCaseFile, ErrorsNameTheJsonPath) {
   };
   const Case cases[] = {
       {R"({"seam": []})", R"(unknown key "seam" (expected seams, constraints, options))"},
-      {R"({"options": {"iterations": 3}})", R"(unknown key "options.iterations" (expected max_iterations, reweighting, flip_weight_increment, threads, refine, minimize_distortion, refine_iterations, memory_limit_mb))"},
+      {R"({"options": {"iterations": 3}})", R"(unknown key "options.iterations" (expected max_iterations, reweighting, flip_weight_increment, threads, refine, minimize_distortion, refine_iterations, untangle_iterations, memory_limit_mb))"},
       {R"({"options": {"max_iterations": "40"}})", R"("options.max_iterations" must be a non-negative integer)"},
       {R"({"options": {"max_iterations": -1}})", R"("options.max_iterations" must be a non-negative integer)"},
       {R"({"options": {"max_iterations": 4.5}})", R"("options.max_iterations" must be a non-negative integer)"},
       {R"({"options": {"threads": true}})", R"("options.threads" must be a non-negative integer)"},
+      {R"({"options": {"untangle_iterations": -5}})", R"("options.untangle_iterations" must be a non-negative integer)"},
       {R"({"options": {"flip_weight_increment": 0}})", R"("options.flip_weight_increment" must be a positive number)"},
       {R"({"options": []})", R"("options" must be an object)"},
       {R"({"seams": [[1, 2], [3]]})", R"("seams[1]" must be a pair of integer vertex indices [a, b])"},

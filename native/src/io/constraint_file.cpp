@@ -79,13 +79,15 @@ Options parse_options(const json& options, const std::string& origin) {
       out.memory_limit_mb = value.get<double>();
     } else if (item.key() == "refine_iterations") {
       out.refine_iterations = non_negative_int(value, origin, key);
+    } else if (item.key() == "untangle_iterations") {
+      out.untangle_iterations = non_negative_int(value, origin, key);
     } else if (item.key() == "refine" || item.key() == "minimize_distortion") {
       if (!value.is_boolean()) fail(origin, quoted(key) + " must be true or false");
       (item.key() == "refine" ? out.refine : out.minimize_distortion) = value.get<bool>();
     } else {
       fail(origin, "unknown key " + quoted(key) +
                        " (expected max_iterations, reweighting, flip_weight_increment, threads, refine, "
-                       "minimize_distortion, refine_iterations, memory_limit_mb)");
+                       "minimize_distortion, refine_iterations, untangle_iterations, memory_limit_mb)");
     }
   }
   return out;
