@@ -270,6 +270,9 @@ def _solve_prepared(cuv, p: _Prepared, cancel=None, notes: list[str] | None = No
     :return: ``_Solved``, or an error Outcome (``cancelled`` set when cancelled).
     """
     extra = {} if cancel is None else {"cancel": cancel}
+    # Every run below solves the same mesh: an island whose constraints a
+    # run did not change is not solved again (cuv_native.IslandCache).
+    extra["cache"] = cuv.IslandCache()
     notes = [] if notes is None else notes
     start = time.perf_counter()
     solved = _solve_leaving_free(cuv, p, p.cset, extra, notes)

@@ -10,6 +10,7 @@
 
 #include "cuv/cancel.h"
 #include "cuv/constraint_residuals.h"
+#include "cuv/island_cache.h"
 #include "cuv/islands.h"
 #include "cuv/linalg/checks.h"
 #include "cuv/lower_constraints.h"
@@ -126,12 +127,22 @@ Result unwrap(const MeshInput& input, const Options& options) {
                             threads > 1 ? 1 : threads_available(options.threads)};
       context.map_unwanted = &failed;
       const IslandScope scope(context);
+      std::string key;
+      if (options.cache) {
+        key = island_key(islands[i], input.vertices, lowered[i], options);
+        if (options.cache->find(key, solutions[i])) {
+          solutions[i].profile["islands_reused"] = 1;
+          if (options.control) ++options.control->islands_done;
+          return;
+        }
+      }
       try {
         solutions[i] = solve_island(islands[i], prepared[i], lowered[i], options);
       } catch (const InputError&) {
         failed = true;  // the others then only look for their own faults
         throw;
       }
+      if (options.cache && !failed) options.cache->keep(std::move(key), solutions[i]);
       if (options.control) ++options.control->islands_done;
     });
     throw_if_cancelled(options);

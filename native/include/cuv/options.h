@@ -4,6 +4,7 @@
 namespace cuv {
 
 struct SolveControl;  // cuv/cancel.h
+class IslandCache;    // cuv/island_cache.h
 
 struct Options {
   // Re-weighting iterations against flipped triangles (paper §4.2); with
@@ -30,6 +31,9 @@ struct Options {
   double refine_tolerance = 1e-3;
   // Cancel flag and progress, shared with the caller (cuv/cancel.h); none: not cancellable.
   SolveControl* control = nullptr;
+  // Islands solved by earlier unwraps of the same mesh, reused where an
+  // island's input is the same, and kept for the next (cuv/island_cache.h).
+  IslandCache* cache = nullptr;
   // Refuse (MemoryLimitError) before allocating more than this, estimated
   // from the mesh size and each factorisation's symbolic analysis (0: no limit).
   double memory_limit_mb = 0;
