@@ -272,7 +272,10 @@ def _solve_prepared(cuv, p: _Prepared, cancel=None, notes: list[str] | None = No
     extra = {} if cancel is None else {"cancel": cancel}
     # Every run below solves the same mesh: an island whose constraints a
     # run did not change is not solved again (cuv_native.IslandCache).
-    extra["cache"] = cuv.IslandCache()
+    # Without constraints there is one run, and no key to pay for (bunny00's
+    # 75k faces: 5-8 ms).
+    if p.cset.constraints:
+        extra["cache"] = cuv.IslandCache()
     notes = [] if notes is None else notes
     start = time.perf_counter()
     solved = _solve_leaving_free(cuv, p, p.cset, extra, notes)
