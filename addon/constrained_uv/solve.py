@@ -20,6 +20,7 @@ units the solver works in.
 
 from __future__ import annotations
 
+import collections
 import os
 import time
 from dataclasses import dataclass, field
@@ -368,6 +369,23 @@ def _near_flips(p: _Prepared, cset: tags.ConstraintSet, result: dict, indices) -
     return [i for i in indices if near[cset.constraints[i]["vertices"]].any()]
 
 
+def _turning_only(p: _Prepared, cset: tags.ConstraintSet, indices) -> set[int]:
+    """Of the constraints at ``indices``, the lines whose axis only turns
+    their island: the island's one constraint with an axis, and no pin
+    there. Such an axis turns the whole map and changes nothing of its
+    shape, so taking it off unflips nothing (cheese: a solve for nothing
+    where an island's last line along U / V came off)."""
+
+    def island(c: dict) -> int:
+        return int(p.cut.island_of_copy[c["vertex"] if c["type"] == "pin" else c["vertices"][0]])
+
+    axes = collections.Counter(island(c) for c in cset.constraints if "axis" in c)
+    pinned = {island(c) for c in cset.constraints if c["type"] == "pin"}
+    return {i for i in indices
+            if "axis" in cset.constraints[i]
+            and axes[island(cset.constraints[i])] == 1 and island(cset.constraints[i]) not in pinned}
+
+
 def _giving_way(lines: bool, near: bool):
     """One step of what gives way where islands keep flipped faces: a
     function of (p, cset, result) to the changed set and the note that says
@@ -388,6 +406,9 @@ def _giving_way(lines: bool, near: bool):
             return None
         pool = cset.aligned if lines else [i for i, o in enumerate(cset.origins) if o.from_default]
         picked = _near_flips(p, cset, result, pool) if near else _in_islands(p, cset, pool, islands)
+        if lines:
+            turning = _turning_only(p, cset, picked)
+            picked = [i for i in picked if i not in turning]
         if not picked:
             return None
         where = f"about the flipped triangles around {faces}" if near else f"of the island(s) around {faces}"

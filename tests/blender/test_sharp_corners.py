@@ -389,6 +389,45 @@ def test_lines_that_keep_faces_flipped_along_axes_are_taken_off_them(monkeypatch
     assert_lines_hold(*solves[-1])
 
 
+def test_a_line_alone_along_an_axis_in_its_island_only_turns_it():
+    # The giving-way takes no line off U / V where it is its island's only
+    # constraint with an axis and no pin is there: such an axis turns the
+    # island's map and changes nothing of its shape (cheese: a solve whose
+    # flipped faces came out as before, one island's last line taken off).
+    from types import SimpleNamespace
+
+    from constrained_uv import native, solve, tags
+
+    p = SimpleNamespace(cut=SimpleNamespace(island_of_copy=np.repeat([0, 1, 2], 4)))
+    cset = tags.ConstraintSet(constraints=[
+        {"type": "line", "vertices": [0, 1], "axis": "u"},  # island 0's only axis
+        {"type": "line", "vertices": [4, 5], "axis": "u"},  # island 1: two axes
+        {"type": "line", "vertices": [6, 7], "axis": "v", "sense": 1},
+        {"type": "line", "vertices": [8, 9], "axis": "v"},  # island 2: pinned
+        {"type": "pin", "vertex": 10, "uv": [0.5, 0.5]},
+        {"type": "line", "vertices": [2, 3]},  # island 0, no axis
+    ])
+    assert solve._turning_only(p, cset, range(6)) == {0}
+
+    # The premise, from the solver's UVs: the same line with and without an
+    # axis gives the same map up to a rigid motion (edge lengths and signed
+    # areas the same), the line along U only with the axis.
+    cuv = native.load()
+    positions, triangles = bumpy_grid()
+    vertices, faces = np.asarray(positions, dtype=np.float64), np.asarray(triangles, dtype=np.int32)
+    line = [vid(s, 4) for s in range(1, 6)]
+    maps = [np.asarray(cuv.unwrap(vertices, faces, np.zeros((0, 2), dtype=np.int32),
+                                  [dict({"type": "line", "vertices": line}, **axis)])["uv"])
+            for axis in ({}, {"axis": "u", "sense": 1})]
+    edges = [np.linalg.norm(m - m[:, [1, 2, 0]], axis=2) for m in maps]
+    areas = [np.cross(m[:, 1] - m[:, 0], m[:, 2] - m[:, 0]) for m in maps]
+    assert np.abs(edges[0] - edges[1]).max() < 1e-9 * edges[0].max()
+    assert np.abs(areas[0] - areas[1]).max() < 1e-9 * np.abs(areas[0]).max()
+    at = np.zeros((len(vertices), 2))
+    at[faces.ravel()] = maps[1].reshape(-1, 2)
+    assert np.abs(at[line, 1] - at[line[0], 1]).max() < 1e-9 and at[line[-1], 0] > at[line[0], 0]
+
+
 def test_a_sharp_seam_that_ends_in_the_surface_is_a_line_on_each_bank():
     # a slit up column 5 from the border to (5, 6), marked sharp and as a
     # seam: in the cut mesh one side runs up one bank and down the other,
