@@ -568,7 +568,7 @@ LocalRepair repair_flips_locally(const TriMesh& mesh, const std::vector<FaceGeom
     flipped = flipped_faces(mesh, uv);
     return out;
   };
-  const int threads = current_island() ? current_island()->threads : 1;
+  const int threads = island_threads_now();  // (its own, and the islands' idle workers)
   std::optional<Round> ahead;  // the next round, already run
   for (int rings = 2, next = 4; !pending.empty(); rings = next, next = 2 * rings) {
     Round round;

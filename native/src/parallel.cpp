@@ -53,7 +53,7 @@ std::vector<int> largest_first(int n, const std::function<size_t(int)>& size) {
 }
 
 void parallel_for(const std::vector<int>& order, int threads_wanted,
-                  const std::function<void(int)>& job) {
+                  const std::function<void(int)>& job, std::atomic<int>* idle) {
   const int n = static_cast<int>(order.size());
   std::vector<std::exception_ptr> errors(n);
   std::atomic<int> next{0};
@@ -69,6 +69,7 @@ void parallel_for(const std::vector<int>& order, int threads_wanted,
         errors[order[k]] = std::current_exception();
       }
     }
+    if (idle) ++*idle;
   };
   const int threads = thread_count(n, threads_wanted);
   std::vector<std::thread> pool;

@@ -1,11 +1,15 @@
 #include "cuv/refine_stage.h"
 
 #include <cmath>
+#include <atomic>
 #include <limits>
+#include <optional>
 
+#include "cuv/cancel.h"
 #include "cuv/edge_rows.h"
 #include "cuv/local_repair.h"
 #include "cuv/metrics.h"
+#include "cuv/parallel.h"
 #include "cuv/refine.h"
 #include "cuv/tutte.h"
 #include "cuv/untangle.h"
@@ -51,6 +55,45 @@ double least_constraint_size(const TriMesh& mesh, const LocalFrames& frames, con
     if (l3 > 0) least = std::min(least, l2 / (l3 * scale));
   }
   return least;
+}
+
+// The whole-island untangling from the re-weighted map, and beside it,
+// where the island has a thread to spare (the islands' workers that ran
+// out of islands count: cancel.h), the one from the Tutte map that follows
+// it when it fails; abandoned as soon as the first comes right. Either
+// way the stage takes them in that order, so its map does not depend on
+// the threads. femur's island of 4480 faces, both failing, on its own:
+// 1.2 s in turn. `from_tutte` is left empty where it did not run to its end.
+template <class Untangle, class TutteStart>
+UntangleResult untangle_both(const Untangle& untangle_whole, const MatX2d& map, const TutteStart& tutte_start,
+                             std::optional<UntangleResult>& from_tutte) {
+  if (island_threads_now() < 2) return untangle_whole(map);
+  UntangleResult from_map;
+  std::atomic<bool> abandon{false};
+  const BlasThreads blas(1);
+  parallel_for({0, 1}, 2, [&](int job) {
+    if (job == 0) {
+      try {
+        from_map = untangle_whole(map);
+      } catch (...) {
+        abandon = true;
+        throw;
+      }
+      if (from_map.success) abandon = true;
+      return;
+    }
+    IslandContext beside = *current_island();
+    beside.abandon = &abandon;
+    const IslandScope scope(beside);
+    try {
+      from_tutte = untangle_whole(tutte_start());
+    } catch (const Cancelled&) {
+      throw;  // the caller's cancel
+    } catch (...) {
+      from_tutte.reset();  // abandoned, or failed: if it is needed it runs again in turn
+    }
+  });
+  return from_map;
 }
 
 }  // namespace
@@ -117,15 +160,18 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
   // The map with the fewest flipped faces an untangling left, its rows holding.
   MatX2d fewest;
   std::vector<int> fewest_flipped = flipped;
-  auto untangle_and_refine = [&](const MatX2d& start) {
-    if (options.untangle_iterations <= 0) return false;
-    // The last resort takes its whole budget: the count of inverted faces
-    // rises and falls as eps comes down (three lines from a vertex of
-    // mannequin-devil at 30 and 120 degrees: 376 inverted at step 24, 1075
-    // at 48, none at 119), and a patience on that count stopped it short.
+  // The last resort takes its whole budget: the count of inverted faces
+  // rises and falls as eps comes down (three lines from a vertex of
+  // mannequin-devil at 30 and 120 degrees: 376 inverted at step 24, 1075
+  // at 48, none at 119), and a patience on that count stopped it short.
+  auto untangle_whole = [&](const MatX2d& start) {
     UntangleSchedule whole;
     whole.patience = options.untangle_iterations;
-    const UntangleResult u = untangle(faces, n, rows, start, options.untangle_iterations, nullptr, &whole);
+    return untangle(faces, n, rows, start, options.untangle_iterations, nullptr, &whole);
+  };
+  // Takes the untangling from a start as the stage's map, refined, if it
+  // came out flip-free; else keeps it if it has the fewest flipped faces yet.
+  auto settle = [&](const UntangleResult& u) {
     untangle_iterations += u.iterations;
     if (!u.success) {
       if (u.violation < 1e-10 && (u.alpha.array() > 0).all()) {
@@ -144,9 +190,16 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
     return true;
   };
   if (constrained) {
-    // (the refinement from the infeasible Tutte map takes steps towards the
-    // rows too short to reach them: untangle from its projection instead)
-    if (untangle_and_refine(uv) || untangle_and_refine(fit_to_rows(rows, scaled_tutte(mesh, frames, topology)))) return report;
+    if (options.untangle_iterations > 0) {
+      // (the refinement from the infeasible Tutte map takes steps towards the
+      // rows too short to reach them: untangle from its projection instead)
+      auto tutte_start = [&] { return fit_to_rows(rows, scaled_tutte(mesh, frames, topology)); };
+      std::optional<UntangleResult> from_tutte;
+      const UntangleResult from_map = untangle_both(untangle_whole, uv, tutte_start, from_tutte);
+      if (settle(from_map)) return report;
+      if (!from_tutte) from_tutte = untangle_whole(tutte_start());
+      if (settle(*from_tutte)) return report;
+    }
     report.refine_iterations = untangle_iterations;
     if (fewest.rows() > 0) {  // fewer flipped faces than re-weighting left, not none
       uv = fewest;

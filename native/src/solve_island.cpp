@@ -52,6 +52,7 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   const IslandContext* outer = current_island();
   IslandContext context{&options, where, outer ? outer->base_bytes : 0.0, outer ? outer->threads : 1};
   context.map_unwanted = outer ? outer->map_unwanted : nullptr;
+  context.idle_threads = outer ? outer->idle_threads : nullptr;
   const IslandScope scope(context);  // cancel polls and the memory limit inside the stages
 
   std::optional<IslandConstraints> framed;  // the pins in their frame (PinFrame), outliving step2

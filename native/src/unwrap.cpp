@@ -64,12 +64,15 @@ constexpr double kSetupBytesPerTriangle = 500;
 
 // parallel_for, but a cancelled solve throws Cancelled whatever else failed.
 void parallel_for_cancellable(const std::vector<int>& order, const Options& options,
-                              const std::function<void(int)>& job) {
+                              const std::function<void(int)>& job, std::atomic<int>* idle = nullptr) {
   try {
-    parallel_for(order, options.threads, [&](int i) {
-      throw_if_cancelled(options);
-      job(i);
-    });
+    parallel_for(
+        order, options.threads,
+        [&](int i) {
+          throw_if_cancelled(options);
+          job(i);
+        },
+        idle);
   } catch (...) {
     throw_if_cancelled(options);
     throw;
@@ -120,12 +123,14 @@ Result unwrap(const MeshInput& input, const Options& options) {
     // can (step 2 beside step 1, repair clusters): half the threads each.
     const BlasThreads blas(threads > 1 ? 1 : std::max(1, threads_available(options.threads) / 2));
     std::atomic<bool> failed{false};
+    std::atomic<int> idle{0};  // workers without an island left, for the last ones' stages
     parallel_for_cancellable(order, options, [&](int i) {
       // Each factorisation's memory check counts the set-up's on top.
       // With one island at a time, its own stages (the local repair) may use the threads.
       IslandContext context{&options, describe_island(islands[i]), setup_bytes,
                             threads > 1 ? 1 : threads_available(options.threads)};
       context.map_unwanted = &failed;
+      context.idle_threads = &idle;
       const IslandScope scope(context);
       std::string key;
       if (options.cache) {
@@ -144,7 +149,7 @@ Result unwrap(const MeshInput& input, const Options& options) {
       }
       if (options.cache && !failed) options.cache->keep(std::move(key), solutions[i]);
       if (options.control) ++options.control->islands_done;
-    });
+    }, &idle);
     throw_if_cancelled(options);
   }
   result.profile["island_threads"] = threads;

@@ -472,5 +472,22 @@ TEST(Refine, UnwrapWithConstraintsIsFlipFreeWhereReweightingStalls) {
   EXPECT_GT(r.islands.at(0).refine_iterations, 0);
 }
 
+TEST(Refine, TheWholeIslandUntanglingGivesTheSameMapOnOneThreadAndOnTwo) {
+  // On two threads the untangling from the Tutte map runs beside the one
+  // from the re-weighted map (refine_stage.cpp); the stage takes them in
+  // that order either way.
+  cuv::Constraint circle, line1, line2;
+  const cuv::MeshInput in = constrained_nearly_closed_sphere(&circle, &line1, &line2);
+  cuv::Options one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const cuv::Result a = cuv::unwrap(in, one), b = cuv::unwrap(in, two);
+  ASSERT_EQ(a.islands.at(0).stage.rfind("untangle", 0), 0u);
+  EXPECT_EQ(a.islands.at(0).stage, b.islands.at(0).stage);
+  EXPECT_EQ(a.islands.at(0).refine_iterations, b.islands.at(0).refine_iterations);
+  EXPECT_EQ(count_flipped(b), 0);
+  EXPECT_LT((a.uv - b.uv).cwiseAbs().maxCoeff(), 1e-9);
+}
+
 }  // namespace
 }  // namespace cuv_test

@@ -49,6 +49,9 @@ struct IslandContext {
   // unwrap then returns no map, only the faults. The island's stages past
   // step 2 (which finds its own faults) only mend its map, so it skips them.
   const std::atomic<bool>* map_unwanted = nullptr;
+  // The islands' workers that have run out of islands (parallel_for's
+  // `idle`): threads the island's own stages may use on top of `threads`.
+  const std::atomic<int>* idle_threads = nullptr;
 };
 
 // Thrown by poll_cancel() on a thread whose work was abandoned; caught by
@@ -76,6 +79,13 @@ class IslandScope {
 };
 
 inline const IslandContext* current_island() { return detail::current_island; }
+
+// The threads the island solved on this thread may use now (1 outside one).
+inline int island_threads_now() {
+  const IslandContext* c = current_island();
+  if (c == nullptr) return 1;
+  return c->threads + (c->idle_threads ? c->idle_threads->load(std::memory_order_relaxed) : 0);
+}
 
 // Throws Cancelled when the solve on this thread was cancelled, Abandoned
 // when its work was (a no-op outside an island's solve).

@@ -2,6 +2,7 @@
 // Threads for independent jobs: islands (unwrap.cpp) and the clusters of a
 // local repair (local_repair.cpp).
 
+#include <atomic>
 #include <functional>
 #include <initializer_list>
 #include <optional>
@@ -26,8 +27,12 @@ std::vector<int> largest_first(int n, const std::function<size_t(int)>& size);
 // does not depend on thread timing, and if that is an InputError, with the
 // other jobs' InputErrors in its `also`. Each worker runs inside the calling
 // thread's island scope (cancel polls and the memory limit, cancel.h).
+// With `idle`, each worker that finds no job left adds 1 to it before it
+// ends (and the caller's thread, which works too, after its last job): a
+// job still running may use that many threads more (unwrap.cpp: an island
+// left alone with its whole-island untangling, refine_stage.cpp).
 void parallel_for(const std::vector<int>& order, int threads_wanted,
-                  const std::function<void(int)>& job);
+                  const std::function<void(int)>& job, std::atomic<int>* idle = nullptr);
 
 // An int setting of a runtime library already in the process (the BLAS,
 // OpenMP), found at run time by its getter and setter: set to `value`
