@@ -446,9 +446,9 @@ def _decided(cuv, p: _Prepared, cset: tags.ConstraintSet, extra: dict) -> tags.C
     first = [cset.constraints[i] for i in kept]
     # Only its lines' directions are read: the local repair of its flipped
     # faces stays, the whole-island untangling (the last resort, a fifth of
-    # a second to seconds where it fails) does not run. On the 105 runs of
-    # the hard-surface sweep with lines along U / V nothing kept or left
-    # free changed, and 31.2 -> 25.1 s (femur 4.6 -> 3.0 s).
+    # a second to seconds where it fails) does not run. The hard-surface
+    # habits with lines along U / V, 99 runs interleaved: the same UVs,
+    # 26.5 -> 24.7 s (femur 4.71 -> 3.27 s).
     first_options = dict(p.options, untangle_iterations=0)
     result = cuv.unwrap(p.positions, p.triangles, p.seams, first, first_options, **extra)
     copy_uv = np.zeros((len(p.positions), 2))

@@ -1,7 +1,7 @@
 #include "cuv/refine_stage.h"
 
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <limits>
 #include <optional>
 

@@ -39,11 +39,17 @@ double straightness(const cuv::MeshInput& in, const cuv::Result& r, const std::v
   return worst;
 }
 
+// Options that keep islands in `cache` and reuse them.
+cuv::Options with_cache(cuv::IslandCache& cache) {
+  cuv::Options options;
+  options.cache = &cache;
+  return options;
+}
+
 TEST(IslandCache, AnIslandWhoseConstraintsDidNotChangeIsNotSolvedAgain) {
   const cuv::MeshInput both = two_islands_with_lines();
   cuv::IslandCache cache;
-  cuv::Options cached;
-  cached.cache = &cache;
+  const cuv::Options cached = with_cache(cache);
   cuv::unwrap(both, cached);
   EXPECT_EQ(cache.size(), 2u);
   EXPECT_EQ(cache.reused(), 0u);
@@ -70,8 +76,7 @@ TEST(IslandCache, AnIslandWhoseConstraintsDidNotChangeIsNotSolvedAgain) {
 TEST(IslandCache, AnIslandMovedOrOtherOptionsAreSolvedAgain) {
   const cuv::MeshInput both = two_islands_with_lines();
   cuv::IslandCache cache;
-  cuv::Options cached;
-  cached.cache = &cache;
+  const cuv::Options cached = with_cache(cache);
   cuv::unwrap(both, cached);
 
   cuv::MeshInput moved = both;
@@ -90,21 +95,17 @@ TEST(IslandCache, AnIslandMovedOrOtherOptionsAreSolvedAgain) {
 TEST(IslandCache, HoldsNoMoreThanItsBudget) {
   const cuv::MeshInput both = two_islands_with_lines();
   cuv::IslandCache none(16);  // smaller than any island's key
-  cuv::Options cached;
-  cached.cache = &none;
-  cuv::unwrap(both, cached);
-  cuv::unwrap(both, cached);
+  cuv::unwrap(both, with_cache(none));
+  cuv::unwrap(both, with_cache(none));
   EXPECT_EQ(none.size(), 0u);
   EXPECT_EQ(none.reused(), 0u);
 
   // Room for all but a byte of both islands: one is dropped.
   cuv::IslandCache all;
-  cached.cache = &all;
-  cuv::unwrap(both, cached);
+  cuv::unwrap(both, with_cache(all));
   ASSERT_EQ(all.size(), 2u);
   cuv::IslandCache short_of_both(all.bytes() - 1);
-  cached.cache = &short_of_both;
-  cuv::unwrap(both, cached);
+  cuv::unwrap(both, with_cache(short_of_both));
   EXPECT_EQ(short_of_both.size(), 1u);
   EXPECT_LT(short_of_both.bytes(), all.bytes());
 }
