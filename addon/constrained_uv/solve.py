@@ -354,8 +354,14 @@ def _flipped_islands(p: _Prepared, result: dict):
     return islands, faces + (", ..." if len(islands) > 3 else "")
 
 
+def _island_of(p: _Prepared, constraint: dict) -> int:
+    """The cut island a constraint lies in."""
+    copy = constraint["vertex"] if constraint["type"] == "pin" else constraint["vertices"][0]
+    return int(p.cut.island_of_copy[copy])
+
+
 def _in_islands(p: _Prepared, cset: tags.ConstraintSet, indices, islands) -> list[int]:
-    return [i for i in indices if p.cut.island_of_copy[cset.constraints[i]["vertices"][0]] in islands]
+    return [i for i in indices if _island_of(p, cset.constraints[i]) in islands]
 
 
 def _near_flips(p: _Prepared, cset: tags.ConstraintSet, result: dict, indices) -> list[int]:
@@ -375,15 +381,10 @@ def _turning_only(p: _Prepared, cset: tags.ConstraintSet, indices) -> set[int]:
     there. Such an axis turns the whole map and changes nothing of its
     shape, so taking it off unflips nothing (cheese: a solve for nothing
     where an island's last line along U / V came off)."""
-
-    def island(c: dict) -> int:
-        return int(p.cut.island_of_copy[c["vertex"] if c["type"] == "pin" else c["vertices"][0]])
-
-    axes = collections.Counter(island(c) for c in cset.constraints if "axis" in c)
-    pinned = {island(c) for c in cset.constraints if c["type"] == "pin"}
-    return {i for i in indices
-            if "axis" in cset.constraints[i]
-            and axes[island(cset.constraints[i])] == 1 and island(cset.constraints[i]) not in pinned}
+    axes = collections.Counter(_island_of(p, c) for c in cset.constraints if "axis" in c)
+    pinned = {_island_of(p, c) for c in cset.constraints if c["type"] == "pin"}
+    lone = {island for island, count in axes.items() if count == 1 and island not in pinned}
+    return {i for i in indices if "axis" in cset.constraints[i] and _island_of(p, cset.constraints[i]) in lone}
 
 
 def _giving_way(lines: bool, near: bool):

@@ -1,7 +1,6 @@
 #include "cuv/local_repair.h"
 
 #include <algorithm>
-#include <atomic>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -497,39 +496,19 @@ std::optional<Round> run_round_and_next(const RepairInputs& in, Round& round,
     return std::nullopt;
   }
   next.uv = uv;
-  std::atomic<bool> abandon{false};
-  bool next_done = false;
   const int full = in.options.untangle_iterations;
   // A round that ran out of its first iterations may yield to the next one.
   auto may_yield = [&](const Attempt& a) { return a.capped && full > in.yield_after; };
   const BlasThreads blas(1);
   // (on one thread the two in turn: the same map)
-  parallel_for({0, 1}, std::min(threads, 2), [&](int job) {
-    if (job == 0) {
-      try {
+  const bool next_done = run_with_ahead(
+      threads, in.options,
+      [&] {
         round.attempts[0] = attempt_cluster(in, round.clusters, 0, uv, std::min(in.yield_after, full));
-      } catch (...) {
-        abandon = true;
-        throw;
-      }
-      const Attempt& a = round.attempts[0];
-      if (!may_yield(a) && !failed_but_may_grow(in, a)) abandon = true;
-      return;
-    }
-    if (abandon) return;  // (one thread: this round came right)
-    IslandContext beside = current_island() ? *current_island() : IslandContext{&in.options, "", 0.0, 1};
-    beside.abandon = &abandon;
-    const IslandScope scope(beside);
-    try {
-      next.attempts[0] = attempt_cluster(in, next.clusters, 0, *next.uv, full);
-      next_done = true;
-    } catch (const Cancelled&) {
-      throw;  // the caller's cancel
-    } catch (...) {
-      // abandoned, or failed (the memory limit, say): if the next round is
-      // needed it runs again in turn, and its error then counts
-    }
-  });
+        const Attempt& a = round.attempts[0];
+        return may_yield(a) || failed_but_may_grow(in, a);
+      },
+      [&] { next.attempts[0] = attempt_cluster(in, next.clusters, 0, *next.uv, full); });
   if (may_yield(round.attempts[0])) {
     if (next_done && next.attempts[0].repaired) {
       round.attempts[0].capped = false;  // (this round failed: the next one has it)

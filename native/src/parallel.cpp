@@ -92,6 +92,36 @@ void parallel_for(const std::vector<int>& order, int threads_wanted,
   throw_together(input_errors);
 }
 
+bool run_with_ahead(int threads, const Options& options, const std::function<bool()>& first,
+                    const std::function<void()>& ahead) {
+  std::atomic<bool> abandon{false};
+  bool ahead_done = false;
+  parallel_for({0, 1}, std::min(threads, 2), [&](int job) {
+    if (job == 0) {
+      try {
+        if (!first()) abandon = true;
+      } catch (...) {
+        abandon = true;
+        throw;
+      }
+      return;
+    }
+    if (abandon) return;  // (one thread: `first` did not need it)
+    IslandContext beside = current_island() ? *current_island() : IslandContext{&options, "", 0.0, 1};
+    beside.abandon = &abandon;
+    const IslandScope scope(beside);
+    try {
+      ahead();
+      ahead_done = true;
+    } catch (const Cancelled&) {
+      throw;  // the caller's cancel
+    } catch (...) {
+      // abandoned, or failed (the memory limit, say)
+    }
+  });
+  return ahead_done;
+}
+
 RuntimeSetting::RuntimeSetting(const char* getter, const char* setter,
                                std::initializer_list<const char*> libraries, int value) {
   const auto get = reinterpret_cast<int (*)()>(loaded_function(getter, libraries));

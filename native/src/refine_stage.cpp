@@ -1,6 +1,5 @@
 #include "cuv/refine_stage.h"
 
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -66,33 +65,18 @@ double least_constraint_size(const TriMesh& mesh, const LocalFrames& frames, con
 // 1.2 s in turn. `from_tutte` is left empty where it did not run to its end.
 template <class Untangle, class TutteStart>
 UntangleResult untangle_both(const Untangle& untangle_whole, const MatX2d& map, const TutteStart& tutte_start,
-                             std::optional<UntangleResult>& from_tutte) {
+                             const Options& options, std::optional<UntangleResult>& from_tutte) {
   if (island_threads_now() < 2) return untangle_whole(map);
   UntangleResult from_map;
-  std::atomic<bool> abandon{false};
   const BlasThreads blas(1);
-  parallel_for({0, 1}, 2, [&](int job) {
-    if (job == 0) {
-      try {
+  const bool done = run_with_ahead(
+      2, options,
+      [&] {
         from_map = untangle_whole(map);
-      } catch (...) {
-        abandon = true;
-        throw;
-      }
-      if (from_map.success) abandon = true;
-      return;
-    }
-    IslandContext beside = *current_island();
-    beside.abandon = &abandon;
-    const IslandScope scope(beside);
-    try {
-      from_tutte = untangle_whole(tutte_start());
-    } catch (const Cancelled&) {
-      throw;  // the caller's cancel
-    } catch (...) {
-      from_tutte.reset();  // abandoned, or failed: if it is needed it runs again in turn
-    }
-  });
+        return !from_map.success;
+      },
+      [&] { from_tutte = untangle_whole(tutte_start()); });
+  if (!done) from_tutte.reset();  // if it is needed it runs again in turn
   return from_map;
 }
 
@@ -195,7 +179,7 @@ StageReport refine_stage(const TriMesh& mesh, const LocalFrames& frames, const T
       // rows too short to reach them: untangle from its projection instead)
       auto tutte_start = [&] { return fit_to_rows(rows, scaled_tutte(mesh, frames, topology)); };
       std::optional<UntangleResult> from_tutte;
-      const UntangleResult from_map = untangle_both(untangle_whole, uv, tutte_start, from_tutte);
+      const UntangleResult from_map = untangle_both(untangle_whole, uv, tutte_start, options, from_tutte);
       if (settle(from_map)) return report;
       if (!from_tutte) from_tutte = untangle_whole(tutte_start());
       if (settle(*from_tutte)) return report;

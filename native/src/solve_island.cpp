@@ -50,9 +50,10 @@ IslandSolution solve_island(const Island& island, const PreparedIsland& prepared
   const LocalFrames& frames = prepared.frames;
   const std::string where = describe_island(island);
   const IslandContext* outer = current_island();
-  IslandContext context{&options, where, outer ? outer->base_bytes : 0.0, outer ? outer->threads : 1};
-  context.map_unwanted = outer ? outer->map_unwanted : nullptr;
-  context.idle_threads = outer ? outer->idle_threads : nullptr;
+  // The caller's context (threads, the failed flag, idle workers), named for this island.
+  IslandContext context = outer ? *outer : IslandContext{};
+  context.options = &options;
+  context.island = where;
   const IslandScope scope(context);  // cancel polls and the memory limit inside the stages
 
   std::optional<IslandConstraints> framed;  // the pins in their frame (PinFrame), outliving step2

@@ -34,6 +34,18 @@ std::vector<int> largest_first(int n, const std::function<size_t(int)>& size);
 void parallel_for(const std::vector<int>& order, int threads_wanted,
                   const std::function<void(int)>& job, std::atomic<int>* idle = nullptr);
 
+struct Options;  // cuv/options.h
+
+// Two jobs side by side on up to `threads` threads (on one, in turn):
+// `first`, and `ahead`, work run in case `first` needs it. `first` returns
+// whether it still does; once it does not, or throws, `ahead` is abandoned
+// (poll_cancel() throws Abandoned inside it) or skipped. Returns whether
+// `ahead` ran to its end. Its errors but a cancel are dropped: whoever
+// needs its work runs it again in turn, and its error then counts. Outside
+// an island's scope, `options` gives `ahead` its cancel polls.
+bool run_with_ahead(int threads, const Options& options, const std::function<bool()>& first,
+                    const std::function<void()>& ahead);
+
 // An int setting of a runtime library already in the process (the BLAS,
 // OpenMP), found at run time by its getter and setter: set to `value`
 // while this lives, restored after; a no-op where the library or the
